@@ -8,6 +8,36 @@ use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::lu::partial_pivoting::{factor as lu_factor, solve as lu_solve};
 use faer::{Mat, Par};
 
+/// Clears the upper halves of the vector registers when dropped (`vzeroupper`).
+///
+/// faer dispatches at run time to AVX2/AVX-512 kernels; after some of them the core is left in
+/// the "dirty upper" state, and then every legacy-SSE instruction, which is all of this crate's
+/// own code and libm as compiled for baseline x86-64, pays a merge penalty on the same thread.
+/// Measured here: the road sweep of the paper study ran in 19 ms instead of 3 ms once a study's
+/// faer calls had run on its thread. Every function below that calls faer holds one of these,
+/// so the state is clean again when it returns. Elsewhere it does nothing.
+struct SettleSimd;
+
+impl Drop for SettleSimd {
+    #[inline]
+    fn drop(&mut self) {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx") {
+            // SAFETY: the instruction exists on every CPU with AVX, checked just above. It zeroes
+            // bits 128 and up of ymm0–15 and nothing else; `clobber_abi("C")` tells the compiler
+            // that every caller-saved register (all vector registers on x86-64) may change, so no
+            // live value is kept in them across it.
+            unsafe {
+                std::arch::asm!(
+                    "vzeroupper",
+                    clobber_abi("C"),
+                    options(nomem, nostack, preserves_flags)
+                );
+            }
+        }
+    }
+}
+
 /// Complex double, the crate's one complex type.
 pub type C64 = num_complex::Complex<f64>;
 
@@ -117,6 +147,7 @@ impl Matrix {
 
     /// Whether the matrix is symmetric positive definite (Cholesky succeeds).
     pub fn is_positive_definite(&self) -> bool {
+        let _settle = SettleSimd;
         if !self.is_symmetric(1e-12) {
             return false;
         }
@@ -125,6 +156,7 @@ impl Matrix {
 
     /// Solves `A x = b` for square `A`, reporting a singular `A` as [`Error::Singular`].
     pub fn solve(&self, b: &[f64], what: &str, hint: &str) -> Result<Vec<f64>> {
+        let _settle = SettleSimd;
         let n = self.rows;
         assert_eq!(n, self.cols, "solve: matrix must be square");
         assert_eq!(n, b.len(), "solve: right-hand side has the wrong length");
@@ -163,6 +195,7 @@ impl Matrix {
 
     /// Determinant.
     pub fn determinant(&self) -> f64 {
+        let _settle = SettleSimd;
         to_faer(self).determinant()
     }
 }
@@ -190,6 +223,7 @@ fn to_faer(m: &Matrix) -> Mat<f64> {
 ///
 /// Returns `(λ, V)` where column `k` of `V` (as `V[k]`, a vector of length n) belongs to `λ[k]`.
 pub fn eigen(a: &Matrix) -> Result<(Vec<C64>, Vec<Vec<C64>>)> {
+    let _settle = SettleSimd;
     let n = a.rows;
     let evd = to_faer(a)
         .eigen()
@@ -459,6 +493,7 @@ impl DynamicStiffnessSolver {
 
     /// The full complex LU of faer.
     fn solve_full(&mut self, omega: f64, out: &mut [C64]) -> Result<()> {
+        let _settle = SettleSimd;
         let (n, m) = (self.n, self.m);
         debug_assert_eq!(out.len(), n * m);
         let w2 = omega * omega;
@@ -523,6 +558,7 @@ impl DynamicStiffnessSolver {
 /// road factors, so all of them together are one matrix product; faer's blocked kernel keeps
 /// both operands in cache where a loop of dot products would stream them from memory.
 pub fn mul_transposed(a: &[f64], m: usize, b: &[f64], n: usize, k: usize) -> Vec<f64> {
+    let _settle = SettleSimd;
     assert_eq!(a.len(), m * k, "mul_transposed: A has the wrong size");
     assert_eq!(b.len(), n * k, "mul_transposed: B has the wrong size");
     let lhs = faer::MatRef::from_row_major_slice(a, m, k);
