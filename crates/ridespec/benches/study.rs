@@ -6,7 +6,9 @@
 use ridespec::frf::Frf;
 use ridespec::model::full_car::outputs;
 use ridespec::model::{Formulation, FullCar};
-use ridespec::spectral::{trapezoid_weights, InputMatrix, InputSpectra, SpectralKernel};
+use ridespec::spectral::{
+    trapezoid_weights, InputMatrix, InputSpectra, SpectralKernel, SpeedSweep,
+};
 use ridespec::study::{PsdSpeeds, Study};
 
 fn main() {
@@ -60,7 +62,8 @@ fn spectral_sweep_one_case(bencher: divan::Bencher) {
     });
 }
 
-/// The road's input factors at all 46 speeds (shared by every case of a study).
+/// The road's stacked input factors at all 46 speeds (shared by every case of a study), as the
+/// study computes them (in parallel over speeds).
 #[divan::bench]
 fn road_factors_all_speeds(bencher: divan::Bencher) {
     let study = Study::paper();
@@ -68,14 +71,29 @@ fn road_factors_all_speeds(bencher: divan::Bencher) {
         .linear_model(Formulation::Consistent)
         .unwrap();
     let grid = study.grid.build().unwrap();
-    let layout = InputMatrix::new(&model.inputs, Formulation::Consistent).unwrap();
+    let layout =
+        InputMatrix::for_road(&model.inputs, Formulation::Consistent, &study.road).unwrap();
     let w = trapezoid_weights(grid.freqs_hz(), None);
     bencher.bench(|| {
-        study
-            .speeds_mps
-            .iter()
-            .map(|&v| InputSpectra::new(&layout, &study.road, grid.freqs_hz(), v, &w).unwrap())
-            .collect::<Vec<_>>()
+        SpeedSweep::from_road(&layout, &study.road, grid.freqs_hz(), &study.speeds_mps, &w).unwrap()
+    });
+}
+
+/// The road's temporal spectra alone (PSD, coherence) at every grid point and speed: the part
+/// of `road_factors_all_speeds` that is not the phasor and the layout.
+#[divan::bench]
+fn road_temporal_spectra_all_speeds(bencher: divan::Bencher) {
+    let study = Study::paper();
+    let grid = study.grid.build().unwrap();
+    bencher.bench(|| {
+        let mut total = 0.0;
+        for &v in &study.speeds_mps {
+            for &f in grid.freqs_hz() {
+                let s = study.road.temporal(f, v);
+                total += s.rr + s.lr.re;
+            }
+        }
+        total
     });
 }
 

@@ -13,16 +13,20 @@
 //! −L) carry `e^{+j2πfL/v}`, as SPEC §5 requires.
 //!
 //! The engine never forms `G_uu`. It groups the terms of the quadratic form by (cross-spectrum,
-//! lag) into a few [`CrossTerm`]s. Per vehicle and grid it stores, for each output and term, the
-//! coefficient `C_g(f) = Σ_{(i,j)∈g} h_i h_j*`; per speed and grid, shared by every vehicle of a
+//! lag) into a few [`CrossTerm`]s `g`. Per vehicle and grid it stores, for each output and group,
+//! the coefficient `C_g(f) = Σ_{(i,j)∈g} w_ij·h_i h_j*` (`w_ij = 2` for a pair that stands for
+//! itself and its Hermitian mirror, else 1); per speed and grid, shared by every vehicle of a
 //! study, it stores `Q_g(f) = G_kind(f, v)·e^{−j2πf·lag_g/v}`. Then
 //!
 //! ```text
-//! G_y(f) = Σ_g w_g · Re(C_g(f) · Q_g(f))
+//! G_y(f) = Σ_g Re(C_g(f) · Q_g(f))
 //! ```
 //!
-//! where `w_g = 2` for a term that stands for a Hermitian pair and 1 otherwise. For the paper's
-//! car that is 7 terms, about 20 flops per frequency, speed and output.
+//! A group whose `Q_g` is real (zero lag, real spectrum) needs only `Re C_g`. For the paper's
+//! car the general layout has 7 groups in 12 real columns. A road with equal tracks and a real
+//! coherence (the embedded default) lets `G_LL` join `G_RR` and `G_RL` join `G_LR`
+//! ([`InputMatrix::for_road`]): 4 groups in 6 columns, about 12 flops per frequency, speed and
+//! output.
 
 use crate::conventions::Track;
 use crate::error::{self, Error, Result};
@@ -66,18 +70,69 @@ impl SpectrumKind {
     }
 }
 
+/// What is known about a road's spectra at every frequency and speed. Each property lets terms
+/// of the quadratic form merge (SPEC §5 is the general form; these are exact special cases).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct RoadSymmetry {
+    /// `G_RR = G_LL` everywhere (both tracks have the same PSD).
+    pub equal_tracks: bool,
+    /// `G_LR` is real everywhere (a real coherence).
+    pub real_cross: bool,
+    /// `G_LR = 0` everywhere (independent tracks).
+    pub uncorrelated: bool,
+}
+
+impl RoadSymmetry {
+    /// Nothing known: the general form.
+    pub const NONE: RoadSymmetry = RoadSymmetry {
+        equal_tracks: false,
+        real_cross: false,
+        uncorrelated: false,
+    };
+
+    /// The properties that a set of spectra actually has (exact comparisons).
+    pub fn of_spectra(spectra: &[TwoTrackSpectra]) -> Self {
+        RoadSymmetry {
+            equal_tracks: spectra.iter().all(|s| s.rr == s.ll),
+            real_cross: spectra.iter().all(|s| s.lr.im == 0.0),
+            uncorrelated: spectra.iter().all(|s| s.lr.re == 0.0 && s.lr.im == 0.0),
+        }
+    }
+
+    /// Whether spectra with the properties `self` satisfy everything `assumed` takes for granted.
+    pub fn satisfies(self, assumed: RoadSymmetry) -> bool {
+        (self.equal_tracks || !assumed.equal_tracks)
+            && (self.real_cross || !assumed.real_cross)
+            && (self.uncorrelated || !assumed.uncorrelated)
+    }
+}
+
 /// One group of terms of the quadratic form `h G_uu hᴴ`: every pair (i, j) whose `G_uu[i][j]`
-/// uses the same spectrum and the same lag.
+/// carries the same spectrum and the same lag. The group contributes
+/// `Re(C·Q)`, `C = Σ w·h_i h_j*` over its pairs, `Q = G_kind·e^{−j2πf·lag/v}`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CrossTerm {
     /// The spectrum.
     pub kind: SpectrumKind,
     /// The lag, m: the entry carries `e^{−j2πf·lag/v}`.
     pub lag_m: f64,
-    /// 2 when the group stands for itself and its Hermitian mirror, else 1.
-    pub weight: f64,
-    /// The (i, j) index pairs in the group.
-    pub pairs: Vec<(usize, usize)>,
+    /// The `(i, j, w)` index pairs of the group with their weights: 2 for a pair that stands for
+    /// itself and its Hermitian mirror, else 1.
+    pub pairs: Vec<(usize, usize, f64)>,
+    /// `Q` is real at every frequency (zero lag and a real spectrum): the group needs one
+    /// column instead of two.
+    pub real: bool,
+}
+
+impl CrossTerm {
+    /// Number of real columns the group takes in the engine's flat layout.
+    pub fn width(&self) -> usize {
+        if self.real {
+            1
+        } else {
+            2
+        }
+    }
 }
 
 /// The structure of the input spectral matrix for a set of road inputs.
@@ -85,10 +140,12 @@ pub struct CrossTerm {
 pub struct InputMatrix {
     n_inputs: usize,
     terms: Vec<CrossTerm>,
+    /// What the grouping takes for granted about the road.
+    assumes: RoadSymmetry,
 }
 
 impl InputMatrix {
-    /// The layout for `inputs` in the chosen formulation.
+    /// The layout for `inputs` in the chosen formulation, valid for any road.
     ///
     /// - `Consistent`: `G_uu[i][j] = G_{track(i),track(j)}·e^{−j2πf(x_j − x_i)/v}` (SPEC §5).
     ///   The matrix is Hermitian, so only i ≤ j is kept, the i < j terms with weight 2.
@@ -99,23 +156,7 @@ impl InputMatrix {
     ///   "S_LL" from u1 (the front-right input): each input keeps its own track's auto-spectrum.
     pub fn new(inputs: &[RoadInput], formulation: Formulation) -> Result<Self> {
         let m = inputs.len();
-        let mut terms: Vec<CrossTerm> = Vec::new();
-        let mut add = |kind: SpectrumKind, lag_m: f64, weight: f64, pair: (usize, usize)| {
-            // Lags are differences of the same few positions: compare with a tolerance.
-            if let Some(t) = terms
-                .iter_mut()
-                .find(|t| t.kind == kind && (t.lag_m - lag_m).abs() < 1e-12 && t.weight == weight)
-            {
-                t.pairs.push(pair);
-            } else {
-                terms.push(CrossTerm {
-                    kind,
-                    lag_m,
-                    weight,
-                    pairs: vec![pair],
-                });
-            }
-        };
+        let mut entries: Vec<(SpectrumKind, f64, (usize, usize, f64))> = Vec::new();
         match formulation {
             Formulation::Consistent => {
                 for i in 0..m {
@@ -123,7 +164,7 @@ impl InputMatrix {
                         let kind = SpectrumKind::of(inputs[i].track, inputs[j].track);
                         let lag = inputs[j].x_m - inputs[i].x_m;
                         let weight = if i == j { 1.0 } else { 2.0 };
-                        add(kind, lag, weight, (i, j));
+                        entries.push((kind, lag, (i, j, weight)));
                     }
                 }
             }
@@ -141,12 +182,80 @@ impl InputMatrix {
                             k => k,
                         };
                         let lag = inputs[i].x_m - inputs[j].x_m;
-                        add(kind, lag, 1.0, (i, j));
+                        entries.push((kind, lag, (i, j, 1.0)));
                     }
                 }
             }
         }
-        Ok(InputMatrix { n_inputs: m, terms })
+        Ok(Self::group(m, entries, RoadSymmetry::NONE))
+    }
+
+    /// The layout for `inputs` with the terms merged that are equal for `road` (see
+    /// [`InputMatrix::simplified`]). Use it only with factors of that road.
+    pub fn for_road(
+        inputs: &[RoadInput],
+        formulation: Formulation,
+        road: &crate::road::RoadSpectrum,
+    ) -> Result<Self> {
+        Ok(Self::new(inputs, formulation)?.simplified(road.symmetry()))
+    }
+
+    /// The same quadratic form with fewer columns for roads that have the properties `sym`:
+    /// equal tracks make `G_LL` the same term as `G_RR`, a real cross-spectrum makes `G_RL` the
+    /// same as `G_LR` (and real at zero lag), and independent tracks drop the cross terms.
+    /// [`InputSpectra`] refuses spectra that lack an assumed property.
+    pub fn simplified(&self, sym: RoadSymmetry) -> InputMatrix {
+        let mut entries = Vec::new();
+        for t in &self.terms {
+            let kind = match t.kind {
+                SpectrumKind::LeftLeft if sym.equal_tracks => SpectrumKind::RightRight,
+                SpectrumKind::RightLeft if sym.real_cross => SpectrumKind::LeftRight,
+                k => k,
+            };
+            let cross = matches!(kind, SpectrumKind::LeftRight | SpectrumKind::RightLeft);
+            if cross && sym.uncorrelated {
+                continue;
+            }
+            for &p in &t.pairs {
+                entries.push((kind, t.lag_m, p));
+            }
+        }
+        let assumes = RoadSymmetry {
+            equal_tracks: sym.equal_tracks || self.assumes.equal_tracks,
+            real_cross: sym.real_cross || self.assumes.real_cross,
+            uncorrelated: sym.uncorrelated || self.assumes.uncorrelated,
+        };
+        Self::group(self.n_inputs, entries, assumes)
+    }
+
+    fn group(
+        n_inputs: usize,
+        entries: Vec<(SpectrumKind, f64, (usize, usize, f64))>,
+        assumes: RoadSymmetry,
+    ) -> Self {
+        let mut terms: Vec<CrossTerm> = Vec::new();
+        for (kind, lag_m, pair) in entries {
+            // Lags are differences of the same few positions: compare with a tolerance.
+            if let Some(t) = terms
+                .iter_mut()
+                .find(|t| t.kind == kind && (t.lag_m - lag_m).abs() < 1e-12)
+            {
+                t.pairs.push(pair);
+            } else {
+                let auto = matches!(kind, SpectrumKind::RightRight | SpectrumKind::LeftLeft);
+                terms.push(CrossTerm {
+                    kind,
+                    lag_m,
+                    pairs: vec![pair],
+                    real: lag_m == 0.0 && (auto || assumes.real_cross),
+                });
+            }
+        }
+        InputMatrix {
+            n_inputs,
+            terms,
+            assumes,
+        }
     }
 
     /// The groups of terms.
@@ -159,6 +268,17 @@ impl InputMatrix {
         self.n_inputs
     }
 
+    /// What the grouping takes for granted about the road's spectra.
+    pub fn assumes(&self) -> RoadSymmetry {
+        self.assumes
+    }
+
+    /// Number of real values per frequency in the engine's flat layout (one per real group,
+    /// two per complex group).
+    pub fn columns(&self) -> usize {
+        self.terms.iter().map(CrossTerm::width).sum()
+    }
+
     /// The full `m × m` matrix `G_uu(f)`, row-major, from temporal two-track spectra at `f` and
     /// speed `v`. For reports and tests; the engine does not use it.
     pub fn matrix(&self, spectra: &TwoTrackSpectra, f_hz: f64, speed_mps: f64) -> Vec<C64> {
@@ -166,9 +286,9 @@ impl InputMatrix {
         let mut g = vec![C64::new(0.0, 0.0); m * m];
         for t in &self.terms {
             let q = t.kind.value(spectra) * phasor(f_hz, t.lag_m, speed_mps);
-            for &(i, j) in &t.pairs {
+            for &(i, j, w) in &t.pairs {
                 g[i * m + j] = q;
-                if t.weight == 2.0 {
+                if w == 2.0 {
                     g[j * m + i] = q.conj();
                 }
             }
@@ -184,16 +304,17 @@ fn phasor(f_hz: f64, lag_m: f64, speed_mps: f64) -> C64 {
 
 /// Per-output coefficients `C_g(f)` of the quadratic form, computed once per vehicle and grid.
 ///
-/// Stored per output as one flat array, frequency-major: at frequency k the `2T` values
-/// `[Re C_0, Im C_0, Re C_1, Im C_1, …]`. [`InputSpectra`] stores its factors in the same layout
-/// with the term weight folded in and the imaginary part negated, so that `G_y(f_k)` is a dot
-/// product of two `2T` slices and `∫ G_y df` is one long dot product.
+/// Stored per output as one flat array, frequency-major: at frequency k the
+/// [`InputMatrix::columns`] values `[Re C_0, Im C_0, Re C_1, …]` (only `Re C_g` for a real
+/// group). [`InputSpectra`] stores its factors in the same layout with the imaginary part
+/// negated, so that `G_y(f_k)` is a dot product of two slices and `∫ G_y df` is one long dot
+/// product.
 #[derive(Debug, Clone)]
 pub struct SpectralKernel {
     n_freqs: usize,
     stride: usize,
     n_outputs: usize,
-    /// `[output][k][2T]`, one row of `n_freqs·stride` values per output.
+    /// `[output][k][column]`, one row of `n_freqs·stride` values per output.
     c: Vec<f64>,
 }
 
@@ -202,7 +323,7 @@ impl SpectralKernel {
     /// number of inputs).
     pub fn new(layout: &InputMatrix, outputs: &[OutputFrf]) -> Result<Self> {
         let n_freqs = outputs.first().map_or(0, |o| o.len());
-        let stride = 2 * layout.terms.len();
+        let stride = layout.columns();
         let row = n_freqs * stride;
         let mut c = vec![0.0; outputs.len() * row];
         for (out, flat) in outputs.iter().zip(c.chunks_exact_mut(row.max(1))) {
@@ -213,15 +334,19 @@ impl SpectralKernel {
                     found: out.n_inputs() * out.len(),
                 });
             }
-            for (k, slot) in flat.chunks_exact_mut(stride).enumerate() {
+            for (k, slot) in flat.chunks_exact_mut(stride.max(1)).enumerate() {
                 let h = out.at(k);
-                for (g, t) in layout.terms.iter().enumerate() {
+                let mut col = 0;
+                for t in &layout.terms {
                     let mut sum = C64::new(0.0, 0.0);
-                    for &(i, j) in &t.pairs {
-                        sum += h[i] * h[j].conj();
+                    for &(i, j, w) in &t.pairs {
+                        sum += h[i] * h[j].conj() * w;
                     }
-                    slot[2 * g] = sum.re;
-                    slot[2 * g + 1] = sum.im;
+                    slot[col] = sum.re;
+                    if !t.real {
+                        slot[col + 1] = sum.im;
+                    }
+                    col += t.width();
                 }
             }
         }
@@ -319,7 +444,7 @@ pub struct InputSpectra {
     stride: usize,
     /// Grid index range outside which every factor is zero (the road band at this speed).
     support: (usize, usize),
-    /// `[k][w_g·Re Q_g, −w_g·Im Q_g, …]`: `G_y(f_k)` is the dot product with the kernel's slice.
+    /// `[k][Re Q_g, −Im Q_g, …]`: `G_y(f_k)` is the dot product with the kernel's slice.
     q: Vec<f64>,
     /// The same times the quadrature weight of frequency k.
     q_dq: Vec<f64>,
@@ -336,63 +461,88 @@ impl InputSpectra {
         quad_weights: &[f64],
     ) -> Result<Self> {
         error::positive("speed_mps", speed_mps)?;
+        check_symmetry(layout, road.symmetry())?;
         let spectra: Vec<TwoTrackSpectra> = freqs_hz
             .iter()
             .map(|&f| road.temporal(f, speed_mps))
             .collect();
-        Ok(Self::from_spectra(
-            layout,
-            freqs_hz,
-            &spectra,
-            speed_mps,
-            quad_weights,
-        ))
+        Self::from_spectra(layout, freqs_hz, &spectra, speed_mps, quad_weights)
     }
 
     /// The factors from temporal two-track spectra given per grid frequency (m²/Hz; or line
-    /// powers in m² with unit quadrature weights, for a discrete spectrum).
+    /// powers in m² with unit quadrature weights, for a discrete spectrum). Fails when the
+    /// spectra lack a property the layout was simplified for, or the lengths differ.
     pub fn from_spectra(
         layout: &InputMatrix,
         freqs_hz: &[f64],
         spectra: &[TwoTrackSpectra],
         speed_mps: f64,
         quad_weights: &[f64],
-    ) -> Self {
-        let stride = 2 * layout.terms.len();
-        let nf = freqs_hz.len();
-        let mut q = vec![0.0; nf * stride];
-        let mut q_dq = vec![0.0; nf * stride];
-        let support = fill_factors(
-            layout,
-            freqs_hz,
-            spectra,
-            speed_mps,
-            quad_weights,
-            &mut q,
-            Some(&mut q_dq),
-        );
-        InputSpectra {
+    ) -> Result<Self> {
+        error::positive("speed_mps", speed_mps)?;
+        for (what, len) in [
+            ("spectra", spectra.len()),
+            ("quad_weights", quad_weights.len()),
+        ] {
+            if len != freqs_hz.len() {
+                return Err(Error::Length {
+                    what: what.into(),
+                    expected: freqs_hz.len(),
+                    found: len,
+                });
+            }
+        }
+        check_symmetry(layout, RoadSymmetry::of_spectra(spectra))?;
+        let stride = layout.columns();
+        let mut q = vec![0.0; freqs_hz.len() * stride];
+        let support = fill_factors(layout, freqs_hz, spectra, speed_mps, None, &mut q);
+        let mut q_dq = vec![0.0; q.len()];
+        for (k, &w) in quad_weights
+            .iter()
+            .enumerate()
+            .take(support.1)
+            .skip(support.0)
+        {
+            let r = k * stride..(k + 1) * stride;
+            for (a, b) in q_dq[r.clone()].iter_mut().zip(&q[r]) {
+                *a = b * w;
+            }
+        }
+        Ok(InputSpectra {
             stride,
             support,
             q,
             q_dq,
-        }
+        })
     }
 }
 
-/// Writes the factors `[w_g·Re Q_g, −w_g·Im Q_g, …]` of every frequency into `q` (and, times
-/// the quadrature weights, into `q_dq`); returns the support `(k0, k1)` of nonzero spectra.
-/// `q` and `q_dq` must be zero on entry.
+fn check_symmetry(layout: &InputMatrix, actual: RoadSymmetry) -> Result<()> {
+    if actual.satisfies(layout.assumes) {
+        Ok(())
+    } else {
+        Err(Error::invalid(
+            "road",
+            format!(
+                "the spectra lack a property the input layout was simplified for ({:?}); build the layout for this road",
+                layout.assumes
+            ),
+        ))
+    }
+}
+
+/// Writes the factors `[Re Q_g, −Im Q_g, …]` (one value for a real group) of every frequency
+/// into `out`, times the quadrature weight of each frequency when `quad_weights` is given;
+/// returns the support `(k0, k1)` of nonzero spectra. `out` must be zero on entry.
 fn fill_factors(
     layout: &InputMatrix,
     freqs_hz: &[f64],
     spectra: &[TwoTrackSpectra],
     speed_mps: f64,
-    quad_weights: &[f64],
-    q: &mut [f64],
-    mut q_dq: Option<&mut [f64]>,
+    quad_weights: Option<&[f64]>,
+    out: &mut [f64],
 ) -> (usize, usize) {
-    let stride = 2 * layout.terms.len();
+    let stride = layout.columns();
     let nf = freqs_hz.len();
     let is_zero = |s: &TwoTrackSpectra| s.rr == 0.0 && s.ll == 0.0 && s.lr.norm_sqr() == 0.0;
     let k0 = spectra.iter().position(|s| !is_zero(s)).unwrap_or(nf);
@@ -421,24 +571,20 @@ fn fill_factors(
         for (p, &l) in ph.iter_mut().zip(&lags) {
             *p = phasor(f, l, speed_mps);
         }
-        let slot = &mut q[k * stride..(k + 1) * stride];
+        let dq = quad_weights.map_or(1.0, |w| w[k]);
+        let slot = &mut out[k * stride..(k + 1) * stride];
+        let mut col = 0;
         for (g, t) in layout.terms.iter().enumerate() {
-            let mut v = t.kind.value(s) * t.weight;
+            let mut v = t.kind.value(s) * dq;
             if t.lag_m != 0.0 {
                 let (i, positive) = lag_of[g];
                 v *= if positive { ph[i] } else { ph[i].conj() };
             }
-            slot[2 * g] = v.re;
-            slot[2 * g + 1] = -v.im;
-        }
-        if let Some(out) = q_dq.as_deref_mut() {
-            let dq = quad_weights.get(k).copied().unwrap_or(0.0);
-            for (a, b) in out[k * stride..(k + 1) * stride]
-                .iter_mut()
-                .zip(slot.iter())
-            {
-                *a = b * dq;
+            slot[col] = v.re;
+            if !t.real {
+                slot[col + 1] = -v.im;
             }
+            col += t.width();
         }
     }
     (k0, k1)
@@ -458,17 +604,24 @@ impl SpeedSweep {
         for (i, &v) in speeds_mps.iter().enumerate() {
             error::positive(&format!("speeds[{i}]"), v)?;
         }
-        let k = 2 * layout.terms.len() * freqs_hz.len();
+        if quad_weights.len() != freqs_hz.len() {
+            return Err(Error::Length {
+                what: "quad_weights".into(),
+                expected: freqs_hz.len(),
+                found: quad_weights.len(),
+            });
+        }
+        check_symmetry(layout, road.symmetry())?;
+        let k = layout.columns() * freqs_hz.len();
         let mut q_dq = vec![0.0; speeds_mps.len() * k];
         q_dq.par_chunks_mut(k.max(1))
             .zip(speeds_mps.par_iter())
             .for_each_init(
-                || (vec![0.0; k], Vec::with_capacity(freqs_hz.len())),
-                |(q, spectra), (out, &v)| {
+                || Vec::with_capacity(freqs_hz.len()),
+                |spectra, (out, &v)| {
                     spectra.clear();
                     spectra.extend(freqs_hz.iter().map(|&f| road.temporal(f, v)));
-                    q.fill(0.0);
-                    fill_factors(layout, freqs_hz, spectra, v, quad_weights, q, Some(out));
+                    fill_factors(layout, freqs_hz, spectra, v, Some(quad_weights), out);
                 },
             );
         Ok(SpeedSweep {

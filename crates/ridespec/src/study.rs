@@ -453,7 +453,7 @@ impl Study {
         let weights = trapezoid_weights(freqs, self.integration_band_hz);
 
         let layout_model = self.vehicle.linear_model(self.formulation)?;
-        let layout = InputMatrix::new(&layout_model.inputs, self.formulation)?;
+        let layout = InputMatrix::for_road(&layout_model.inputs, self.formulation, &self.road)?;
         let sweep = SpeedSweep::from_road(&layout, &self.road, freqs, &self.speeds_mps, &weights)?;
         let psd_speed_idx: Vec<usize> = match psd_speeds {
             PsdSpeeds::Report => self

@@ -100,6 +100,26 @@ impl RoadSpectrum {
         Ok(())
     }
 
+    /// What holds for this road's spectra at every frequency: equal tracks, a real or a zero
+    /// cross-spectrum. The spectral engine merges terms with it
+    /// ([`crate::spectral::InputMatrix::for_road`]).
+    pub fn symmetry(&self) -> crate::spectral::RoadSymmetry {
+        let (real_cross, uncorrelated) = match &self.coherence {
+            Coherence::Independent => (true, true),
+            Coherence::Constant(r) => (true, *r == 0.0),
+            Coherence::Identical | Coherence::Isotropic { .. } => (true, false),
+            Coherence::Table { rho, .. } => (
+                rho.iter().all(|r| r.im == 0.0),
+                rho.iter().all(|r| r.re == 0.0 && r.im == 0.0),
+            ),
+        };
+        crate::spectral::RoadSymmetry {
+            equal_tracks: self.right == self.left,
+            real_cross,
+            uncorrelated,
+        }
+    }
+
     /// Spatial spectra at n cycles/m (zero outside the band).
     pub fn spatial(&self, n_cpm: f64) -> TwoTrackSpectra {
         let (lo, hi) = self.band_cpm;

@@ -66,7 +66,7 @@ pub fn line_powers(
         .collect();
     // Line powers with unit weights.
     let ones = vec![1.0; freqs.len()];
-    let q = InputSpectra::from_spectra(&layout, freqs, &lines, speed, &ones);
+    let q = InputSpectra::from_spectra(&layout, freqs, &lines, speed, &ones).unwrap();
     (0..rows.len())
         .map(|o| {
             let mut p = vec![0.0; freqs.len()];

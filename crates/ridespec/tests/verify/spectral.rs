@@ -262,9 +262,87 @@ fn engine_matches_literal_form_for_arbitrary_spectra() {
                 .collect(),
         };
         let weights = trapezoid_weights(&s.freqs, None);
-        let engine = InputSpectra::from_spectra(&layout, &s.freqs, &spectra, v, &weights);
+        let engine = InputSpectra::from_spectra(&layout, &s.freqs, &spectra, v, &weights).unwrap();
         check_engine(formulation, &s, &layout, &engine, &|k| spectra[k], v);
     }
+}
+
+/// The layouts simplified for a road's symmetries (equal tracks, real or zero cross-spectrum)
+/// give the literal form `h·G_uu·hᴴ` too, with fewer columns; a simplified layout refuses
+/// spectra that lack the property it assumes.
+#[test]
+fn simplified_layouts_match_literal_form() {
+    let grid = FrequencyGrid::new(0.05, 60.0, 160, Spacing::Log).unwrap();
+    let other = TrackPsd::PowerLaw {
+        gd_n0_m3: 90e-6,
+        n0_cpm: 0.1,
+        waviness: 2.4,
+    };
+    let iso_b = TrackPsd::iso8608(IsoClass::B, ClassBound::Mean);
+    let road = |left: &TrackPsd, coherence: Coherence| RoadSpectrum {
+        right: iso_b.clone(),
+        left: left.clone(),
+        coherence,
+        band_cpm: (0.011, 2.83),
+    };
+    let isotropic = Coherence::Isotropic {
+        track_spacing_m: 1.5,
+        waviness: 2.0,
+    };
+    // (road, consistent columns expected): 12 in general.
+    let roads = [
+        (road(&iso_b, isotropic.clone()), 6),
+        (road(&other, isotropic), 9),
+        (road(&other, Coherence::Independent), 6),
+        (road(&iso_b, Coherence::Identical), 6),
+        (road(&other, Coherence::Constant(-0.3)), 9),
+    ];
+    for (road, columns) in &roads {
+        for formulation in [Formulation::Consistent, Formulation::PaperAsPrinted] {
+            // The printed form's L/R letters are only unambiguous for equal tracks (see
+            // `printed_eq15`).
+            if formulation == Formulation::PaperAsPrinted && road.left != road.right {
+                continue;
+            }
+            let (s, full) = setup(asymmetric_car(), formulation, &grid);
+            let model = s.car.linear_model(formulation).unwrap();
+            let layout = InputMatrix::for_road(&model.inputs, formulation, road).unwrap();
+            assert!(layout.columns() <= full.columns());
+            if formulation == Formulation::Consistent {
+                assert_eq!(full.columns(), 12);
+                assert_eq!(layout.columns(), *columns, "{road:?}");
+            }
+            for &v in &[3.0, 27.0] {
+                let weights = trapezoid_weights(&s.freqs, None);
+                let spectra = InputSpectra::new(&layout, road, &s.freqs, v, &weights).unwrap();
+                let left = road.left.clone();
+                let right = road.right.clone();
+                let coherence = road.coherence.clone();
+                let freqs = s.freqs.clone();
+                let by_hand = move |k: usize| {
+                    // Straight from the definitions, not through `RoadSpectrum::temporal`.
+                    let n = freqs[k] / v;
+                    if !(0.011..=2.83).contains(&n) {
+                        return TwoTrackSpectra::ZERO;
+                    }
+                    let (rr, ll) = (right.gd(n) / v, left.gd(n) / v);
+                    TwoTrackSpectra {
+                        rr,
+                        ll,
+                        lr: coherence.rho(n) * (rr * ll).sqrt(),
+                    }
+                };
+                check_engine(formulation, &s, &layout, &spectra, &by_hand, v);
+            }
+        }
+    }
+    // A layout simplified for equal tracks refuses a road whose tracks differ.
+    let (s, _) = setup(asymmetric_car(), Formulation::Consistent, &grid);
+    let model = s.car.linear_model(Formulation::Consistent).unwrap();
+    let layout =
+        InputMatrix::for_road(&model.inputs, Formulation::Consistent, &roads[0].0).unwrap();
+    let weights = trapezoid_weights(&s.freqs, None);
+    assert!(InputSpectra::new(&layout, &roads[1].0, &s.freqs, 10.0, &weights).is_err());
 }
 
 /// SPEC §5's cheaper per-row formula `|A|²G_RR + |Bl|²G_LL + 2Re(Bl·G_LR·A*)`, with
