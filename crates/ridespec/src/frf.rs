@@ -190,24 +190,34 @@ impl Frf {
                 });
             }
         }
-        let mut values = Vec::with_capacity(self.freqs_hz.len() * m);
+        let mut values = vec![C64::new(0.0, 0.0); self.freqs_hz.len() * m];
         // Most rows touch one or a few DoFs: visit only those.
-        let used: Vec<usize> = (0..n)
+        let used: Vec<(usize, f64, f64, f64)> = (0..n)
             .filter(|&i| row.dq[i] != 0.0 || row.dv[i] != 0.0 || row.da[i] != 0.0)
+            .map(|i| (i, row.dq[i], row.dv[i], row.da[i]))
             .collect();
-        let mut d = vec![C64::new(0.0, 0.0); used.len()];
-        for (k, &f) in self.freqs_hz.iter().enumerate() {
+        let direct = row
+            .du
+            .iter()
+            .zip(&row.du_dot)
+            .any(|(a, b)| *a != 0.0 || *b != 0.0);
+        for ((&f, h), y) in self
+            .freqs_hz
+            .iter()
+            .zip(self.h.chunks_exact(n * m))
+            .zip(values.chunks_exact_mut(m))
+        {
             let w = 2.0 * PI * f;
-            for (di, &i) in d.iter_mut().zip(&used) {
-                *di = C64::new(row.dq[i] - w * w * row.da[i], w * row.dv[i]);
-            }
-            let h = self.at(k);
-            for j in 0..m {
-                let mut y = C64::new(row.du[j], w * row.du_dot[j]);
-                for (di, &i) in d.iter().zip(&used) {
-                    y += di * h[i * m + j];
+            if direct {
+                for ((y, &a), &b) in y.iter_mut().zip(&row.du).zip(&row.du_dot) {
+                    *y = C64::new(a, w * b);
                 }
-                values.push(y);
+            }
+            for &(i, dq, dv, da) in &used {
+                let d = C64::new(dq - w * w * da, w * dv);
+                for (y, hv) in y.iter_mut().zip(&h[i * m..(i + 1) * m]) {
+                    *y += d * hv;
+                }
             }
         }
         Ok(OutputFrf {

@@ -280,10 +280,25 @@ struct Condensation {
     r: Vec<C64>,
     d: Vec<C64>,
     piv: Vec<usize>,
+    /// The `(k, m, c)` of each entry of `D = K − ω²M + jωC` the elimination reads, and the
+    /// `(f_re, f_im)` of each entry of `F`, gathered once: core × core, leaf diagonal,
+    /// leaf × core (row-major), then core × inputs and leaf × inputs.
+    core_d: Vec<[f64; 3]>,
+    leaf_diag: Vec<[f64; 3]>,
+    leaf_core: Vec<[f64; 3]>,
+    core_f: Vec<[f64; 2]>,
+    leaf_f: Vec<[f64; 2]>,
 }
 
 impl Condensation {
-    fn detect(mass: &Matrix, damping: &Matrix, stiffness: &Matrix, m: usize) -> Option<Self> {
+    fn detect(
+        mass: &Matrix,
+        damping: &Matrix,
+        stiffness: &Matrix,
+        f_re: &Matrix,
+        f_im: &Matrix,
+    ) -> Option<Self> {
+        let m = f_re.cols;
         let n = mass.rows;
         let coupled = |i: usize, j: usize| {
             mass[(i, j)] != 0.0 || damping[(i, j)] != 0.0 || stiffness[(i, j)] != 0.0
@@ -301,7 +316,32 @@ impl Condensation {
             return None;
         }
         let nc = core.len();
+        let kmc = |i: usize, j: usize| [stiffness[(i, j)], mass[(i, j)], damping[(i, j)]];
+        let f = |i: usize, j: usize| [f_re[(i, j)], f_im[(i, j)]];
+        let pairs = |rows: &[usize], cols: &[usize]| -> Vec<(usize, usize)> {
+            rows.iter()
+                .flat_map(|&i| cols.iter().map(move |&j| (i, j)))
+                .collect()
+        };
+        let inputs: Vec<usize> = (0..m).collect();
         Some(Condensation {
+            core_d: pairs(&core, &core)
+                .into_iter()
+                .map(|(i, j)| kmc(i, j))
+                .collect(),
+            leaf_diag: leaves.iter().map(|&l| kmc(l, l)).collect(),
+            leaf_core: pairs(&leaves, &core)
+                .into_iter()
+                .map(|(i, j)| kmc(i, j))
+                .collect(),
+            core_f: pairs(&core, &inputs)
+                .into_iter()
+                .map(|(i, j)| f(i, j))
+                .collect(),
+            leaf_f: pairs(&leaves, &inputs)
+                .into_iter()
+                .map(|(i, j)| f(i, j))
+                .collect(),
             s: vec![C64::new(0.0, 0.0); nc * nc],
             r: vec![C64::new(0.0, 0.0); nc * m],
             d: vec![C64::new(0.0, 0.0); leaves.len()],
@@ -341,7 +381,7 @@ impl DynamicStiffnessSolver {
             perm: vec![0; n],
             perm_inv: vec![0; n],
             mem: MemBuffer::new(req),
-            condensation: Condensation::detect(mass, damping, stiffness, m),
+            condensation: Condensation::detect(mass, damping, stiffness, f_re, f_im),
         }
     }
 
@@ -375,7 +415,11 @@ impl DynamicStiffnessSolver {
         let Some(mut c) = self.condensation.take() else {
             return false;
         };
-        let ok = self.condensed(&mut c, omega, out);
+        // The full car (3 body DoFs, 4 road inputs) gets a fixed-size copy of the same steps.
+        let ok = match (c.core.len(), self.m, c.leaves.len() <= MAX_FIXED_LEAVES) {
+            (3, 4, true) => condensed_fixed::<3, 4>(&c, omega, out),
+            _ => self.condensed(&mut c, omega, out),
+        };
         self.condensation = Some(c);
         ok
     }
@@ -552,6 +596,127 @@ impl DynamicStiffnessSolver {
     }
 }
 
+/// Most leaves [`condensed_fixed`] takes.
+const MAX_FIXED_LEAVES: usize = 8;
+
+/// [`DynamicStiffnessSolver::condensed`] for a core of `NC` DoFs and `M` inputs, on stack arrays
+/// with the entries gathered in the [`Condensation`]; the same elimination, pivoting and
+/// back-substitution, with the same "too small to trust" tests.
+fn condensed_fixed<const NC: usize, const M: usize>(
+    c: &Condensation,
+    omega: f64,
+    out: &mut [C64],
+) -> bool {
+    let zero = C64::new(0.0, 0.0);
+    let w2 = omega * omega;
+    let d = |e: &[f64; 3]| C64::new(e[0] - w2 * e[1], omega * e[2]);
+    let fv = |e: &[f64; 2]| C64::new(e[0], omega * e[1]);
+    let nl = c.leaves.len();
+    if nl > MAX_FIXED_LEAVES
+        || c.core_d.len() != NC * NC
+        || c.core_f.len() != NC * M
+        || c.leaf_core.len() != nl * NC
+        || c.leaf_f.len() != nl * M
+        || out.len() < (NC + nl) * M
+    {
+        return false;
+    }
+    let mut s = [[zero; NC]; NC];
+    let mut r = [[zero; M]; NC];
+    let mut scale = 0.0_f64;
+    for a in 0..NC {
+        for b in 0..NC {
+            s[a][b] = d(&c.core_d[a * NC + b]);
+            scale = scale.max(l1(s[a][b]));
+        }
+        for j in 0..M {
+            r[a][j] = fv(&c.core_f[a * M + j]);
+        }
+    }
+    let mut dl = [zero; MAX_FIXED_LEAVES];
+    let mut rows = [[zero; NC]; MAX_FIXED_LEAVES];
+    let mut rhs = [[zero; M]; MAX_FIXED_LEAVES];
+    for q in 0..nl {
+        dl[q] = d(&c.leaf_diag[q]);
+        scale = scale.max(l1(dl[q]));
+        for b in 0..NC {
+            rows[q][b] = d(&c.leaf_core[q * NC + b]);
+            scale = scale.max(l1(rows[q][b]));
+        }
+        for j in 0..M {
+            rhs[q][j] = fv(&c.leaf_f[q * M + j]);
+        }
+    }
+    let tiny = 1e-10 * scale;
+    if dl[..nl].iter().any(|&x| l1(x) <= tiny) {
+        return false;
+    }
+    // Eliminate the leaves (D is symmetric: a leaf's row to the core is its column too).
+    for q in 0..nl {
+        let inv = C64::new(1.0, 0.0) / dl[q];
+        for a in 0..NC {
+            let f = rows[q][a] * inv;
+            for b in 0..NC {
+                s[a][b] -= f * rows[q][b];
+            }
+            for j in 0..M {
+                r[a][j] -= f * rhs[q][j];
+            }
+        }
+    }
+    // LU with partial pivoting of the core, all right-hand sides at once.
+    for k in 0..NC {
+        let mut p = k;
+        for i in k + 1..NC {
+            if l1(s[i][k]) > l1(s[p][k]) {
+                p = i;
+            }
+        }
+        if l1(s[p][k]) <= tiny {
+            return false;
+        }
+        s.swap(k, p);
+        r.swap(k, p);
+        let inv = C64::new(1.0, 0.0) / s[k][k];
+        for i in k + 1..NC {
+            let f = s[i][k] * inv;
+            for j in k + 1..NC {
+                let t = s[k][j];
+                s[i][j] -= f * t;
+            }
+            for j in 0..M {
+                let t = r[k][j];
+                r[i][j] -= f * t;
+            }
+        }
+    }
+    for k in (0..NC).rev() {
+        let inv = C64::new(1.0, 0.0) / s[k][k];
+        for j in 0..M {
+            let mut v = r[k][j];
+            for t in k + 1..NC {
+                v -= s[k][t] * r[t][j];
+            }
+            r[k][j] = v * inv;
+        }
+    }
+    for (a, &i) in c.core.iter().enumerate() {
+        out[i * M..(i + 1) * M].copy_from_slice(&r[a]);
+    }
+    for q in 0..nl {
+        let inv = C64::new(1.0, 0.0) / dl[q];
+        let l = c.leaves[q];
+        for j in 0..M {
+            let mut v = rhs[q][j];
+            for a in 0..NC {
+                v -= rows[q][a] * r[a][j];
+            }
+            out[l * M + j] = v * inv;
+        }
+    }
+    true
+}
+
 /// `out = A·Bᵀ` for row-major `A` (m × k) and `B` (n × k), `out` row-major m × n.
 ///
 /// Every mean square of a study is a dot product of an output's coefficients with a speed's
@@ -579,4 +744,76 @@ pub fn mul_transposed(a: &[f64], m: usize, b: &[f64], n: usize, k: usize) -> Vec
         }
     }
     flat
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::{Formulation, FullCar};
+
+    /// `‖D X − F‖ / (‖D‖·‖X‖ + ‖F‖)` in the max norm, from the matrices directly.
+    fn residual(s: &DynamicStiffnessSolver, omega: f64, x: &[C64]) -> f64 {
+        let (n, m) = (s.n, s.m);
+        let (mut worst, mut dmax, mut xmax, mut fmax) = (0.0_f64, 0.0_f64, 0.0_f64, 0.0_f64);
+        for i in 0..n {
+            for j in 0..m {
+                let mut acc = -s.rhs_entry(omega, i, j);
+                fmax = fmax.max(acc.norm());
+                for k in 0..n {
+                    let d = s.dyn_entry(omega, i, k);
+                    dmax = dmax.max(d.norm());
+                    acc += d * x[k * m + j];
+                }
+                worst = worst.max(acc.norm());
+            }
+        }
+        for v in x {
+            xmax = xmax.max(v.norm());
+        }
+        worst / (dmax * xmax + fmax)
+    }
+
+    /// The three solve paths (fixed-size condensation, general condensation, faer's full LU)
+    /// give the same X, and X solves D X = F to rounding, for eccentric batteries, with and
+    /// without tyre damping, from 0.01 to 200 Hz.
+    #[test]
+    fn solve_paths_agree_and_solve_the_system() {
+        let mut damped = FullCar::paper_ev();
+        damped.tyre_damping_n_s_per_m = [150.0, 220.0, 90.0, 300.0];
+        for car in [
+            FullCar::paper_ev().with_battery_at(0.3, -0.2),
+            FullCar::paper_ev().with_battery_at(-0.6, 0.0),
+            damped.with_battery_at(0.45, 0.3),
+        ] {
+            let model = car.linear_model(Formulation::Consistent).unwrap();
+            let mut s = DynamicStiffnessSolver::new(
+                &model.mass,
+                &model.damping,
+                &model.stiffness,
+                &model.input_stiffness,
+                &model.input_damping,
+            );
+            let (n, m) = (s.n, s.m);
+            let mut c = s.condensation.take().expect("the full car condenses");
+            assert_eq!((c.core.len(), c.leaves.len(), m), (3, 4, 4));
+            for k in 0..60 {
+                let omega = 2.0 * std::f64::consts::PI * 0.01 * 20000f64.powf(k as f64 / 59.0);
+                let mut fixed = vec![C64::new(0.0, 0.0); n * m];
+                let mut general = fixed.clone();
+                let mut full = fixed.clone();
+                assert!(condensed_fixed::<3, 4>(&c, omega, &mut fixed));
+                assert!(s.condensed(&mut c, omega, &mut general));
+                s.solve_full(omega, &mut full).unwrap();
+                let scale = full.iter().fold(0.0_f64, |a, v| a.max(v.norm()));
+                for i in 0..n * m {
+                    assert!((fixed[i] - full[i]).norm() <= 1e-11 * scale, "ω = {omega}");
+                    assert!(
+                        (general[i] - full[i]).norm() <= 1e-11 * scale,
+                        "ω = {omega}"
+                    );
+                }
+                assert!(residual(&s, omega, &fixed) < 1e-13, "ω = {omega}");
+            }
+        }
+    }
 }

@@ -316,45 +316,91 @@ pub struct SpectralKernel {
     n_outputs: usize,
     /// `[output][k][column]`, one row of `n_freqs·stride` values per output.
     c: Vec<f64>,
+    /// For a row built as [`KernelRow::Scaled`]: the row it scales and its factors.
+    scaled: Vec<Option<(usize, Vec<f64>)>>,
+}
+
+/// One row of a [`SpectralKernel`].
+#[derive(Debug, Clone, Copy)]
+pub enum KernelRow<'a> {
+    /// The coefficients of a quantity's FRF.
+    Frf(&'a OutputFrf),
+    /// An earlier row's coefficients times a real factor per frequency: the row of a quantity
+    /// whose FRF is `a(f)` times that row's, with `factors[k] = |a(f_k)|²` (a velocity from a
+    /// displacement, a frequency-weighted acceleration; see
+    /// [`crate::model::OutputRow::proportional_to`]).
+    Scaled {
+        /// Index of the row it scales (an earlier row).
+        of: usize,
+        /// `|a(f_k)|²`, one per frequency.
+        factors: &'a [f64],
+    },
 }
 
 impl SpectralKernel {
     /// Builds the coefficients for each output FRF (all on the same grid, with the layout's
     /// number of inputs).
     pub fn new(layout: &InputMatrix, outputs: &[OutputFrf]) -> Result<Self> {
-        let n_freqs = outputs.first().map_or(0, |o| o.len());
+        let rows: Vec<KernelRow> = outputs.iter().map(KernelRow::Frf).collect();
+        Self::from_rows(layout, &rows)
+    }
+
+    /// Builds the coefficients row by row; a [`KernelRow::Scaled`] row costs one multiplication
+    /// per coefficient instead of the quadratic form of an FRF.
+    pub fn from_rows(layout: &InputMatrix, rows: &[KernelRow]) -> Result<Self> {
+        let n_freqs = rows.first().map_or(0, |r| match r {
+            KernelRow::Frf(o) => o.len(),
+            KernelRow::Scaled { factors, .. } => factors.len(),
+        });
         let stride = layout.columns();
         let row = n_freqs * stride;
-        let mut c = vec![0.0; outputs.len() * row];
-        for (out, flat) in outputs.iter().zip(c.chunks_exact_mut(row.max(1))) {
-            if out.n_inputs() != layout.n_inputs || out.len() != n_freqs {
-                return Err(Error::Length {
-                    what: format!("FRF of `{}`", out.name),
-                    expected: layout.n_inputs * n_freqs,
-                    found: out.n_inputs() * out.len(),
-                });
-            }
-            for (k, slot) in flat.chunks_exact_mut(stride.max(1)).enumerate() {
-                let h = out.at(k);
-                let mut col = 0;
-                for t in &layout.terms {
-                    let mut sum = C64::new(0.0, 0.0);
-                    for &(i, j, w) in &t.pairs {
-                        sum += h[i] * h[j].conj() * w;
+        // Rows are appended in order, so nothing is zeroed first.
+        let mut c: Vec<f64> = Vec::with_capacity(rows.len() * row);
+        let mut scaled = Vec::with_capacity(rows.len());
+        for (r, spec) in rows.iter().enumerate() {
+            match *spec {
+                KernelRow::Frf(out) => {
+                    if out.n_inputs() != layout.n_inputs || out.len() != n_freqs {
+                        return Err(Error::Length {
+                            what: format!("FRF of `{}`", out.name),
+                            expected: layout.n_inputs * n_freqs,
+                            found: out.n_inputs() * out.len(),
+                        });
                     }
-                    slot[col] = sum.re;
-                    if !t.real {
-                        slot[col + 1] = sum.im;
+                    append_coefficients(layout, out, &mut c);
+                    scaled.push(None);
+                }
+                KernelRow::Scaled { of, factors } => {
+                    if of >= r {
+                        return Err(Error::invalid(
+                            format!("kernel row {r}"),
+                            format!("scales row {of}, which is not an earlier row"),
+                        ));
                     }
-                    col += t.width();
+                    if factors.len() != n_freqs {
+                        return Err(Error::Length {
+                            what: format!("factors of kernel row {r}"),
+                            expected: n_freqs,
+                            found: factors.len(),
+                        });
+                    }
+                    let start = c.len();
+                    c.extend_from_within(of * row..(of + 1) * row);
+                    for (dst, &a) in c[start..].chunks_exact_mut(stride.max(1)).zip(factors) {
+                        for d in dst {
+                            *d *= a;
+                        }
+                    }
+                    scaled.push(Some((of, factors.to_vec())));
                 }
             }
         }
         Ok(SpectralKernel {
             n_freqs,
             stride,
-            n_outputs: outputs.len(),
+            n_outputs: rows.len(),
             c,
+            scaled,
         })
     }
 
@@ -373,12 +419,43 @@ impl SpectralKernel {
         debug_assert_eq!(psd.len(), self.n_freqs);
         debug_assert_eq!(road.stride, self.stride);
         psd.fill(0.0);
+        self.psd_on_support(road, o, psd);
+    }
+
+    /// [`Self::psd`] on the road's support only (the rest of `psd` is left as it is).
+    fn psd_on_support(&self, road: &InputSpectra, o: usize, psd: &mut [f64]) {
         let (k0, k1) = road.support;
-        let c = self.row(o);
-        for k in k0..k1 {
-            let r = k * self.stride..(k + 1) * self.stride;
-            psd[k] = dot(&c[r.clone()], &road.q[r]);
+        let s = self.stride.max(1);
+        let r = k0 * s..k1 * s;
+        let c = &self.row(o)[r.clone()];
+        for ((g, c), q) in psd[k0..k1]
+            .iter_mut()
+            .zip(c.chunks_exact(s))
+            .zip(road.q[r].chunks_exact(s))
+        {
+            *g = c.iter().zip(q).map(|(a, b)| a * b).sum();
         }
+    }
+
+    /// Response PSDs of the first `n` outputs on the grid, `[output][frequency]`. A scaled row's
+    /// PSD is its factors times its base row's, one multiplication per frequency.
+    pub fn psds(&self, road: &InputSpectra, n: usize) -> Vec<Vec<f64>> {
+        let n = n.min(self.n_outputs);
+        let mut out: Vec<Vec<f64>> = Vec::with_capacity(n);
+        for o in 0..n {
+            let mut g = vec![0.0; self.n_freqs];
+            match &self.scaled[o] {
+                Some((of, factors)) if *of < o => {
+                    let (k0, k1) = road.support;
+                    for k in k0..k1 {
+                        g[k] = out[*of][k] * factors[k];
+                    }
+                }
+                _ => self.psd_on_support(road, o, &mut g),
+            }
+            out.push(g);
+        }
+        out
     }
 
     /// Mean square `∫ G_y df` of output `o`, with the quadrature weights `road` was built with.
@@ -398,6 +475,33 @@ impl SpectralKernel {
         flat.chunks_exact(self.n_outputs.max(1))
             .map(|r| r.to_vec())
             .collect()
+    }
+}
+
+/// Appends `[Re C_g, Im C_g, …]` of one FRF at every frequency to `c`.
+fn append_coefficients(layout: &InputMatrix, out: &OutputFrf, c: &mut Vec<f64>) {
+    // The pairs flattened once: (column, i, j, weight, real).
+    let mut pairs = Vec::new();
+    let mut col = 0;
+    for t in &layout.terms {
+        for &(i, j, w) in &t.pairs {
+            pairs.push((col, i, j, w, t.real));
+        }
+        col += t.width();
+    }
+    let stride = col;
+    let mut slot = vec![0.0; stride];
+    for k in 0..out.len() {
+        let h = out.at(k);
+        slot.fill(0.0);
+        for &(col, i, j, w, real) in &pairs {
+            let p = h[i] * h[j].conj();
+            slot[col] += w * p.re;
+            if !real {
+                slot[col + 1] += w * p.im;
+            }
+        }
+        c.extend_from_slice(&slot);
     }
 }
 

@@ -104,8 +104,16 @@ fn root_ratio(num: f64, den: f64) -> f64 {
 /// Moments, rates and bandwidths of a one-sided PSD on a grid (see the module docs for the
 /// formulas and for what zeros give).
 pub fn spectral_stats(psd: &[f64], freqs_hz: &[f64], quad_weights: &[f64]) -> SpectralStats {
-    let m = |k| spectral_moment(psd, freqs_hz, quad_weights, k);
-    let (m0, m1, m2, m4) = (m(0), m(1), m(2), m(4));
+    // One pass for the four moments (the same sums as `spectral_moment`).
+    let (mut m0, mut m1, mut m2, mut m4) = (0.0, 0.0, 0.0, 0.0);
+    for ((&g, &f), &dq) in psd.iter().zip(freqs_hz).zip(quad_weights) {
+        let a = g * dq;
+        let f2 = f * f;
+        m0 += a;
+        m1 += a * f;
+        m2 += a * f2;
+        m4 += a * f2 * f2;
+    }
     let rms = root_ratio(m0, 1.0);
     let zero_upcrossing_hz = root_ratio(m2, m0);
     let peak_rate_hz = root_ratio(m4, m2);

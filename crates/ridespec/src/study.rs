@@ -13,7 +13,9 @@ use crate::modal::{modal_analysis, ModalAnalysis};
 use crate::model::full_car::outputs::{self, BodyPoint};
 use crate::model::{Formulation, FullCar, OutputRow};
 use crate::road::RoadSpectrum;
-use crate::spectral::{trapezoid_weights, InputMatrix, InputSpectra, SpectralKernel, SpeedSweep};
+use crate::spectral::{
+    trapezoid_weights, InputMatrix, InputSpectra, KernelRow, SpectralKernel, SpeedSweep,
+};
 use crate::statics::static_equilibrium;
 use crate::stats::{self, SpectralStats};
 use rayon::prelude::*;
@@ -389,47 +391,37 @@ impl Study {
             .unwrap_or_else(outputs::default_seat)
     }
 
-    /// The FRFs of the seat-surface comfort quantities, ISO 2631-1 weighted: vertical seat
-    /// acceleration (Wk), roll and pitch angular acceleration (We), in that order. Study rows
-    /// are reused when present.
-    /// The complex weightings W(f) of the comfort rows on the grid, once per study (they do not
-    /// depend on the case).
-    fn comfort_weightings(&self, freqs: &[f64]) -> Result<Vec<Vec<crate::linalg::C64>>> {
+    /// The seat-surface comfort quantities of ISO 2631-1, unweighted: the seat point's
+    /// vertical acceleration, roll and pitch angular acceleration, in [`COMFORT_COLUMNS`] order.
+    fn comfort_rows(&self) -> Result<Vec<OutputRow>> {
+        let seat_acc = outputs::body_point_motion(&self.seat_point()).swap_remove(2);
+        let rates = outputs::body_rates();
+        let find = |name: &str| {
+            rates
+                .iter()
+                .find(|r| r.name == name)
+                .cloned()
+                .ok_or_else(|| Error::invalid("outputs", format!("missing body rate `{name}`")))
+        };
+        Ok(vec![
+            seat_acc,
+            find("roll_acc_rad_s2")?,
+            find("pitch_acc_rad_s2")?,
+        ])
+    }
+
+    /// `|W(f)|²` of the comfort weightings (Wk vertical, We roll and pitch) on the grid, once
+    /// per study: the PSD of a weighted quantity is `|W|²` times the unweighted one's.
+    fn comfort_factors(&self, freqs: &[f64]) -> Result<Vec<Vec<f64>>> {
         [Axis::Z, Axis::Roll, Axis::Pitch]
             .iter()
             .map(|&axis| {
                 let w = comfort::comfort_axis(Location::SeatSurface, axis)
                     .ok_or_else(|| Error::invalid("comfort", "no seat-surface weighting"))?;
-                Ok(freqs.iter().map(|&f| w.weighting.complex(f)).collect())
-            })
-            .collect()
-    }
-
-    fn comfort_frfs(
-        &self,
-        frf: &Frf,
-        rows: &[OutputFrf],
-        weightings: &[Vec<crate::linalg::C64>],
-    ) -> Result<Vec<OutputFrf>> {
-        let seat = self.seat_point();
-        let seat_acc = outputs::body_point_motion(&seat).swap_remove(2);
-        let rates = outputs::body_rates();
-        let find = |name: &str| rates.iter().find(|r| r.name == name).cloned();
-        let parts = [
-            (Some(seat_acc), Axis::Z, COMFORT_COLUMNS[0]),
-            (find("roll_acc_rad_s2"), Axis::Roll, COMFORT_COLUMNS[1]),
-            (find("pitch_acc_rad_s2"), Axis::Pitch, COMFORT_COLUMNS[2]),
-        ];
-        parts
-            .into_iter()
-            .zip(weightings)
-            .map(|((row, _axis, name), w)| {
-                let row = row.ok_or_else(|| Error::invalid("outputs", "missing body rate"))?;
-                let base = match rows.iter().find(|r| r.name == row.name) {
-                    Some(r) => r.clone(),
-                    None => frf.output(&row)?,
-                };
-                base.scaled(name, &base.unit, w)
+                Ok(freqs
+                    .iter()
+                    .map(|&f| w.weighting.complex(f).norm_sqr())
+                    .collect())
             })
             .collect()
     }
@@ -469,7 +461,12 @@ impl Study {
             .par_iter()
             .map(|&s| InputSpectra::new(&layout, &self.road, freqs, self.speeds_mps[s], &weights))
             .collect::<Result<_>>()?;
-        let comfort_weightings = self.comfort_weightings(freqs)?;
+        let comfort_rows = self.comfort_rows()?;
+        let comfort_factors = self.comfort_factors(freqs)?;
+        let omega: Vec<f64> = freqs
+            .iter()
+            .map(|f| 2.0 * std::f64::consts::PI * f)
+            .collect();
         let done = std::sync::atomic::AtomicUsize::new(0);
         let cases: Vec<CaseResult> = self
             .cases
@@ -496,25 +493,50 @@ impl Study {
                 let quantities = self.quantities(&car, &static_q)?;
                 let modal = modal_analysis(&model)?;
                 let frf = Frf::compute(&model, &grid)?;
-                let rows: Vec<OutputFrf> = quantities
+                let plan = RowPlan::new(&quantities, &comfort_rows, &comfort_factors, &omega)?;
+                let bases: Vec<Option<OutputFrf>> = plan
+                    .rows
                     .iter()
-                    .map(|q| frf.output(q))
-                    .collect::<Result<_>>()?;
-                // The paper's FRF rows; reuse them when they are study quantities already.
-                let body_frf: Vec<OutputFrf> = outputs::body_displacements()
-                    .iter()
-                    .map(|q| match rows.iter().find(|r| r.name == q.name) {
-                        Some(r) => Ok(r.clone()),
-                        None => frf.output(q),
+                    .map(|r| match r {
+                        PlannedRow::Base(q) => frf.output(q).map(Some),
+                        PlannedRow::Scaled { .. } => Ok(None),
                     })
                     .collect::<Result<_>>()?;
-                // The ISO 2631-1 weighted seat quantities ride along in the same kernel (and so
-                // the same matrix product) as extra rows after the study quantities.
-                let weighted = self.comfort_frfs(&frf, &rows, &comfort_weightings)?;
-                let nq = rows.len();
-                let mut all_rows = rows;
-                all_rows.extend(weighted);
-                let kernel = SpectralKernel::new(&layout, &all_rows)?;
+                let kernel_rows: Vec<KernelRow> = plan
+                    .rows
+                    .iter()
+                    .zip(&bases)
+                    .map(|(r, b)| match (r, b) {
+                        (PlannedRow::Scaled { of, factors }, _) => {
+                            Ok(KernelRow::Scaled { of: *of, factors })
+                        }
+                        (PlannedRow::Base(_), Some(frf)) => Ok(KernelRow::Frf(frf)),
+                        (PlannedRow::Base(q), None) => Err(Error::invalid(
+                            "outputs",
+                            format!("no FRF was computed for `{}`", q.name),
+                        )),
+                    })
+                    .collect::<Result<_>>()?;
+                let kernel = SpectralKernel::from_rows(&layout, &kernel_rows)?;
+                // The paper's FRF rows (heave, roll, pitch) for the files and figures.
+                let body_frf: Vec<OutputFrf> = outputs::body_displacements()
+                    .iter()
+                    .map(|q| {
+                        match plan
+                            .rows
+                            .iter()
+                            .zip(&bases)
+                            .find_map(|(r, b)| match (r, b) {
+                                (PlannedRow::Base(r), Some(b)) if r.name == q.name => Some(b),
+                                _ => None,
+                            }) {
+                            Some(b) => Ok(b.clone()),
+                            None => frf.output(q),
+                        }
+                    })
+                    .collect::<Result<_>>()?;
+                let nq = quantities.len();
+                let comfort_at = plan.rows.len() - COMFORT_COLUMNS.len();
                 let mut rms: Vec<Vec<f64>> = Vec::with_capacity(self.speeds_mps.len());
                 let mut comfort = Vec::with_capacity(self.speeds_mps.len());
                 for (row, &v) in kernel
@@ -523,22 +545,18 @@ impl Study {
                     .zip(&self.speeds_mps)
                 {
                     let root: Vec<f64> = row.into_iter().map(|ms| ms.max(0.0).sqrt()).collect();
-                    comfort.push(ComfortRow::new(v, root[nq], root[nq + 1], root[nq + 2]));
+                    comfort.push(ComfortRow::new(
+                        v,
+                        root[comfort_at],
+                        root[comfort_at + 1],
+                        root[comfort_at + 2],
+                    ));
                     rms.push(root[..nq].to_vec());
                 }
                 let psd = psd_speed_idx
                     .iter()
                     .zip(&road_factors)
-                    .map(|(&s, road)| {
-                        let per_q: Vec<Vec<f64>> = (0..quantities.len())
-                            .map(|o| {
-                                let mut g = vec![0.0; freqs.len()];
-                                kernel.psd(road, o, &mut g);
-                                g
-                            })
-                            .collect();
-                        (self.speeds_mps[s], per_q)
-                    })
+                    .map(|(&s, road)| (self.speeds_mps[s], kernel.psds(road, quantities.len())))
                     .collect::<Vec<_>>();
                 let stats = psd
                     .iter()
@@ -597,6 +615,66 @@ impl Study {
             indices,
             aggregation: self.aggregation,
         })
+    }
+}
+
+/// How each kernel row of a case is made. Rows whose FRF is a fixed multiple `s·(jω)^p` of an
+/// earlier base row's ([`OutputRow::proportional_to`]: velocities and accelerations of a
+/// displacement, tyre forces and load ratios of a tyre deflection) scale that row's kernel
+/// coefficients by `s²ω^{2p}` instead of computing their own FRF and quadratic form. The rows
+/// are the study's quantities, then any comfort quantity no base covers, then the three
+/// ISO 2631-1 weighted comfort rows (`|W|²` times their quantity).
+struct RowPlan {
+    rows: Vec<PlannedRow>,
+}
+
+enum PlannedRow {
+    Base(OutputRow),
+    Scaled { of: usize, factors: Vec<f64> },
+}
+
+impl RowPlan {
+    fn new(
+        quantities: &[OutputRow],
+        comfort_rows: &[OutputRow],
+        comfort_factors: &[Vec<f64>],
+        omega: &[f64],
+    ) -> Result<Self> {
+        let mut rows: Vec<PlannedRow> = Vec::new();
+        let mut base_ids: Vec<usize> = Vec::new();
+        // The row's (base index, factors): an existing base times s²ω^{2p}, or a new base.
+        let mut place = |q: &OutputRow, rows: &mut Vec<PlannedRow>| -> (usize, Option<Vec<f64>>) {
+            for &b in &base_ids {
+                if let PlannedRow::Base(base) = &rows[b] {
+                    if let Some((s, p)) = q.proportional_to(base) {
+                        let f = omega.iter().map(|w| s * s * w.powi(2 * p as i32)).collect();
+                        return (b, Some(f));
+                    }
+                }
+            }
+            base_ids.push(rows.len());
+            rows.push(PlannedRow::Base(q.clone()));
+            (rows.len() - 1, None)
+        };
+        for q in quantities {
+            if let (of, Some(factors)) = place(q, &mut rows) {
+                rows.push(PlannedRow::Scaled { of, factors });
+            }
+        }
+        let mut weighted = Vec::new();
+        for (q, w) in comfort_rows.iter().zip(comfort_factors) {
+            let (of, factors) = place(q, &mut rows);
+            let factors = match factors {
+                Some(f) => f.iter().zip(w).map(|(a, b)| a * b).collect(),
+                None => w.clone(),
+            };
+            weighted.push(PlannedRow::Scaled { of, factors });
+        }
+        if weighted.len() != COMFORT_COLUMNS.len() {
+            return Err(Error::invalid("comfort", "needs three comfort quantities"));
+        }
+        rows.extend(weighted);
+        Ok(RowPlan { rows })
     }
 }
 
@@ -689,9 +767,13 @@ impl QuantityStats {
             spectral.zero_upcrossing_hz,
             STATS_EXPOSURE_S,
         );
+        let tag = q
+            .name
+            .strip_prefix("tyre_force_")
+            .and_then(|t| t.strip_suffix("_n"));
         let lift_off_probability = Corner::ALL
             .iter()
-            .position(|c| q.name == format!("tyre_force_{}_n", c.tag()))
+            .position(|c| tag == Some(c.tag()))
             .and_then(|i| static_tyre_loads_n.get(i))
             .map(|&load| stats::lift_off_probability(spectral.rms, load));
         let prob_abs_exceeds_g =

@@ -103,6 +103,65 @@ impl OutputRow {
     }
 }
 
+impl OutputRow {
+    /// The row's coefficients by power of `jω`: its FRF is `Σ_p (jω)^p c_p·[H; I]` with
+    /// `c_0 = [Dq | Du]`, `c_1 = [Dv | Du̇]`, `c_2 = [Da | 0]`.
+    fn by_power(&self) -> [Vec<f64>; 3] {
+        let cat = |a: &[f64], b: &[f64]| a.iter().chain(b).copied().collect::<Vec<f64>>();
+        [
+            cat(&self.dq, &self.du),
+            cat(&self.dv, &self.du_dot),
+            cat(&self.da, &vec![0.0; self.du.len()]),
+        ]
+    }
+
+    /// Whether this row's FRF is `s·(jω)^p` times `base`'s at every frequency, whatever the
+    /// model: true when the coefficient polynomials in `jω` are proportional (to a relative
+    /// 1e-12). Returns `(s, p)`; then the response PSD is `s²·ω^{2p}` times `base`'s. A velocity
+    /// is `p = 1` of its displacement, an acceleration `p = 2`, a tyre force without tyre
+    /// damping `s = −k_t` of the tyre deflection.
+    pub fn proportional_to(&self, base: &OutputRow) -> Option<(f64, u32)> {
+        if self.dq.len() != base.dq.len() || self.du.len() != base.du.len() {
+            return None;
+        }
+        let (a, b) = (self.by_power(), base.by_power());
+        let scale = |c: &[Vec<f64>; 3]| c.iter().flatten().fold(0.0_f64, |m, x| m.max(x.abs()));
+        let (sa, sb) = (scale(&a), scale(&b));
+        if sa == 0.0 || sb == 0.0 || !sa.is_finite() || !sb.is_finite() {
+            return None;
+        }
+        let flat_b: Vec<f64> = b.iter().flatten().copied().collect();
+        let k = flat_b.iter().position(|x| x.abs() == sb)?;
+        let width = a[0].len();
+        for p in 0..3u32 {
+            // self = s·(jω)^p·base: a[i + p] = s·b[i], a[< p] = 0, b[i] = 0 where i + p > 2.
+            let (pb, ib) = (k / width, k % width);
+            if pb + p as usize > 2 {
+                break;
+            }
+            let s = a[pb + p as usize][ib] / b[pb][ib];
+            if s == 0.0 {
+                continue;
+            }
+            let tol = 1e-12 * sa;
+            let fits = (0..3usize).all(|pa| {
+                (0..width).all(|i| {
+                    let want = match pa.checked_sub(p as usize) {
+                        Some(q) => s * b[q][i],
+                        None => 0.0,
+                    };
+                    (a[pa][i] - want).abs() <= tol
+                })
+            }) && (3 - p as usize..3)
+                .all(|q| b[q].iter().all(|&x| x.abs() <= 1e-12 * sb));
+            if fits {
+                return Some((s, p));
+            }
+        }
+        None
+    }
+}
+
 /// The general linear vehicle model `M q̈ + C q̇ + K q = F_k u + F_c u̇ + W`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct LinearModel {

@@ -505,3 +505,170 @@ fn exceedance_probability_matches_monte_carlo_count_over_simulated_roads() {
         }
     }
 }
+
+// ---- rows computed as multiples of other rows ----
+
+/// `OutputRow::proportional_to` finds the pairs it should in the catalogue (velocity and
+/// acceleration of every displacement, tyre force and load ratio of the tyre deflection when
+/// there is no tyre damping), and whenever it claims `h_a = s·(jω)^p·h_b` the two FRFs computed
+/// independently by `Frf::output` agree with it at every grid frequency.
+#[test]
+fn proportional_rows_are_proportional_frfs() {
+    for car in [
+        FullCar::paper_ev().with_battery_at(0.3, -0.2),
+        crate::asymmetric_car(),
+    ] {
+        let model = car.linear_model(Formulation::Consistent).unwrap();
+        let q = static_equilibrium(&model).unwrap();
+        let rows = outputs::catalogue(&car, &q, &[outputs::default_seat()]);
+        let grid = FrequencyGrid::new(0.05, 150.0, 120, ridespec::frf::Spacing::Log).unwrap();
+        let frf = Frf::compute(&model, &grid).unwrap();
+        let h: Vec<_> = rows.iter().map(|r| frf.output(r).unwrap()).collect();
+        let mut found = Vec::new();
+        for (a, ra) in rows.iter().enumerate() {
+            for (b, rb) in rows.iter().enumerate() {
+                let Some((s, p)) = ra.proportional_to(rb) else {
+                    continue;
+                };
+                found.push((ra.name.clone(), rb.name.clone(), p));
+                for (k, &f) in grid.freqs_hz().iter().enumerate() {
+                    let jw = C64::new(0.0, 2.0 * PI * f);
+                    let factor = jw.powu(p) * s;
+                    for (x, y) in h[a].at(k).iter().zip(h[b].at(k)) {
+                        let want = factor * y;
+                        assert!(
+                            (x - want).norm() <= 1e-9 * (x.norm() + want.norm()) + 1e-300,
+                            "{} vs {}·(jω)^{p}·{} at {f} Hz",
+                            ra.name,
+                            s,
+                            rb.name
+                        );
+                    }
+                }
+            }
+        }
+        let has = |a: &str, b: &str, p: u32| found.iter().any(|x| x.0 == a && x.1 == b && x.2 == p);
+        for dof in ["heave", "battery", "seat"] {
+            let (d, v, acc) = match dof {
+                "heave" => ("heave_m", "heave_vel_m_s", "heave_acc_m_s2"),
+                "battery" => ("battery_m", "battery_vel_m_s", "battery_acc_m_s2"),
+                _ => ("seat_m", "seat_vel_m_s", "seat_acc_m_s2"),
+            };
+            assert!(
+                has(v, d, 1) && has(acc, d, 2) && has(acc, v, 1),
+                "{dof}: {found:?}"
+            );
+        }
+        assert!(has("roll_acc_rad_s2", "roll_rad", 2));
+        assert!(has("wheel_acc_fl_m_s2", "wheel_fl_m", 2));
+        let tyre_damped = car.tyre_damping_n_s_per_m.iter().any(|&c| c != 0.0);
+        assert_eq!(
+            has("tyre_force_rr_n", "tyre_deflection_rr_m", 0),
+            !tyre_damped,
+            "{found:?}"
+        );
+        assert!(has("tyre_load_ratio_rr", "tyre_force_rr_n", 0));
+        // Different motions are not multiples of each other.
+        assert!(!has("heave_m", "roll_rad", 0));
+        assert!(!has("suspension_fr_m", "heave_m", 0));
+        assert!(!has("heave_m", "heave_acc_m_s2", 0));
+    }
+}
+
+/// The study computes most rows as scaled copies of others (see `RowPlan` in `study.rs`). Every
+/// quantity's PSD and RMS from a study with all of them must still equal the literal quadratic
+/// form `h·G_uu·hᴴ` of SPEC §5 with that quantity's own FRF, and the weighted comfort values
+/// `√Σ|W|²·G·Δf` of their own unweighted FRFs.
+#[test]
+fn study_with_every_quantity_matches_literal_form() {
+    let mut study = Study::paper();
+    study.cases = vec![study.cases[1].clone(), study.cases[5].clone()];
+    study.speeds_mps = vec![4.0, 19.0, 33.0];
+    study.report_speeds_mps = study.speeds_mps.clone();
+    study.outputs = None;
+    let r = study.run(PsdSpeeds::All, &|_| {}).unwrap();
+    let f = &r.freqs_hz;
+    let dq = trapezoid(f);
+    let mut worst: f64 = 0.0;
+    for c in &r.cases {
+        let car = study.vehicle.with_battery_at(c.case.e_m, c.case.f_m);
+        let model = car.linear_model(Formulation::Consistent).unwrap();
+        let q = static_equilibrium(&model).unwrap();
+        let rows = outputs::catalogue(&car, &q, &study.points);
+        assert_eq!(rows.len(), r.quantities.len());
+        let grid = study.grid.build().unwrap();
+        let frf = Frf::compute(&model, &grid).unwrap();
+        for (s, (v, per_q)) in c.psd.iter().enumerate() {
+            let spectra: Vec<_> = f.iter().map(|&x| study.road.temporal(x, *v)).collect();
+            let literal = |row: &OutputRow| -> (Vec<f64>, Vec<f64>) {
+                let h = frf.output(row).unwrap();
+                (0..f.len())
+                    .map(|k| {
+                        let g = crate::spectral::spec_guu(&spectra[k], f[k], *v, car.wheelbase_m());
+                        (
+                            crate::spectral::quadratic_form(h.at(k), &g).re,
+                            crate::spectral::form_scale(h.at(k), &g),
+                        )
+                    })
+                    .unzip()
+            };
+            for (i, row) in rows.iter().enumerate() {
+                assert_eq!(row.name, r.quantities[i]);
+                let (want, scale) = literal(row);
+                let ms: f64 = want.iter().zip(&dq).map(|(g, w)| g * w).sum();
+                let ms_scale: f64 = scale.iter().zip(&dq).map(|(g, w)| g * w).sum();
+                for k in 0..f.len() {
+                    assert!(
+                        (per_q[i][k] - want[k]).abs() <= 1e-10 * scale[k] + 1e-300,
+                        "{} at {v} m/s, {} Hz: {} vs {}",
+                        row.name,
+                        f[k],
+                        per_q[i][k],
+                        want[k]
+                    );
+                }
+                let rms = c.rms[s][i];
+                assert!(
+                    (rms * rms - ms).abs() <= 1e-10 * ms_scale,
+                    "{} at {v} m/s: RMS {rms} vs {}",
+                    row.name,
+                    ms.sqrt()
+                );
+                if ms > 0.0 {
+                    worst = worst.max((rms - ms.sqrt()).abs() / ms.sqrt());
+                }
+            }
+            // The comfort rows from their own unweighted FRFs.
+            let seat = outputs::body_point_motion(&study.seat_point()).swap_remove(2);
+            let rates = outputs::body_rates();
+            let by_name = |n: &str| rates.iter().find(|r| r.name == n).unwrap().clone();
+            let parts = [
+                (seat, Weighting::Wk),
+                (by_name("roll_acc_rad_s2"), Weighting::We),
+                (by_name("pitch_acc_rad_s2"), Weighting::We),
+            ];
+            let want: Vec<f64> = parts
+                .iter()
+                .map(|(row, w)| {
+                    let (g, _) = literal(row);
+                    (0..f.len())
+                        .map(|k| w.complex(f[k]).norm_sqr() * g[k] * dq[k])
+                        .sum::<f64>()
+                        .sqrt()
+                })
+                .collect();
+            let got = c.comfort.iter().find(|x| x.speed_mps == *v).unwrap();
+            for (g, w) in [
+                got.seat_acc_wk_m_s2,
+                got.roll_acc_we_rad_s2,
+                got.pitch_acc_we_rad_s2,
+            ]
+            .iter()
+            .zip(&want)
+            {
+                assert!((g - w).abs() <= 1e-9 * w, "comfort {g} vs {w}");
+            }
+        }
+    }
+    eprintln!("every quantity against the literal form: worst relative RMS difference {worst:.2e}");
+}

@@ -16,7 +16,7 @@ use std::f64::consts::PI;
 /// SPEC §5, literally: inputs 1 FR, 2 FL, 3 RR, 4 RL; tracks R, L, R, L; fronts 1, 2;
 /// `G_uu[i][j] = G_{track(i),track(j)}·p_ij`, `p = e^{+j2πfτ}` for (front, rear),
 /// `e^{−j2πfτ}` for (rear, front), 1 otherwise; `G_RL = conj(G_LR)`; τ = L/v.
-fn spec_guu(s: &TwoTrackSpectra, f: f64, v: f64, wheelbase: f64) -> [[C64; 4]; 4] {
+pub(crate) fn spec_guu(s: &TwoTrackSpectra, f: f64, v: f64, wheelbase: f64) -> [[C64; 4]; 4] {
     let right = [true, false, true, false];
     let front = [true, true, false, false];
     let tau = wheelbase / v;
@@ -60,7 +60,7 @@ fn printed_eq15(s: &TwoTrackSpectra, f: f64, v: f64, wheelbase: f64) -> [[C64; 4
 }
 
 /// `h·G·hᴴ = Σ_ij h_i G_ij conj(h_j)`.
-fn quadratic_form(h: &[C64], g: &[[C64; 4]; 4]) -> C64 {
+pub(crate) fn quadratic_form(h: &[C64], g: &[[C64; 4]; 4]) -> C64 {
     let mut s = C64::new(0.0, 0.0);
     for i in 0..4 {
         for j in 0..4 {
@@ -71,7 +71,7 @@ fn quadratic_form(h: &[C64], g: &[[C64; 4]; 4]) -> C64 {
 }
 
 /// `Σ_ij |h_i G_ij h_j|`: the scale against which rounding in the form is judged.
-fn form_scale(h: &[C64], g: &[[C64; 4]; 4]) -> f64 {
+pub(crate) fn form_scale(h: &[C64], g: &[[C64; 4]; 4]) -> f64 {
     let mut s = 0.0;
     for i in 0..4 {
         for j in 0..4 {
