@@ -256,6 +256,11 @@ impl OutputFrf {
         self.values.len() / self.n_inputs.max(1)
     }
 
+    /// Every value, frequency-major: `h_j(f_k)` at `k·n_inputs + j`.
+    pub fn values(&self) -> &[C64] {
+        &self.values
+    }
+
     /// Whether there are no frequencies.
     pub fn is_empty(&self) -> bool {
         self.values.is_empty()

@@ -480,28 +480,31 @@ impl SpectralKernel {
 
 /// Appends `[Re C_g, Im C_g, …]` of one FRF at every frequency to `c`.
 fn append_coefficients(layout: &InputMatrix, out: &OutputFrf, c: &mut Vec<f64>) {
-    // The pairs flattened once: (column, i, j, weight, real).
-    let mut pairs = Vec::new();
+    let stride = layout.columns().max(1);
+    let m = layout.n_inputs.max(1);
+    let start = c.len();
+    c.resize(start + out.len() * stride, 0.0);
+    let row = &mut c[start..];
+    let h = out.values();
+    // Pair by pair over all frequencies: short, branch-free inner loops.
     let mut col = 0;
     for t in &layout.terms {
         for &(i, j, w) in &t.pairs {
-            pairs.push((col, i, j, w, t.real));
-        }
-        col += t.width();
-    }
-    let stride = col;
-    let mut slot = vec![0.0; stride];
-    for k in 0..out.len() {
-        let h = out.at(k);
-        slot.fill(0.0);
-        for &(col, i, j, w, real) in &pairs {
-            let p = h[i] * h[j].conj();
-            slot[col] += w * p.re;
-            if !real {
-                slot[col + 1] += w * p.im;
+            let slots = row.chunks_exact_mut(stride).zip(h.chunks_exact(m));
+            if t.real {
+                for (slot, h) in slots {
+                    let p = h[i] * h[j].conj();
+                    slot[col] += w * p.re;
+                }
+            } else {
+                for (slot, h) in slots {
+                    let p = h[i] * h[j].conj();
+                    slot[col] += w * p.re;
+                    slot[col + 1] += w * p.im;
+                }
             }
         }
-        c.extend_from_slice(&slot);
+        col += t.width();
     }
 }
 
@@ -555,6 +558,12 @@ pub struct InputSpectra {
 }
 
 impl InputSpectra {
+    /// The grid index range `k0..k1` outside which every factor, and so every response PSD at
+    /// this speed, is zero.
+    pub fn support(&self) -> std::ops::Range<usize> {
+        self.support.0..self.support.1
+    }
+
     /// The factors at speed `v` for a road described by spectra, with quadrature weights
     /// `quad_weights` (see [`trapezoid_weights`]) for the mean square.
     pub fn new(

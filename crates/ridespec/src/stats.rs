@@ -104,16 +104,34 @@ fn root_ratio(num: f64, den: f64) -> f64 {
 /// Moments, rates and bandwidths of a one-sided PSD on a grid (see the module docs for the
 /// formulas and for what zeros give).
 pub fn spectral_stats(psd: &[f64], freqs_hz: &[f64], quad_weights: &[f64]) -> SpectralStats {
-    // One pass for the four moments (the same sums as `spectral_moment`).
-    let (mut m0, mut m1, mut m2, mut m4) = (0.0, 0.0, 0.0, 0.0);
-    for ((&g, &f), &dq) in psd.iter().zip(freqs_hz).zip(quad_weights) {
-        let a = g * dq;
-        let f2 = f * f;
-        m0 += a;
-        m1 += a * f;
-        m2 += a * f2;
-        m4 += a * f2 * f2;
+    // One pass for the four moments (the same sums as `spectral_moment`), in two lanes so that
+    // the compiler can use packed arithmetic.
+    let n = psd.len().min(freqs_hz.len()).min(quad_weights.len());
+    let (psd, freqs_hz, quad_weights) = (&psd[..n], &freqs_hz[..n], &quad_weights[..n]);
+    let mut acc = [[0.0_f64; 2]; 4];
+    let lanes = psd
+        .chunks_exact(2)
+        .zip(freqs_hz.chunks_exact(2))
+        .zip(quad_weights.chunks_exact(2));
+    for ((g, f), dq) in lanes {
+        for l in 0..2 {
+            let a = g[l] * dq[l];
+            let f2 = f[l] * f[l];
+            acc[0][l] += a;
+            acc[1][l] += a * f[l];
+            acc[2][l] += a * f2;
+            acc[3][l] += a * f2 * f2;
+        }
     }
+    if n % 2 == 1 {
+        let (g, f, dq) = (psd[n - 1], freqs_hz[n - 1], quad_weights[n - 1]);
+        let a = g * dq;
+        acc[0][0] += a;
+        acc[1][0] += a * f;
+        acc[2][0] += a * f * f;
+        acc[3][0] += a * f * f * f * f;
+    }
+    let [m0, m1, m2, m4] = acc.map(|a| a[0] + a[1]);
     let rms = root_ratio(m0, 1.0);
     let zero_upcrossing_hz = root_ratio(m2, m0);
     let peak_rate_hz = root_ratio(m4, m2);

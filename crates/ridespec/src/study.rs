@@ -560,12 +560,21 @@ impl Study {
                     .collect::<Vec<_>>();
                 let stats = psd
                     .iter()
-                    .map(|(v, per_q)| {
+                    .zip(&road_factors)
+                    .map(|((v, per_q), road)| {
+                        // The PSDs are zero outside the road's support at this speed.
+                        let r = road.support();
                         let per_q = quantities
                             .iter()
                             .zip(per_q)
                             .map(|(q, g)| {
-                                QuantityStats::new(q, g, freqs, &weights, &static_tyre_loads_n)
+                                QuantityStats::new(
+                                    q,
+                                    &g[r.clone()],
+                                    &freqs[r.clone()],
+                                    &weights[r.clone()],
+                                    &static_tyre_loads_n,
+                                )
                             })
                             .collect();
                         (*v, per_q)
