@@ -238,16 +238,32 @@ pub struct Simulator {
     n: usize,
     m: usize,
     r: usize,
-    /// `T = [Φ | Γ0 | Γ1]` stored column by column (`(2n + 2m) × 2n`, i.e. Tᵀ row-major), so the
-    /// product is a sequence of axpys over contiguous columns: the inner loop has no reduction
-    /// and vectorises, which a row-wise dot product with strict float ordering would not.
-    trans_cols: Vec<f64>,
-    /// Output matrix, row-major `r × (2n + 2m)`, acting on `z = [x_k; u_{k−1}; u_k]`.
-    out: Vec<f64>,
+    /// The stacked step matrix `S = [T; O_x·T + [0 | O_u]]`, `stride` rows (zero-padded) and one
+    /// column per entry of `z' = [x_k; u_k; u_{k+1}]`, stored in blocks of [`BLOCK`] rows, each
+    /// block column by column (so a block's accumulators stay in registers over the columns). Its first `2n` rows
+    /// are the transition `T = [Φ | Γ0 | Γ1]`, so they give `x_{k+1}`; rows from `y_row` on give
+    /// the outputs at `k+1` directly (the output matrix `O = [O_x | O_u]` acts on
+    /// `[x_{k+1}; u_k; u_{k+1}]`, and `x_{k+1} = T z'`). Both blocks start on a multiple of 4
+    /// and are zero-padded, so a step is one sequence of axpys over contiguous, 4-aligned
+    /// columns: no reductions, whole SIMD registers, no sparse bookkeeping.
+    stacked: Vec<f64>,
+    /// First row of the output block in `stacked`: `2n` rounded up to a multiple of 4.
+    y_row: usize,
+    /// Whether the CPU has AVX2 and FMA (checked once; the step then runs a copy of the same
+    /// code compiled for them).
+    wide: bool,
+    /// Output matrix `r × (2n + 2m)` acting on `z = [x_k; u_{k−1}; u_k]`, stored sparse by
+    /// rows (compressed sparse rows): most catalogue quantities read one to four entries of `z`
+    /// (a displacement, a body point, a suspension travel), so the sparse product does a fifth
+    /// of the dense work. Row `i` is `out_val[out_start[i]..out_start[i+1]]` at the columns
+    /// `out_col[..]`.
+    out_val: Vec<f64>,
+    out_col: Vec<u32>,
+    out_start: Vec<u32>,
     /// `[x_k; u_{k−1}; u_k]`.
     z: Vec<f64>,
-    /// Scratch for `x_{k+1}`.
-    x_next: Vec<f64>,
+    /// Scratch for `S z'` (`x_{k+1}` then the outputs).
+    acc: Vec<f64>,
     /// `G = M⁻¹F_c`, row-major `n × m`, to convert between `q̇` and the state.
     g: Vec<f64>,
     /// `K`, kept for the quasi-static initial state.
@@ -274,17 +290,6 @@ impl Simulator {
             check_row(row, n, m)?;
         }
 
-        let mut trans_cols = vec![0.0; w * n2];
-        for i in 0..n2 {
-            for j in 0..n2 {
-                trans_cols[j * n2 + i] = d.phi[(i, j)];
-            }
-            for j in 0..m {
-                trans_cols[(n2 + j) * n2 + i] = d.gamma0[(i, j)];
-                trans_cols[(n2 + m + j) * n2 + i] = d.gamma1[(i, j)];
-            }
-        }
-
         let r = outputs.len();
         let mut out = vec![0.0; r * w];
         for (k, row) in outputs.iter().enumerate() {
@@ -306,15 +311,67 @@ impl Simulator {
             }
         }
 
+        let (mut out_val, mut out_col, mut out_start) = (Vec::new(), Vec::new(), vec![0u32]);
+        for row in out.chunks_exact(w) {
+            for (j, &v) in row.iter().enumerate() {
+                if v != 0.0 {
+                    out_val.push(v);
+                    out_col.push(j as u32);
+                }
+            }
+            out_start.push(out_val.len() as u32);
+        }
+
+        // The stacked step matrix (see the field's docs).
+        let y_row = n2.div_ceil(4) * 4;
+        let stride = (y_row + r).div_ceil(BLOCK) * BLOCK;
+        let mut dense = vec![0.0; w * stride];
+        let t = |i: usize, j: usize| -> f64 {
+            if j < n2 {
+                d.phi[(i, j)]
+            } else if j < n2 + m {
+                d.gamma0[(i, j - n2)]
+            } else {
+                d.gamma1[(i, j - n2 - m)]
+            }
+        };
+        for j in 0..w {
+            let col = &mut dense[j * stride..(j + 1) * stride];
+            for i in 0..n2 {
+                col[i] = t(i, j);
+            }
+            for k in 0..r {
+                let o = &out[k * w..(k + 1) * w];
+                let mut v: f64 = (0..n2).map(|l| o[l] * t(l, j)).sum();
+                if j >= n2 {
+                    v += o[j];
+                }
+                col[y_row + k] = v;
+            }
+        }
+        // Blocked layout: block b of BLOCK rows, column j at ((b·w) + j)·BLOCK.
+        let mut stacked = vec![0.0; w * stride];
+        for b in 0..stride / BLOCK {
+            for j in 0..w {
+                let dst = (b * w + j) * BLOCK;
+                let src = j * stride + b * BLOCK;
+                stacked[dst..dst + BLOCK].copy_from_slice(&dense[src..src + BLOCK]);
+            }
+        }
+
         Ok(Simulator {
             h,
             n,
             m,
             r,
-            trans_cols,
-            out,
+            stacked,
+            y_row,
+            wide: has_avx2_fma(),
+            out_val,
+            out_col,
+            out_start,
             z: vec![0.0; w],
-            x_next: vec![0.0; n2],
+            acc: vec![0.0; stride],
             g: ss.g.as_slice().to_vec(),
             stiffness: model.stiffness.clone(),
             input_stiffness: model.input_stiffness.as_slice().to_vec(),
@@ -416,11 +473,20 @@ impl Simulator {
     /// Writes every output row's value at the current time into `y_out`.
     pub fn outputs(&self, y_out: &mut [f64]) -> Result<()> {
         check_len("output buffer", self.r, y_out.len())?;
-        let w = self.z.len();
-        for (y, row) in y_out.iter_mut().zip(self.out.chunks_exact(w)) {
-            *y = dot(row, &self.z);
-        }
+        self.eval_outputs(y_out);
         Ok(())
+    }
+
+    /// `y = O z` with the sparse output rows (`y_out.len() == r`, checked by the callers).
+    #[inline]
+    fn eval_outputs(&self, y_out: &mut [f64]) {
+        sparse_rows(
+            &self.out_val,
+            &self.out_col,
+            &self.out_start,
+            &self.z,
+            y_out,
+        );
     }
 
     /// Advances one step to the input `u_next` (linear from the current input over the step)
@@ -436,21 +502,159 @@ impl Simulator {
         // z = [x_k; u_{k−1}; u_k] → [x_k; u_k; u_{k+1}].
         self.z.copy_within(n2 + m.., n2);
         self.z[n2 + m..].copy_from_slice(u_next);
-        // x_{k+1} = T z, as axpys over T's columns.
-        self.x_next.fill(0.0);
-        for (col, &zj) in self.trans_cols.chunks_exact(n2).zip(&self.z) {
-            for (x, &c) in self.x_next.iter_mut().zip(col) {
-                *x += c * zj;
-            }
+        let kernel = StepKernel {
+            stacked: &self.stacked,
+            n2,
+            y_row: self.y_row,
+        };
+        #[cfg(target_arch = "x86_64")]
+        if self.wide {
+            // SAFETY: `wide` is true only when the running CPU reports AVX2 and FMA
+            // (`has_avx2_fma`), which is all `run_avx2_fma` requires.
+            unsafe { kernel.run_avx2_fma(&mut self.z, &mut self.acc, y_out) };
+            self.steps += 1;
+            return Ok(());
         }
-        // z = [x_{k+1}; u_k; u_{k+1}]: exactly what the output rows act on.
-        self.z[..n2].copy_from_slice(&self.x_next);
-        let w = self.z.len();
-        for (y, row) in y_out.iter_mut().zip(self.out.chunks_exact(w)) {
-            *y = dot(row, &self.z);
-        }
+        kernel.run(&mut self.z, &mut self.acc, y_out);
         self.steps += 1;
         Ok(())
+    }
+
+    /// Advances through many samples at once: `inputs` holds `k` samples of `m` values
+    /// (row-major, sample after sample) and `outputs` receives `k` rows of `r` values, the
+    /// outputs after each step. The slice form suits array front ends (NumPy and the like).
+    pub fn step_many(&mut self, inputs: &[f64], outputs: &mut [f64]) -> Result<()> {
+        let (m, r) = (self.m, self.r);
+        if m == 0 || inputs.len() % m != 0 {
+            return Err(Error::invalid(
+                "inputs",
+                format!("the input slice must hold whole samples of {m} values"),
+            ));
+        }
+        let k = inputs.len() / m;
+        check_len("output slice (samples × outputs)", k * r, outputs.len())?;
+        if r == 0 {
+            let mut none = [0.0; 0];
+            for u in inputs.chunks_exact(m) {
+                self.step(u, &mut none)?;
+            }
+            return Ok(());
+        }
+        for (u, y) in inputs.chunks_exact(m).zip(outputs.chunks_exact_mut(r)) {
+            self.step(u, y)?;
+        }
+        Ok(())
+    }
+
+    /// Drives the simulator through `inputs` (one sample of `m` values per item), yielding the
+    /// outputs after each step. Each item allocates its output vector; for the allocation-free
+    /// path use [`Simulator::step`] or [`Simulator::step_many`].
+    pub fn run<I, S>(&mut self, inputs: I) -> Outputs<'_, I::IntoIter>
+    where
+        I: IntoIterator<Item = S>,
+        S: AsRef<[f64]>,
+    {
+        Outputs {
+            sim: self,
+            inputs: inputs.into_iter(),
+        }
+    }
+}
+
+/// The iterator of [`Simulator::run`]: the outputs after each input sample.
+#[derive(Debug)]
+pub struct Outputs<'a, I> {
+    sim: &'a mut Simulator,
+    inputs: I,
+}
+
+impl<I, S> Iterator for Outputs<'_, I>
+where
+    I: Iterator<Item = S>,
+    S: AsRef<[f64]>,
+{
+    type Item = Result<Vec<f64>>;
+    fn next(&mut self) -> Option<Self::Item> {
+        let u = self.inputs.next()?;
+        let mut y = vec![0.0; self.sim.r];
+        Some(self.sim.step(u.as_ref(), &mut y).map(|()| y))
+    }
+
+    fn size_hint(&self) -> (usize, Option<usize>) {
+        self.inputs.size_hint()
+    }
+}
+
+/// Whether the CPU has AVX2 and FMA.
+fn has_avx2_fma() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
+}
+
+/// Rows per block of the stacked step matrix: 8 AVX registers of accumulators.
+const BLOCK: usize = 32;
+
+/// The data of one step, borrowed from the [`Simulator`].
+struct StepKernel<'a> {
+    stacked: &'a [f64],
+    n2: usize,
+    y_row: usize,
+}
+
+impl StepKernel<'_> {
+    /// `acc = S z'` as axpys over the padded columns of `S`, then `z[..2n] = x_{k+1}` and the
+    /// outputs out of `acc`. `z` already holds `z' = [x_k; u_k; u_{k+1}]`.
+    #[inline(always)]
+    fn run(&self, z: &mut [f64], acc: &mut [f64], y_out: &mut [f64]) {
+        let w = z.len();
+        for (block, out) in self
+            .stacked
+            .chunks_exact(w * BLOCK)
+            .zip(acc.chunks_exact_mut(BLOCK))
+        {
+            // BLOCK accumulators in registers; one column per z entry.
+            let mut a = [0.0; BLOCK];
+            for (col, &zj) in block.chunks_exact(BLOCK).zip(z.iter()) {
+                for i in 0..BLOCK {
+                    a[i] += col[i] * zj;
+                }
+            }
+            out.copy_from_slice(&a);
+        }
+        z[..self.n2].copy_from_slice(&acc[..self.n2]);
+        let r = y_out.len();
+        y_out.copy_from_slice(&acc[self.y_row..self.y_row + r]);
+    }
+
+    /// [`StepKernel::run`] compiled for AVX2 and FMA.
+    ///
+    /// # Safety
+    /// The CPU must support AVX2 and FMA.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    unsafe fn run_avx2_fma(&self, z: &mut [f64], acc: &mut [f64], y_out: &mut [f64]) {
+        self.run(z, acc, y_out);
+    }
+}
+
+/// `y = O z` for compressed sparse rows `(val, col, start)`.
+#[inline(always)]
+fn sparse_rows(val: &[f64], col: &[u32], start: &[u32], z: &[f64], y_out: &mut [f64]) {
+    for (y, se) in y_out.iter_mut().zip(start.windows(2)) {
+        let (a, b) = (se[0] as usize, se[1] as usize);
+        let mut acc = 0.0;
+        for (v, &c) in val[a..b].iter().zip(&col[a..b]) {
+            // Every column index is below z.len() by construction; `get` keeps this safe and
+            // its branch is always predicted.
+            acc += v * z.get(c as usize).copied().unwrap_or(0.0);
+        }
+        *y = acc;
     }
 }
 
@@ -523,22 +727,6 @@ fn check_row(row: &OutputRow, n: usize, m: usize) -> Result<()> {
         ));
     }
     Ok(())
-}
-
-/// Dot product with four independent accumulators: strict IEEE ordering forbids the compiler
-/// from splitting one running sum, and the split lets the loop vectorise.
-#[inline]
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    let mut acc = [0.0; 4];
-    let (a4, a_rest) = a.split_at(a.len() / 4 * 4);
-    let (b4, b_rest) = b.split_at(a4.len());
-    for (x, y) in a4.chunks_exact(4).zip(b4.chunks_exact(4)) {
-        for k in 0..4 {
-            acc[k] += x[k] * y[k];
-        }
-    }
-    let tail: f64 = a_rest.iter().zip(b_rest).map(|(x, y)| x * y).sum();
-    (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail
 }
 
 // ---------------------------------------------------------------------------------------------
