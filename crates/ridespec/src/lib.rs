@@ -28,6 +28,7 @@
 pub mod battery_test;
 pub mod comfort;
 pub mod conventions;
+pub mod drive;
 pub mod error;
 pub mod linalg;
 pub mod model;

@@ -13,6 +13,7 @@
 #![allow(clippy::needless_range_loop)]
 
 mod coherence;
+mod drive;
 mod frf;
 mod modal;
 mod model_props;
