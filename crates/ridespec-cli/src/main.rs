@@ -3,6 +3,7 @@
 mod config;
 mod output;
 mod road_cmd;
+mod simulate_cmd;
 mod table;
 mod template;
 
@@ -28,6 +29,10 @@ Examples:
   ridespec road synth --class B --out b.erd   synthesise a two-track class B road
   ridespec road psd b.erd --out road          its Welch spectra and ISO 8608 class
   ridespec road iri b.erd                     its IRI per track and per 100 m
+  ridespec simulate --class B --speed-mps 20 --duration-s 60 --out sim
+                                              time histories over a synthesised class B road
+  ridespec simulate --road b.erd --speed-profile ramp.csv --distance-m 1500 --out sim
+                                              the same while speeding up, with the running RMS
 
 Conventions (SPEC §1): ISO 8855 axes, x forward, y left, z up; roll right side down positive,
 pitch nose down positive; corners 1 FR, 2 FL, 3 RR, 4 RL; one-sided PSDs in Hz.";
@@ -138,6 +143,34 @@ Examples:
     /// Road profiles: spectra and ISO 8608 class, synthesis, IRI.
     #[command(subcommand)]
     Road(RoadCommand),
+    /// Drive the vehicle over a road profile at a constant speed or along a speed profile:
+    /// time histories, statistics, and the spectral estimate beside them.
+    #[command(after_help = "\
+Examples:
+  ridespec simulate --class B --speed-mps 20 --duration-s 60 --out sim
+  ridespec simulate --road examples/roads/class_b_2km.erd --battery 0.3,-0.2 --speed-mps 25 \\
+      --distance-m 1900 --out sim
+  ridespec simulate --class A --speed-profile ramp.csv --duration-s 80 --window-s 10 --out sim
+  ridespec simulate --class C --speed-mps 30 --duration-s 3600 --every 100 --out long
+
+The speed profile is a CSV with the header `time_s,speed_mps` or `distance_m,speed_mps`
+(linear between rows, end speeds held). The front axle starts at the profile's first sample,
+the rear axle runs the wheelbase behind it (on a flat lead-in for a measured profile; a
+synthesised profile is periodic and wraps around). The model starts at static equilibrium plus
+the quasi-static response to the first road sample, at rest. Outputs are about static
+equilibrium.
+
+Files written to --out:
+  time.csv          time_s,distance_m,speed_mps, every catalogue quantity, the road inputs u_*_m
+  time_stats.csv    quantity,unit,mean,rms,std,peak,crest_factor,vdv, and at a constant speed
+                    spectral_rms,ratio (ratio = std / spectral RMS for the same road spectrum)
+  running_rms.csv   speed profiles: time_s,distance_m,speed_mps (window centre), then per
+                    quantity <name>_running_rms<unit> and <name>_qs_rms<unit> (spectral RMS at
+                    the instantaneous speed)
+  simulate.json     inputs, step, conventions
+The spectral estimate uses the class PSD of a synthesised road, or the Welch spectra of a
+measured profile (as `ridespec study` does with `[road] profile`).")]
+    Simulate(simulate_cmd::SimulateArgs),
 }
 
 #[derive(Subcommand)]
@@ -301,6 +334,7 @@ fn run(cli: Cli) -> Result<(), UserError> {
             points,
             out,
         } => run_frf(&vehicle, freqs, points, out),
+        Command::Simulate(args) => simulate_cmd::run(&args),
         Command::Road(cmd) => {
             let text = match cmd {
                 RoadCommand::Psd {

@@ -70,6 +70,73 @@ pub fn write_parts_atomic(path: &Path, parts: &[String]) -> Result<(), UserError
     Ok(())
 }
 
+/// A file written as a stream — for outputs too large to hold in memory — with the same
+/// guarantee as [`write_parts_atomic`]: it goes to a temporary sibling through a buffer and is
+/// renamed into place by [`AtomicStream::finish`]; dropped unfinished (an error, an
+/// interruption), the temporary file is removed and nothing appears under the final name.
+pub struct AtomicStream {
+    path: PathBuf,
+    tmp: PathBuf,
+    w: Option<std::io::BufWriter<std::fs::File>>,
+}
+
+impl AtomicStream {
+    /// Opens the temporary file for `path`.
+    pub fn create(path: &Path) -> Result<Self, UserError> {
+        let dir = path
+            .parent()
+            .filter(|p| !p.as_os_str().is_empty())
+            .unwrap_or(Path::new("."));
+        let name = path
+            .file_name()
+            .map_or("out".into(), |n| n.to_string_lossy().into_owned());
+        let tmp = dir.join(format!(".{name}.{}.tmp", std::process::id()));
+        let f = std::fs::File::create(&tmp)
+            .map_err(|e| UserError(format!("{}: cannot write: {e}", path.display())))?;
+        Ok(AtomicStream {
+            path: path.to_path_buf(),
+            tmp,
+            w: Some(std::io::BufWriter::with_capacity(1 << 20, f)),
+        })
+    }
+
+    /// Appends text.
+    pub fn write_str(&mut self, s: &str) -> Result<(), UserError> {
+        use std::io::Write;
+        let path = &self.path;
+        match self.w.as_mut() {
+            Some(w) => w
+                .write_all(s.as_bytes())
+                .map_err(|e| UserError(format!("{}: cannot write: {e}", path.display()))),
+            None => Err(UserError(format!("{}: already finished", path.display()))),
+        }
+    }
+
+    /// Flushes and renames the file into place.
+    pub fn finish(mut self) -> Result<(), UserError> {
+        use std::io::Write;
+        let w = self.w.take();
+        let done = match w {
+            Some(mut w) => w
+                .flush()
+                .and_then(|_| std::fs::rename(&self.tmp, &self.path)),
+            None => Ok(()),
+        };
+        done.map_err(|e| {
+            let _ = std::fs::remove_file(&self.tmp);
+            UserError(format!("{}: cannot write: {e}", self.path.display()))
+        })
+    }
+}
+
+impl Drop for AtomicStream {
+    fn drop(&mut self) {
+        if self.w.take().is_some() {
+            let _ = std::fs::remove_file(&self.tmp);
+        }
+    }
+}
+
 /// Appends a value in the shortest form that reads back to the same single-precision number:
 /// at most 9 significant digits, 7 of them exact (relative rounding below 6·10⁻⁸). Used for the
 /// bulk spectral values (magnitude and phase in frf.csv, densities in psd.csv), where it halves
@@ -89,7 +156,7 @@ fn num7(buf: &mut String, x: f64) {
 }
 
 /// Appends a float in the shortest form that reads back exactly.
-fn num(buf: &mut String, x: f64) {
+pub(crate) fn num(buf: &mut String, x: f64) {
     if x.is_finite() {
         let mut b = ryu::Buffer::new();
         buf.push_str(b.format_finite(x));

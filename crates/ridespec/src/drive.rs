@@ -806,6 +806,7 @@ pub struct RunningRms {
     current: Vec<f64>,
     in_block: usize,
     done_blocks: usize,
+    just_completed: bool,
 }
 
 impl RunningRms {
@@ -825,12 +826,18 @@ impl RunningRms {
             current: vec![0.0; r],
             in_block: 0,
             done_blocks: 0,
+            just_completed: false,
         })
     }
 
     /// Samples per window.
     pub fn window_len(&self) -> usize {
         self.block_len * self.blocks
+    }
+
+    /// Whether the last [`RunningRms::push`] completed a block.
+    pub fn block_done(&self) -> bool {
+        self.just_completed
     }
 
     /// Adds one sample; when it completes a block and the window is full, returns the RMS of
@@ -840,7 +847,8 @@ impl RunningRms {
             *c += v * v;
         }
         self.in_block += 1;
-        if self.in_block < self.block_len {
+        self.just_completed = self.in_block == self.block_len;
+        if !self.just_completed {
             return None;
         }
         let slot = self.done_blocks % self.blocks;

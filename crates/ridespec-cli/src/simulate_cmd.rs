@@ -1,0 +1,607 @@
+//! `ridespec simulate`: drive the model over a two-track profile at a constant speed or along a
+//! speed profile, streaming the time histories to disk (issue 6).
+//!
+//! Everything is checked before the output directory is touched; `time.csv` and
+//! `running_rms.csv` stream through a temporary file renamed at the end, the small files are
+//! written whole and atomically. Memory does not grow with the duration: the histories are
+//! never held, the statistics are running sums, and the running RMS keeps one window of block
+//! sums. (A synthesised road is one period of at most [`MAX_SYNTH_M`] that the run wraps
+//! around.)
+
+use crate::config::{self, UserError};
+use crate::output::{self, num, AtomicStream, OutDir};
+use crate::road_cmd::{self, Channels};
+use crate::table::Table;
+use ridespec::drive::{
+    Drive, QuasiStationary, RoadSampler, RunningRms, SpeedProfile, Stop, TimeStats,
+};
+use ridespec::model::full_car::outputs;
+use ridespec::road::synth::{self, SynthesisOptions};
+use ridespec::road::{Coherence, IsoClass, Profile, RoadSpectrum, TrackPsd, DEFAULT_BAND_CPM};
+use std::io::IsTerminal;
+use std::path::PathBuf;
+use std::time::Instant;
+
+/// Longest synthesised road, m: longer runs wrap around its period.
+pub const MAX_SYNTH_M: f64 = 20_000.0;
+
+/// Shortest synthesised road, m: its lines `1/P` apart must resolve the steep low end of the
+/// road spectrum (the line sum over-weights the band's first lines by about `1/(P·n_min)`).
+pub const MIN_SYNTH_M: f64 = 4_000.0;
+
+/// Speeds of the quasi-stationary table (interpolated linearly in between).
+const QS_SPEEDS: usize = 41;
+
+/// Lowest speed at which a spectral estimate is given, m/s: below it the road band reaches
+/// below the 0.01 Hz bottom of the spectral grid.
+const QS_MIN_SPEED: f64 = 1.0;
+
+#[derive(clap::Args)]
+#[command(group(clap::ArgGroup::new("road_source").required(true).args(["road", "class"])))]
+#[command(group(clap::ArgGroup::new("speed").required(true).args(["speed_mps", "speed_profile"])))]
+#[command(group(clap::ArgGroup::new("length").required(true).args(["duration_s", "distance_m"])))]
+pub(crate) struct SimulateArgs {
+    #[command(flatten)]
+    vehicle: crate::VehicleArgs,
+    /// Road profile file (.erd or .csv); a single track drives both sides.
+    #[arg(long, value_name = "FILE")]
+    road: Option<PathBuf>,
+    /// Instead of a file, synthesise an ISO 8608 class A–H road (mean of the class, isotropic
+    /// coherence, band 0.011–2.83 cycles/m, seeded, periodic).
+    #[arg(long)]
+    class: Option<String>,
+    /// Seed of the synthesised road.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Sample spacing of the synthesised road, m.
+    #[arg(long, default_value_t = 0.05)]
+    dx_m: f64,
+    /// ERD channel order when the labels do not name the sides.
+    #[arg(long, value_enum, default_value = "left-right")]
+    channels: Channels,
+    /// Constant speed, m/s.
+    #[arg(long)]
+    speed_mps: Option<f64>,
+    /// Speed profile CSV: header `time_s,speed_mps` or `distance_m,speed_mps`, linear between
+    /// rows, end speeds held.
+    #[arg(long, value_name = "FILE")]
+    speed_profile: Option<PathBuf>,
+    /// Simulated time, s.
+    #[arg(long)]
+    duration_s: Option<f64>,
+    /// Distance for the front axle to travel, m.
+    #[arg(long)]
+    distance_m: Option<f64>,
+    /// Time step, s. Default: from the highest natural frequency (20 steps per period) and the
+    /// road spacing (a whole number of steps per sample at the top speed).
+    #[arg(long)]
+    step_s: Option<f64>,
+    /// Write every N-th sample to time.csv (statistics use every sample).
+    #[arg(long, default_value_t = 1)]
+    every: u64,
+    /// Window of the running RMS (speed profiles), s.
+    #[arg(long, default_value_t = 10.0)]
+    window_s: f64,
+    /// Output directory (created if missing).
+    #[arg(long, short, default_value = "sim")]
+    out: PathBuf,
+    /// Print nothing but errors.
+    #[arg(long, short)]
+    quiet: bool,
+}
+
+fn bad(flag: &str, msg: impl std::fmt::Display) -> UserError {
+    UserError(format!("{flag}: {msg}"))
+}
+
+fn positive(flag: &str, v: f64) -> Result<f64, UserError> {
+    if v.is_finite() && v > 0.0 {
+        Ok(v)
+    } else {
+        Err(bad(
+            flag,
+            format!("must be a finite number above 0, got {v}"),
+        ))
+    }
+}
+
+/// Where the road came from.
+enum RoadSource {
+    File { path: PathBuf, sha256: String },
+    Synth { class: IsoClass, seed: u64 },
+}
+
+/// `ridespec simulate`.
+pub(crate) fn run(a: &SimulateArgs) -> Result<(), UserError> {
+    let t0 = Instant::now();
+    let (car, model) = crate::vehicle_of(&a.vehicle)?;
+
+    // Speed.
+    let speed = match (a.speed_mps, &a.speed_profile) {
+        (Some(v), _) => SpeedProfile::Constant(positive("--speed-mps", v)?),
+        (None, Some(path)) => {
+            let text = config::read_text(path)?;
+            SpeedProfile::parse_csv(&text).map_err(|e| match e {
+                ridespec::Error::Parse { line, message } => {
+                    UserError(format!("{}:{line}: {message}", path.display()))
+                }
+                other => UserError(format!("{}: {other}", path.display())),
+            })?
+        }
+        (None, None) => return Err(UserError("give --speed-mps or --speed-profile".into())),
+    };
+    let constant = matches!(speed, SpeedProfile::Constant(_));
+    let speed_name = |e: ridespec::Error| match &a.speed_profile {
+        Some(p) => UserError(format!("{}: {}", p.display(), reason(e))),
+        None => UserError(format!("--speed-mps: {}", reason(e))),
+    };
+    let stop = match (a.duration_s, a.distance_m) {
+        (Some(t), _) => Stop::Duration(positive("--duration-s", t)?),
+        (None, Some(d)) => Stop::Distance(positive("--distance-m", d)?),
+        (None, None) => return Err(UserError("give --duration-s or --distance-m".into())),
+    };
+    let duration = match stop {
+        Stop::Duration(t) => t,
+        Stop::Distance(d) => speed.time_to_distance(d).map_err(speed_name)?,
+    };
+    let reach = {
+        let mut k = speed.kinematics();
+        k.advance_to(duration);
+        k.distance_m()
+    };
+    if a.every == 0 {
+        return Err(bad("--every", "must be at least 1"));
+    }
+    let window_s = positive("--window-s", a.window_s)?;
+
+    // Road.
+    let (profile, source, periodic, road_spectrum): (
+        Profile,
+        RoadSource,
+        bool,
+        Option<RoadSpectrum>,
+    ) = match (&a.road, &a.class) {
+        (Some(path), _) => {
+            let loaded = road_cmd::load_profile(path, a.channels)?;
+            let p = loaded.profile;
+            if reach > p.length_m() * (1.0 + 1e-12) {
+                return Err(UserError(format!(
+                        "{}: the profile is {:.3} m long, but the run takes the front axle to {reach:.3} m; shorten --duration-s/--distance-m or use a longer profile",
+                        path.display(),
+                        p.length_m()
+                    )));
+            }
+            let spectrum = welch_spectrum(&p);
+            (
+                p,
+                RoadSource::File {
+                    path: path.clone(),
+                    sha256: loaded.sha256,
+                },
+                false,
+                spectrum,
+            )
+        }
+        (None, Some(c)) => {
+            let class: IsoClass = c.parse().map_err(|_| {
+                bad(
+                    "--class",
+                    format!("unknown ISO 8608 class `{c}`; use A to H"),
+                )
+            })?;
+            let dx = positive("--dx-m", a.dx_m)?;
+            let road = RoadSpectrum::new(
+                TrackPsd::iso8608(class, Default::default()),
+                Coherence::Isotropic {
+                    track_spacing_m: car.track_width_m(),
+                    waviness: 2.0,
+                },
+                DEFAULT_BAND_CPM,
+            )
+            .map_err(|e| bad("--class", e))?;
+            let length = reach.clamp(MIN_SYNTH_M, MAX_SYNTH_M);
+            let opts = SynthesisOptions::new(length, dx, a.seed);
+            let p = synth::synthesize(&road, &opts).map_err(|e| bad("--dx-m", reason(e)))?;
+            (
+                p,
+                RoadSource::Synth {
+                    class,
+                    seed: a.seed,
+                },
+                true,
+                Some(road),
+            )
+        }
+        (None, None) => return Err(UserError("give --road FILE or --class".into())),
+    };
+
+    // Step.
+    let (v_lo, v_hi) = speed.speed_range();
+    let h = match a.step_s {
+        Some(h) => positive("--step-s", h)?,
+        None => ridespec::time::default_step(&model, profile.dx_m, v_hi)?,
+    };
+    let steps = (duration / h).ceil();
+    if steps > 1e11 {
+        return Err(bad(
+            "--step-s",
+            format!("{steps:e} steps is more than one run takes; use a larger step"),
+        ));
+    }
+
+    let static_q = ridespec::statics::static_equilibrium(&model)?;
+    let points = [outputs::default_seat()];
+    let rows = outputs::catalogue(&car, &static_q, &points);
+    let sampler = RoadSampler::new(&model, &profile, periodic)?;
+    let mut drive = Drive::new(&model, &rows, sampler, &speed, h, stop).map_err(|e| match e {
+        ridespec::Error::InvalidParameter { key, reason } if key == "speed_profile" => {
+            speed_name(ridespec::Error::InvalidParameter { key, reason })
+        }
+        other => UserError(other.to_string()),
+    })?;
+
+    // Spectral estimates: at the constant speed, or tabulated over the profile's speeds.
+    let spectral: Option<Vec<f64>> = match (&speed, &road_spectrum) {
+        (SpeedProfile::Constant(v), Some(road)) if *v >= QS_MIN_SPEED => Some(
+            ridespec::drive::spectral_rms(&car, a.vehicle.formulation, road, &points, &[*v])?
+                .swap_remove(0),
+        ),
+        _ => None,
+    };
+    let qs = match (&speed, &road_spectrum) {
+        (SpeedProfile::Constant(_), _) | (_, None) => None,
+        (_, Some(road)) if v_hi >= QS_MIN_SPEED => Some(QuasiStationary::new(
+            &car,
+            a.vehicle.formulation,
+            road,
+            &points,
+            (v_lo.max(QS_MIN_SPEED), v_hi),
+            QS_SPEEDS,
+        )?),
+        _ => None,
+    };
+
+    // Running RMS: blocks of a twentieth of the window.
+    let blocks = 20usize;
+    let block_len = ((window_s / h / blocks as f64).round() as usize).max(1);
+    if !constant && (block_len * blocks) as f64 * h > duration {
+        return Err(bad(
+            "--window-s",
+            format!("the running-RMS window {window_s} s is longer than the run ({duration:.3} s)"),
+        ));
+    }
+
+    // Everything is checked: write.
+    let dir = OutDir::create(&a.out)?;
+    let mut time_csv = AtomicStream::create(&dir.path().join("time.csv"))?;
+    let mut header = String::from("time_s,distance_m,speed_mps");
+    for r in &rows {
+        header.push(',');
+        header.push_str(&r.name);
+    }
+    for i in &model.inputs {
+        header.push_str(&format!(",{}_m", i.name));
+    }
+    header.push('\n');
+    time_csv.write_str(&header)?;
+    let mut running_csv = if constant {
+        None
+    } else {
+        let mut s = AtomicStream::create(&dir.path().join("running_rms.csv"))?;
+        let mut head = String::from("time_s,distance_m,speed_mps");
+        for r in &rows {
+            let (base, suffix) = split_unit(&r.name, &r.unit);
+            head.push_str(&format!(
+                ",{base}_running_rms{suffix},{base}_qs_rms{suffix}"
+            ));
+        }
+        head.push('\n');
+        s.write_str(&head)?;
+        Some(s)
+    };
+
+    let bar = if !a.quiet && std::io::stderr().is_terminal() && drive.steps() > 200_000 {
+        let pb = indicatif::ProgressBar::new(drive.steps());
+        pb.set_style(
+            indicatif::ProgressStyle::with_template(
+                "simulate [{bar:30}] {percent}% {elapsed} (eta {eta})",
+            )
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
+            .progress_chars("=> "),
+        );
+        pb
+    } else {
+        indicatif::ProgressBar::hidden()
+    };
+
+    let mut stats = TimeStats::new(rows.len(), h);
+    let mut running = RunningRms::new(rows.len(), block_len, blocks)?;
+    // Kinematics at each block end, to place each window at its centre.
+    let mut block_ends: std::collections::VecDeque<(f64, f64, f64)> =
+        std::collections::VecDeque::with_capacity(blocks + 1);
+    let mut line = String::with_capacity(64 * (rows.len() + 8));
+    let mut io_error: Option<UserError> = None;
+    let mut written: u64 = 0;
+    let mut windows: u64 = 0;
+    let every = a.every;
+    drive.run(|s| {
+        stats.push(s.outputs);
+        if s.index % every == 0 {
+            line.clear();
+            num(&mut line, s.time_s);
+            line.push(',');
+            num(&mut line, s.distance_m);
+            line.push(',');
+            num(&mut line, s.speed_mps);
+            for &y in s.outputs.iter().chain(s.inputs_m) {
+                line.push(',');
+                num(&mut line, y);
+            }
+            line.push('\n');
+            if let Err(e) = time_csv.write_str(&line) {
+                io_error = Some(e);
+                return false;
+            }
+            written += 1;
+        }
+        if let Some(csv) = running_csv.as_mut() {
+            if s.index > 0 {
+                let full = running.push(s.outputs);
+                if running.block_done() {
+                    block_ends.push_back((s.time_s, s.distance_m, s.speed_mps));
+                    if block_ends.len() > blocks / 2 + 1 {
+                        block_ends.pop_front();
+                    }
+                }
+                if let Some(rms) = full {
+                    // The window is the last `blocks` blocks; its centre is the end of the
+                    // block `blocks/2` back.
+                    let (t, x, v) = block_ends[0];
+                    let est = qs.as_ref().and_then(|q| q.rms_at(v));
+                    line.clear();
+                    num(&mut line, t);
+                    line.push(',');
+                    num(&mut line, x);
+                    line.push(',');
+                    num(&mut line, v);
+                    for (i, r) in rms.iter().enumerate() {
+                        line.push(',');
+                        num(&mut line, *r);
+                        line.push(',');
+                        if let Some(e) = &est {
+                            num(&mut line, e[i]);
+                        }
+                    }
+                    line.push('\n');
+                    if let Err(e) = csv.write_str(&line) {
+                        io_error = Some(e);
+                        return false;
+                    }
+                    windows += 1;
+                }
+            }
+        }
+        if s.index & 0xffff == 0 {
+            bar.set_position(s.index);
+        }
+        true
+    })?;
+    bar.finish_and_clear();
+    if let Some(e) = io_error {
+        return Err(e);
+    }
+    time_csv.finish()?;
+    let mut files = vec!["time.csv".to_string()];
+    if let Some(csv) = running_csv {
+        csv.finish()?;
+        files.push("running_rms.csv".into());
+    }
+
+    // time_stats.csv.
+    let st = stats.finish();
+    let mut s = String::from("quantity,unit,mean,rms,std,peak,crest_factor,vdv");
+    if spectral.is_some() {
+        s.push_str(",spectral_rms,ratio");
+    }
+    s.push('\n');
+    for (i, (r, q)) in rows.iter().zip(&st).enumerate() {
+        s.push_str(&format!("{},{}", r.name, r.unit));
+        for x in [q.mean, q.rms, q.std, q.peak, q.crest_factor, q.vdv] {
+            s.push(',');
+            num(&mut s, x);
+        }
+        if let Some(sp) = &spectral {
+            s.push(',');
+            num(&mut s, sp[i]);
+            s.push(',');
+            num(&mut s, if sp[i] > 0.0 { q.std / sp[i] } else { f64::NAN });
+        }
+        s.push('\n');
+    }
+    dir.write("time_stats.csv", &[s])?;
+    files.push("time_stats.csv".into());
+    files.push("simulate.json".into());
+
+    let road_json = match &source {
+        RoadSource::File { path, sha256 } => serde_json::json!({
+            "kind": "profile",
+            "path": path.display().to_string(),
+            "sha256": sha256,
+            "samples": profile.len(),
+            "dx_m": profile.dx_m,
+            "length_m": profile.length_m(),
+            "single_track": profile.single_track,
+            "spectral_estimate": if road_spectrum.is_some() { "Welch auto- and cross-spectra of the profile (as `ridespec study` with `[road] profile`)" } else { "none: the profile is too short for a Welch estimate" },
+        }),
+        RoadSource::Synth { class, seed } => serde_json::json!({
+            "kind": "synthesised",
+            "iso8608_class": class.letter().to_string(),
+            "bound": "mean",
+            "coherence": "isotropic",
+            "band_cpm": [DEFAULT_BAND_CPM.0, DEFAULT_BAND_CPM.1],
+            "seed": seed,
+            "dx_m": profile.dx_m,
+            "period_m": profile.len() as f64 * profile.dx_m,
+            "periodic": true,
+            "spectral_estimate": "the class PSD and isotropic coherence it was synthesised from",
+        }),
+    };
+    let speed_json = match &speed {
+        SpeedProfile::Constant(v) => serde_json::json!({"kind": "constant", "speed_mps": v}),
+        SpeedProfile::Time { time_s, .. } => serde_json::json!({
+            "kind": "time", "file": a.speed_profile.as_ref().map(|p| p.display().to_string()),
+            "rows": time_s.len(), "min_mps": v_lo, "max_mps": v_hi,
+        }),
+        SpeedProfile::Distance { distance_m, .. } => serde_json::json!({
+            "kind": "distance", "file": a.speed_profile.as_ref().map(|p| p.display().to_string()),
+            "rows": distance_m.len(), "min_mps": v_lo, "max_mps": v_hi,
+        }),
+    };
+    let json = serde_json::json!({
+        "ridespec_version": env!("CARGO_PKG_VERSION"),
+        "command": std::env::args().skip(1).collect::<Vec<_>>(),
+        "vehicle": a.vehicle.vehicle,
+        "battery": {"e_m": car.battery.e_m, "f_m": car.battery.f_m, "mass_kg": car.battery.mass_kg},
+        "formulation": a.vehicle.formulation.name(),
+        "road": road_json,
+        "speed": speed_json,
+        "time_step_s": h,
+        "steps": drive.steps(),
+        "duration_s": drive.steps() as f64 * h,
+        "distance_m": reach,
+        "samples_written": written,
+        "write_every": every,
+        "running_rms": if constant { serde_json::Value::Null } else { serde_json::json!({
+            "window_s": (block_len * blocks) as f64 * h,
+            "windows": windows,
+            "rows_at": "window centre",
+            "quasi_stationary": "spectral RMS at the speed of the window centre, linear in mean square between tabulated speeds",
+        })},
+        "conventions": {
+            "outputs": "about static equilibrium (add static.csv-style δ_st for absolute values)",
+            "distance_m": "front-axle position from the profile's first sample; rear axle at distance − wheelbase",
+            "initial_state": "static equilibrium plus the quasi-static response K⁻¹F_k·u(0), at rest",
+            "inputs": "road elevation under each tyre, linear interpolation of the profile",
+            "vdv": "(∫ y⁴ dt)^(1/4), unweighted, in unit·s^(1/4)",
+            "ratio": "std / spectral_rms (the spectral estimate is about the mean)",
+        },
+        "files": files,
+    });
+    dir.write(
+        "simulate.json",
+        &[serde_json::to_string_pretty(&json).unwrap_or_default()],
+    )?;
+
+    if !a.quiet {
+        crate::emit(&summary(
+            &rows,
+            &st,
+            spectral.as_deref(),
+            &speed,
+            h,
+            drive.steps(),
+            reach,
+            &files,
+            &dir,
+            t0,
+        ));
+    }
+    Ok(())
+}
+
+/// The Welch estimate of a measured profile's spectra, as a study on that profile uses them;
+/// `None` when the profile is too short.
+fn welch_spectrum(p: &Profile) -> Option<RoadSpectrum> {
+    let opts = ridespec::road::welch::WelchOptions {
+        segment_m: config::STUDY_SEGMENT_M.min(p.length_m() / 4.0),
+        overlap: 0.5,
+        ..Default::default()
+    };
+    let est = ridespec::road::welch::welch(p, &opts).ok()?;
+    let mut road = est.to_road_spectrum(DEFAULT_BAND_CPM).ok()?;
+    if p.single_track {
+        road.coherence = Coherence::Identical;
+    }
+    Some(road)
+}
+
+fn reason(e: ridespec::Error) -> String {
+    match e {
+        ridespec::Error::InvalidParameter { reason, .. } => reason,
+        other => other.to_string(),
+    }
+}
+
+/// `heave_m` → (`heave`, `_m`); a name without a unit suffix keeps an empty suffix.
+fn split_unit(name: &str, unit: &str) -> (String, String) {
+    let base = output::base_name(name, unit);
+    let suffix = name[base.len()..].to_string();
+    (base, suffix)
+}
+
+#[allow(clippy::too_many_arguments)]
+fn summary(
+    rows: &[ridespec::model::OutputRow],
+    st: &[ridespec::drive::QuantityTimeStats],
+    spectral: Option<&[f64]>,
+    speed: &SpeedProfile,
+    h: f64,
+    steps: u64,
+    reach: f64,
+    files: &[String],
+    dir: &OutDir,
+    t0: Instant,
+) -> String {
+    let shown = [
+        "heave_m",
+        "roll_rad",
+        "pitch_rad",
+        "heave_acc_m_s2",
+        "battery_acc_m_s2",
+        "seat_acc_m_s2",
+        "suspension_travel_fl_m",
+        "tyre_force_fl_n",
+    ];
+    let mut head = vec!["quantity", "unit", "rms", "peak", "crest", "vdv"];
+    if spectral.is_some() {
+        head.extend(["spectral rms", "ratio"]);
+    }
+    let mut left = vec![false; head.len()];
+    left[0] = true;
+    left[1] = true;
+    let mut t = Table::new(&head, &left);
+    for (i, r) in rows.iter().enumerate() {
+        if !shown.contains(&r.name.as_str()) {
+            continue;
+        }
+        let q = &st[i];
+        let mut cells = vec![
+            r.name.clone(),
+            r.unit.clone(),
+            format!("{:.4e}", q.rms),
+            format!("{:.4e}", q.peak),
+            format!("{:.2}", q.crest_factor),
+            format!("{:.4e}", q.vdv),
+        ];
+        if let Some(sp) = spectral {
+            cells.push(format!("{:.4e}", sp[i]));
+            cells.push(format!("{:.3}", q.std / sp[i]));
+        }
+        t.row(cells);
+    }
+    let sp = match speed {
+        SpeedProfile::Constant(v) => format!("{v} m/s"),
+        _ => {
+            let (lo, hi) = speed.speed_range();
+            format!("speed profile {lo}–{hi} m/s")
+        }
+    };
+    format!(
+        "Simulated {:.3} s ({steps} steps of {h:e} s, {sp}), front axle to {reach:.1} m; values about static equilibrium\n\n{}\nWrote {} to {}/ in {:.0} ms\n",
+        steps as f64 * h,
+        t.render(),
+        files.join(" "),
+        dir.path().display(),
+        t0.elapsed().as_secs_f64() * 1e3
+    )
+}
