@@ -54,33 +54,33 @@ pub(crate) struct SimulateArgs {
     #[arg(long, default_value_t = 1)]
     seed: u64,
     /// Sample spacing of the synthesised road, m.
-    #[arg(long, default_value_t = 0.05)]
+    #[arg(long, default_value_t = 0.05, allow_hyphen_values = true)]
     dx_m: f64,
     /// ERD channel order when the labels do not name the sides.
     #[arg(long, value_enum, default_value = "left-right")]
     channels: Channels,
     /// Constant speed, m/s.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     speed_mps: Option<f64>,
     /// Speed profile CSV: header `time_s,speed_mps` or `distance_m,speed_mps`, linear between
     /// rows, end speeds held.
     #[arg(long, value_name = "FILE")]
     speed_profile: Option<PathBuf>,
     /// Simulated time, s.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     duration_s: Option<f64>,
     /// Distance for the front axle to travel, m.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     distance_m: Option<f64>,
     /// Time step, s. Default: from the highest natural frequency (20 steps per period) and the
     /// road spacing (a whole number of steps per sample at the top speed).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     step_s: Option<f64>,
     /// Write every N-th sample to time.csv (statistics use every sample).
     #[arg(long, default_value_t = 1)]
     every: u64,
     /// Window of the running RMS (speed profiles), s.
-    #[arg(long, default_value_t = 10.0)]
+    #[arg(long, default_value_t = 10.0, allow_hyphen_values = true)]
     window_s: f64,
     /// Output directory (created if missing).
     #[arg(long, short, default_value = "sim")]

@@ -37,6 +37,7 @@ mod battery_test;
 mod init;
 mod quick;
 mod road;
+mod simulate;
 mod study;
 
 /// A temporary directory that is removed when the test ends.
