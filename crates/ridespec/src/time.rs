@@ -70,6 +70,25 @@
 //! ```
 //!
 //! (`A21`, `A22`, `B2` the lower blocks of `A` and `B`).
+//!
+//! ## One product per step
+//!
+//! With `O = [O_x | O_u]` the output matrix above (rows acting on `[x_{k+1}; u_k; u_{k+1}]`)
+//! and `x_{k+1} = T z'`, `z' = [x_k; u_k; u_{k+1}]`, the outputs at `k+1` are
+//! `(O_x T + [0 | O_u]) z'`. [`Simulator::step`] therefore does a single product of the stacked
+//! matrix `S = [T; O_x T + [0 | O_u]]` with `z'`, which gives the new state and every output at
+//! once. `S` is stored in blocks of 32 rows, each block column by column, so that 32
+//! accumulators stay in SIMD registers across the columns; on x86-64 CPUs with AVX2 and FMA
+//! (detected at run time) the same loop runs compiled for them. For the 7-DoF car with all 39
+//! catalogue quantities that is 22 columns × 64 rows per step, about 8 million steps per second
+//! on one core (`cargo bench -p ridespec --bench simulate`).
+//!
+//! ## Driving it
+//!
+//! [`Simulator::step`] takes one input sample, [`Simulator::step_many`] a slice of samples
+//! (row-major, for array front ends), [`Simulator::run`] any iterator of samples and yields the
+//! outputs; [`simulate`] collects whole series. [`crate::drive`] drives the model over a road
+//! profile at a constant or changing speed.
 
 use crate::error::{self, Error, Result};
 use crate::linalg::{self, Matrix};
@@ -229,9 +248,9 @@ pub fn static_outputs(model: &LinearModel, outputs: &[OutputRow]) -> Result<Vec<
 
 /// Steps the discretised model and evaluates output rows; the hot loop allocates nothing.
 ///
-/// Internally it keeps one contiguous work vector `z = [x_k; u_{k−1}; u_k]`. A step is one
-/// matrix–vector product with the transition `T = [Φ | Γ0 | Γ1]` applied to `[x_k; u_k; u_{k+1}]`
-/// and one dot product per output row with `[x_{k+1}; u_k; u_{k+1}]` (see the module docs).
+/// Internally it keeps one contiguous work vector `z = [x_k; u_{k−1}; u_k]`. A step shifts the
+/// new input in and does one product of the stacked matrix `[T; O_x T + [0 | O_u]]` with
+/// `[x_k; u_k; u_{k+1}]`, which yields `x_{k+1}` and every output at `k+1` (see the module docs).
 #[derive(Debug, Clone)]
 pub struct Simulator {
     h: f64,
