@@ -974,3 +974,71 @@ impl QuasiStationary {
         )
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::{Formulation, FullCar};
+
+    /// The block-wise running RMS against a brute-force mean over the last `blocks·block_len`
+    /// samples; relative tolerance 1e-12.
+    #[test]
+    fn running_rms_matches_brute_force_window() {
+        let (block, blocks) = (7, 5);
+        let mut r = RunningRms::new(2, block, blocks).unwrap();
+        let y: Vec<[f64; 2]> = (0..400)
+            .map(|k| {
+                let t = k as f64;
+                [(0.37 * t).sin() + 0.1, (0.05 * t).cos() * t]
+            })
+            .collect();
+        let mut seen = 0;
+        for (k, s) in y.iter().enumerate() {
+            if let Some(rms) = r.push(s) {
+                seen += 1;
+                assert!(r.block_done());
+                assert_eq!((k + 1) % block, 0);
+                let w = &y[k + 1 - block * blocks..=k];
+                for i in 0..2 {
+                    let ms: f64 = w.iter().map(|v| v[i] * v[i]).sum::<f64>() / w.len() as f64;
+                    assert!((rms[i] - ms.sqrt()).abs() <= 1e-12 * ms.sqrt(), "{k} {i}");
+                }
+            }
+        }
+        assert_eq!(seen, 400 / block - blocks + 1);
+        assert!(RunningRms::new(1, 0, 3).is_err());
+    }
+
+    /// Inputs at the model's own offsets: front at x, rear a wheelbase behind, on their tracks;
+    /// a periodic profile wraps, a measured one holds its first sample before the start.
+    #[test]
+    fn road_sampler_offsets_and_ends() {
+        let car = FullCar::paper_ev();
+        let model = car.linear_model(Formulation::Consistent).unwrap();
+        let dx = 0.1;
+        let n = 100;
+        let right: Vec<f64> = (0..n).map(|i| i as f64).collect();
+        let left: Vec<f64> = (0..n).map(|i| -(i as f64)).collect();
+        let p = Profile::two_track(dx, right, left).unwrap();
+        let s = RoadSampler::new(&model, &p, false).unwrap();
+        assert!((s.wheelbase_m() - car.wheelbase_m()).abs() < 1e-12);
+        let mut u = [0.0; 4];
+        s.inputs_at(5.05, &mut u);
+        // FR, FL at 5.05 m = sample 50.5; RR, RL at 1.95 m = sample 19.5.
+        let expect = [50.5, -50.5, 19.5, -19.5];
+        for (a, b) in u.iter().zip(expect) {
+            assert!((a - b).abs() < 1e-9, "{u:?}");
+        }
+        s.inputs_at(1.0, &mut u);
+        assert_eq!((u[2], u[3]), (0.0, 0.0), "flat lead-in");
+        let w = RoadSampler::new(&model, &p, true).unwrap();
+        // Period 10 m: the rear at 1.0 − 3.1 = −2.1 m reads 7.9 m = sample 79.
+        w.inputs_at(1.0, &mut u);
+        assert!(
+            (u[2] - 79.0).abs() < 1e-9 && (u[3] + 79.0).abs() < 1e-9,
+            "{u:?}"
+        );
+        // Between the last sample and the first one again.
+        assert!((w.elevation(Track::Right, 9.95) - 49.5).abs() < 1e-9);
+    }
+}

@@ -544,7 +544,7 @@ impl Simulator {
     /// outputs after each step. The slice form suits array front ends (NumPy and the like).
     pub fn step_many(&mut self, inputs: &[f64], outputs: &mut [f64]) -> Result<()> {
         let (m, r) = (self.m, self.r);
-        if m == 0 || inputs.len() % m != 0 {
+        if m == 0 || inputs.len() / m * m != inputs.len() {
             return Err(Error::invalid(
                 "inputs",
                 format!("the input slice must hold whole samples of {m} values"),
@@ -1330,6 +1330,56 @@ mod tests {
         ] {
             assert!(v.abs() < 1e-10 * f_scale, "{what} imbalance {v:e}");
         }
+    }
+
+    /// `step_many` (slices), `run` (iterator) and `step` give the same outputs, and the portable
+    /// kernel agrees with the AVX2/FMA one (when the CPU has it) to rounding: 1e-12 of each
+    /// output's largest value over the run.
+    #[test]
+    fn slice_iterator_and_portable_paths_agree() {
+        use crate::model::full_car::outputs;
+        let car = FullCar::paper_ev().with_battery_at(0.3, -0.2);
+        let model = car.linear_model(Formulation::Consistent).unwrap();
+        let q = crate::statics::static_equilibrium(&model).unwrap();
+        let rows = outputs::catalogue(&car, &q, &[outputs::default_seat()]);
+        let r = rows.len();
+        let mut rng = Rng(5);
+        let k = 500;
+        let u: Vec<f64> = (0..4 * k).map(|_| 0.01 * rng.sym()).collect();
+        let mut a = Simulator::new(&model, 1e-3, &rows).unwrap();
+        let mut by_step = vec![0.0; k * r];
+        for (uk, yk) in u.chunks_exact(4).zip(by_step.chunks_exact_mut(r)) {
+            a.step(uk, yk).unwrap();
+        }
+        let mut b = Simulator::new(&model, 1e-3, &rows).unwrap();
+        let mut by_slice = vec![0.0; k * r];
+        b.step_many(&u, &mut by_slice).unwrap();
+        assert_eq!(by_step, by_slice);
+        let mut c = Simulator::new(&model, 1e-3, &rows).unwrap();
+        let by_iter: Vec<f64> = c
+            .run(u.chunks_exact(4))
+            .collect::<Result<Vec<_>>>()
+            .unwrap()
+            .concat();
+        assert_eq!(by_step, by_iter);
+        let mut d = Simulator::new(&model, 1e-3, &rows).unwrap();
+        d.wide = false;
+        let mut portable = vec![0.0; k * r];
+        d.step_many(&u, &mut portable).unwrap();
+        for i in 0..r {
+            let col = |v: &[f64]| -> Vec<f64> { v.iter().skip(i).step_by(r).copied().collect() };
+            let (x, y) = (col(&by_step), col(&portable));
+            let scale = max_abs(&x).max(1e-300);
+            assert!(max_diff(&x, &y) <= 1e-12 * scale, "{}", rows[i].name);
+        }
+        assert!(matches!(
+            b.step_many(&u[..7], &mut by_slice[..r]),
+            Err(Error::InvalidParameter { .. })
+        ));
+        assert!(matches!(
+            b.step_many(&u[..8], &mut by_slice[..r]),
+            Err(Error::Length { .. })
+        ));
     }
 
     #[test]
