@@ -22,6 +22,33 @@ use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::time::Instant;
 
+/// The examples and file list of `ridespec simulate --help`.
+pub(crate) const AFTER_HELP: &str = "\
+Examples:
+  ridespec simulate --class B --speed-mps 20 --duration-s 60 --out sim
+  ridespec simulate --road examples/roads/class_b_2km.erd --battery 0.3,-0.2 --speed-mps 25 \\
+      --distance-m 1900 --out sim
+  ridespec simulate --class A --speed-profile ramp.csv --duration-s 80 --window-s 10 --out sim
+  ridespec simulate --class C --speed-mps 30 --duration-s 3600 --every 100 --out long
+
+The speed profile is a CSV with the header `time_s,speed_mps` or `distance_m,speed_mps`
+(linear between rows, end speeds held). The front axle starts at the profile's first sample,
+the rear axle runs the wheelbase behind it (on a flat lead-in for a measured profile; a
+synthesised profile is periodic and wraps around). The model starts at static equilibrium plus
+the quasi-static response to the first road sample, at rest. Outputs are about static
+equilibrium.
+
+Files written to --out:
+  time.csv          time_s,distance_m,speed_mps, every catalogue quantity, the road inputs u_*_m
+  time_stats.csv    quantity,unit,mean,rms,std,peak,crest_factor,vdv, and at a constant speed
+                    spectral_rms,ratio (ratio = std / spectral RMS for the same road spectrum)
+  running_rms.csv   speed profiles: time_s,distance_m,speed_mps (window centre), then per
+                    quantity <name>_running_rms<unit> and <name>_qs_rms<unit> (spectral RMS at
+                    the instantaneous speed)
+  simulate.json     inputs, step, conventions
+The spectral estimate uses the class PSD of a synthesised road, or the Welch spectra of a
+measured profile (as `ridespec study` does with `[road] profile`).";
+
 /// Longest synthesised road, m: longer runs wrap around its period.
 pub const MAX_SYNTH_M: f64 = 20_000.0;
 
