@@ -77,11 +77,12 @@
 //! and `x_{k+1} = T z'`, `z' = [x_k; u_k; u_{k+1}]`, the outputs at `k+1` are
 //! `(O_x T + [0 | O_u]) z'`. [`Simulator::step`] therefore does a single product of the stacked
 //! matrix `S = [T; O_x T + [0 | O_u]]` with `z'`, which gives the new state and every output at
-//! once. `S` is stored in blocks of 32 rows, each block column by column, so that 32
-//! accumulators stay in SIMD registers across the columns; on x86-64 CPUs with AVX2 and FMA
-//! (detected at run time) the same loop runs compiled for them. For the 7-DoF car with all 39
-//! catalogue quantities that is 22 columns × 64 rows per step, about 8 million steps per second
-//! on one core (`cargo bench -p ridespec --bench simulate`).
+//! once. `S` is stored in blocks of 8 rows, each block column by column, so that a block's 8
+//! accumulators stay in two SIMD registers across the columns (and the padding is at most 7
+//! rows); on x86-64 CPUs with AVX2 and FMA (detected at run time) the same loop runs compiled
+//! for them. For the 7-DoF car with all 39 catalogue quantities that is 22 columns × 56 rows per
+//! step, about 8 million steps per second on one quiet core
+//! (`cargo bench -p ridespec --bench simulate`).
 //!
 //! ## Driving it
 //!
@@ -616,8 +617,8 @@ fn has_avx2_fma() -> bool {
     }
 }
 
-/// Rows per block of the stacked step matrix: 8 AVX registers of accumulators.
-const BLOCK: usize = 32;
+/// Rows per block of the stacked step matrix: two AVX registers of accumulators.
+const BLOCK: usize = 8;
 
 /// The data of one step, borrowed from the [`Simulator`].
 struct StepKernel<'a> {
