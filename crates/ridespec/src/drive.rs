@@ -634,9 +634,11 @@ impl<'a> Drive<'a> {
             ));
         }
         let steps = steps as u64;
-        // The distance the run reaches must be on the road.
+        // The distance the run reaches must be on the road. The last step may end up to one
+        // step past the requested end (the step count is rounded up); past the profile's end
+        // a non-periodic road reads its last elevation.
         let mut k = speed.kinematics();
-        k.advance_to(steps as f64 * h);
+        k.advance_to(duration);
         let reach = k.distance_m();
         if reach > road.max_distance_m() * (1.0 + 1e-12) + 1e-9 {
             return Err(Error::invalid(

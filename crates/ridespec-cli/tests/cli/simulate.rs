@@ -293,3 +293,23 @@ clitest!(
         let _ = cmd;
     }
 );
+
+clitest!(
+    /// A vehicle file with a bad value: the file, line:column and key, nothing written.
+    simulate_bad_vehicle_file,
+    |dir, cmd| {
+        dir.write(
+            "car.toml",
+            "[vehicle]\npreset = \"paper-ev\"\nbody_mass_kg = -1.0\n",
+        );
+        let err = fails(
+            &dir,
+            &["--vehicle", "car.toml", "--class", "A", "--speed-mps", "10", "--duration-s", "5"],
+        );
+        assert!(
+            err.contains("car.toml:3:16") && err.contains("vehicle.body_mass_kg"),
+            "{err}"
+        );
+        let _ = cmd;
+    }
+);
