@@ -81,8 +81,8 @@
 //! accumulators stay in two SIMD registers across the columns (and the padding is at most 7
 //! rows); on x86-64 CPUs with AVX2 and FMA (detected at run time) the same loop runs compiled
 //! for them. For the 7-DoF car with all 39 catalogue quantities that is 22 columns × 56 rows per
-//! step, about 8 million steps per second on one quiet core
-//! (`cargo bench -p ridespec --bench simulate`).
+//! step: 6–8 million steps per second on one core of the development machine, depending on its
+//! load (`cargo bench -p ridespec --bench simulate`).
 //!
 //! ## Driving it
 //!
