@@ -3,6 +3,7 @@
 mod config;
 mod output;
 mod road_cmd;
+mod simulate_cmd;
 mod table;
 mod template;
 
@@ -28,6 +29,10 @@ Examples:
   ridespec road synth --class B --out b.erd   synthesise a two-track class B road
   ridespec road psd b.erd --out road          its Welch spectra and ISO 8608 class
   ridespec road iri b.erd                     its IRI per track and per 100 m
+  ridespec simulate --class B --speed-mps 20 --duration-s 60 --out sim
+                                              time histories over a synthesised class B road
+  ridespec simulate --road b.erd --speed-profile ramp.csv --distance-m 1500 --out sim
+                                              the same while speeding up, with the running RMS
 
 Conventions (SPEC §1): ISO 8855 axes, x forward, y left, z up; roll right side down positive,
 pitch nose down positive; corners 1 FR, 2 FL, 3 RR, 4 RL; one-sided PSDs in Hz.";
@@ -138,6 +143,10 @@ Examples:
     /// Road profiles: spectra and ISO 8608 class, synthesis, IRI.
     #[command(subcommand)]
     Road(RoadCommand),
+    /// Drive the vehicle over a road profile at a constant speed or along a speed profile:
+    /// time histories, statistics, and the spectral estimate beside them.
+    #[command(after_help = simulate_cmd::AFTER_HELP)]
+    Simulate(simulate_cmd::SimulateArgs),
 }
 
 #[derive(Subcommand)]
@@ -301,6 +310,7 @@ fn run(cli: Cli) -> Result<(), UserError> {
             points,
             out,
         } => run_frf(&vehicle, freqs, points, out),
+        Command::Simulate(args) => simulate_cmd::run(&args),
         Command::Road(cmd) => {
             let text = match cmd {
                 RoadCommand::Psd {
