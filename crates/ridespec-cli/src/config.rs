@@ -415,6 +415,8 @@ pub struct ProfileInfo {
     pub segments: usize,
     /// Degrees of freedom of each auto-spectrum estimate.
     pub dof: f64,
+    /// The profile itself, for the road figure.
+    pub profile: ridespec::road::Profile,
 }
 
 /// Default Welch segment length for a study road from a profile, m: long enough to resolve the
@@ -541,6 +543,7 @@ impl RoadFile {
             segment_m: est.segment_m(),
             segments: est.segments,
             dof: est.dof,
+            profile: p.clone(),
         };
         Ok((road, info))
     }

@@ -1,7 +1,9 @@
 //! `ridespec`: random-vibration analysis of road vehicles from the command line.
 
 mod config;
+mod figures;
 mod output;
+mod report;
 mod road_cmd;
 mod table;
 mod template;
@@ -53,10 +55,15 @@ Examples:
   ridespec study paper --out results --formulation paper-as-printed
   ridespec study my_study.toml --out results --full-psd
   ridespec study paper --battery-test examples/battery_test/example_profile.csv
+  ridespec study paper --out results --compare-formulations   report both formulations
+  ridespec study paper --out results --no-figures             tables and report only, faster
 
 STUDY is `paper` (the embedded study of SPEC §6) or a TOML file (see `ridespec init`).
 Files written to --out: static.csv modes.csv mode_shapes.csv charpoly.csv frf.csv psd.csv
-rms.csv index.csv comfort.csv stats.csv summary.json, and battery_test.csv with --battery-test.")]
+rms.csv index.csv comfort.csv stats.csv summary.json, and battery_test.csv with --battery-test;
+report.html (self-contained: tables and every figure inline) and figures/*.svg, figures/*.png:
+road, battery_positions, psd_speeds, psd_map, frf_bode, rms_vs_speed, static_rms, index_ranked,
+mode_shapes, and formulations with --compare-formulations.")]
     Study {
         /// `paper` or a study TOML file.
         study: String,
@@ -73,6 +80,15 @@ rms.csv index.csv comfort.csv stats.csv summary.json, and battery_test.csv with 
         /// `freq_hz,psd_g2_per_hz`, log–log interpolated) in octave bands; writes battery_test.csv.
         #[arg(long, value_name = "FILE")]
         battery_test: Option<PathBuf>,
+        /// Skip the figures (report.html is still written, with its tables).
+        #[arg(long)]
+        no_figures: bool,
+        /// Figure files to write under figures/ (report.html always inlines the SVGs).
+        #[arg(long, value_enum, default_value = "both", value_name = "FORMAT")]
+        figures: figures::Formats,
+        /// Also run the study under the other formulation and report the differences.
+        #[arg(long)]
+        compare_formulations: bool,
         /// Print nothing but errors.
         #[arg(long, short)]
         quiet: bool,
@@ -265,6 +281,9 @@ fn run(cli: Cli) -> Result<(), UserError> {
             formulation,
             full_psd,
             battery_test,
+            no_figures,
+            figures,
+            compare_formulations,
             quiet,
         } => run_study(
             &study,
@@ -272,6 +291,11 @@ fn run(cli: Cli) -> Result<(), UserError> {
             formulation,
             full_psd,
             battery_test.as_deref(),
+            report::Options {
+                figures: !no_figures,
+                formats: figures,
+                compare: compare_formulations,
+            },
             quiet,
         ),
         Command::Init { out, force } => {
@@ -557,6 +581,7 @@ fn run_study(
     formulation: Option<Formulation>,
     full_psd: bool,
     battery_test: Option<&Path>,
+    report_opts: report::Options,
     quiet: bool,
 ) -> Result<(), UserError> {
     let t0 = Instant::now();
@@ -660,6 +685,18 @@ fn run_study(
     };
     for w in writes {
         w?;
+    }
+    let tr = Instant::now();
+    names.extend(report::write(
+        dir.path(),
+        &study,
+        profile.as_ref(),
+        &result,
+        report_opts,
+    )?);
+    let report_ms = tr.elapsed().as_secs_f64() * 1e3;
+    if std::env::var_os("RIDESPEC_TIMINGS").is_some() {
+        eprintln!("timings: figures and report {report_ms:.1} ms");
     }
     if std::env::var_os("RIDESPEC_TIMINGS").is_some() {
         eprintln!(

@@ -45,6 +45,23 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), UserError> {
     write_parts_atomic(path, &[String::from_utf8_lossy(bytes).into_owned()])
 }
 
+/// Writes raw bytes (a PNG, say) to `path` through a temporary sibling and a rename.
+pub fn write_bytes_atomic(path: &Path, bytes: &[u8]) -> Result<(), UserError> {
+    let dir = path
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    let name = path
+        .file_name()
+        .map_or("out".into(), |n| n.to_string_lossy().into_owned());
+    let tmp = dir.join(format!(".{name}.{}.tmp", std::process::id()));
+    if let Err(e) = std::fs::write(&tmp, bytes).and_then(|_| std::fs::rename(&tmp, path)) {
+        let _ = std::fs::remove_file(&tmp);
+        return Err(UserError(format!("{}: cannot write: {e}", path.display())));
+    }
+    Ok(())
+}
+
 /// Writes the concatenation of `parts` to `path` through a temporary sibling and a rename, so
 /// an interrupted run never leaves a half-written file under the final name.
 pub fn write_parts_atomic(path: &Path, parts: &[String]) -> Result<(), UserError> {

@@ -1,0 +1,283 @@
+//! Per-case results: RMS over speed, static equilibrium and RMS, the ranked index, and the
+//! formulation comparison.
+
+use super::common::*;
+use super::{DrawResult, Input};
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use ridespec::study::StudyResult;
+
+fn case_legend(r: &StudyResult) -> Vec<(String, RGBColor)> {
+    r.cases
+        .iter()
+        .enumerate()
+        .map(|(i, c)| (format!("case {}", c.number), colour(i)))
+        .collect()
+}
+
+/// RMS against speed for every case; one panel each for heave, roll, pitch (paper Fig. 8).
+pub fn rms_vs_speed<DB: DrawingBackend>(input: &Input, root: &DrawingArea<DB, Shift>) -> DrawResult
+where
+    DB::ErrorType: 'static,
+{
+    let r = input.result;
+    let root = root.titled(
+        "RMS about static equilibrium against speed, every case",
+        title_font(),
+    )?;
+    let (plots, legend) = root.split_horizontally(root.dim_in_pixel().0 as i32 - 150);
+    side_legend(&legend, "Battery", &case_legend(r))?;
+    let v = &r.speeds_mps;
+    let xr = lin_range(v.iter().copied(), false);
+    for (p, (q, panel)) in BODY.iter().zip(&plots.split_evenly((3, 1))).enumerate() {
+        let Some(col) = r.column(q.column) else {
+            continue;
+        };
+        let y = lin_range(
+            r.cases
+                .iter()
+                .flat_map(|c| c.rms.iter().map(|row| q.scale * row[col])),
+            false,
+        );
+        let mut chart = ChartBuilder::on(panel)
+            .margin(8)
+            .caption(
+                format!("({}) {}", (b'a' + p as u8) as char, q.label),
+                label_font(),
+            )
+            .x_label_area_size(52)
+            .y_label_area_size(100)
+            .build_cartesian_2d(xr.0..xr.1, y.0..y.1)?;
+        chart
+            .configure_mesh()
+            .x_desc("Speed (m/s)")
+            .y_desc(format!("{} RMS ({})", q.label, q.unit))
+            .label_style(tick_font())
+            .axis_desc_style(label_font())
+            .y_label_formatter(&|v| fmt_tick(*v))
+            .light_line_style(RGBColor(235, 235, 235))
+            .draw()?;
+        for (i, c) in r.cases.iter().enumerate() {
+            chart.draw_series(LineSeries::new(
+                v.iter()
+                    .zip(&c.rms)
+                    .map(|(&s, row)| (s, q.scale * row[col])),
+                colour(i).stroke_width(2),
+            ))?;
+        }
+    }
+    Ok(())
+}
+
+/// Grouped bars of one value per case, in a panel of its own.
+fn case_bars<DB: DrawingBackend>(
+    panel: &DrawingArea<DB, Shift>,
+    caption: &str,
+    y_desc: &str,
+    values: &[f64],
+) -> DrawResult
+where
+    DB::ErrorType: 'static,
+{
+    let n = values.len();
+    let y = lin_range(values.iter().copied(), true);
+    let mut chart = ChartBuilder::on(panel)
+        .margin(8)
+        .margin_right(16)
+        .caption(caption, label_font())
+        .x_label_area_size(50)
+        .y_label_area_size(90)
+        .build_cartesian_2d(0.5..n as f64 + 0.5, y.0..y.1)?;
+    chart
+        .configure_mesh()
+        .disable_x_mesh()
+        .x_labels(n)
+        .x_label_formatter(&|x| {
+            let k = x.round();
+            if (x - k).abs() < 1e-6 && k >= 1.0 {
+                format!("{k}")
+            } else {
+                String::new()
+            }
+        })
+        .x_desc("Case")
+        .y_desc(y_desc)
+        .label_style(tick_font())
+        .axis_desc_style(label_font())
+        .y_label_formatter(&|v| fmt_tick(*v))
+        .light_line_style(RGBColor(235, 235, 235))
+        .draw()?;
+    chart.draw_series(values.iter().enumerate().map(|(i, &v)| {
+        let x = (i + 1) as f64;
+        Rectangle::new([(x - 0.35, 0.0), (x + 0.35, v)], colour(i).filled())
+    }))?;
+    Ok(())
+}
+
+fn mean_rms(r: &StudyResult, case: usize, col: usize) -> f64 {
+    let rows = &r.cases[case].rms;
+    rows.iter().map(|row| row[col]).sum::<f64>() / rows.len().max(1) as f64
+}
+
+/// Static equilibrium and mean RMS per case (paper Fig. 9).
+pub fn static_rms<DB: DrawingBackend>(input: &Input, root: &DrawingArea<DB, Shift>) -> DrawResult
+where
+    DB::ErrorType: 'static,
+{
+    let r = input.result;
+    let root = root.titled(
+        "Static equilibrium and RMS (mean over speeds) per case",
+        title_font(),
+    )?;
+    let panels = root.split_evenly((2, 3));
+    for (j, q) in BODY.iter().enumerate() {
+        let stat: Vec<f64> = r.cases.iter().map(|c| q.scale * c.static_q[j]).collect();
+        case_bars(
+            &panels[j],
+            &format!("(a) static {}", q.label.to_lowercase()),
+            &format!("Static {} ({})", q.label.to_lowercase(), q.unit),
+            &stat,
+        )?;
+        if let Some(col) = r.column(q.column) {
+            let rms: Vec<f64> = (0..r.cases.len())
+                .map(|c| q.scale * mean_rms(r, c, col))
+                .collect();
+            case_bars(
+                &panels[3 + j],
+                &format!("(b) {} RMS", q.label.to_lowercase()),
+                &format!("{} RMS ({})", q.label, q.unit),
+                &rms,
+            )?;
+        }
+    }
+    Ok(())
+}
+
+/// The compound vibration index per case, ranked, with each quantity's share (paper Fig. 10).
+pub fn index<DB: DrawingBackend>(input: &Input, root: &DrawingArea<DB, Shift>) -> DrawResult
+where
+    DB::ErrorType: 'static,
+{
+    let r = input.result;
+    let idx = r.index();
+    let root = root.titled(
+        &format!(
+            "Compound vibration index `{}` ({} over speeds), ranked",
+            idx.set,
+            idx.aggregation.name()
+        ),
+        title_font(),
+    )?;
+    let mut order: Vec<usize> = (0..r.cases.len()).collect();
+    order.sort_by(|&a, &b| idx.index[a].total_cmp(&idx.index[b]).then(a.cmp(&b)));
+    let n = order.len();
+    let xmax = idx.index.iter().fold(0.0_f64, |m, &x| m.max(x)).max(1e-9) * 1.18;
+    let labels: Vec<String> = order
+        .iter()
+        .map(|&c| format!("#{} case {}", idx.rank[c], r.cases[c].number))
+        .collect();
+    let mut chart = ChartBuilder::on(&root)
+        .margin(12)
+        .margin_right(30)
+        .x_label_area_size(56)
+        .y_label_area_size(160)
+        .build_cartesian_2d(0.0..xmax, (n as f64 + 0.5)..0.5)?;
+    let shares = [
+        RGBColor(31, 119, 180),
+        RGBColor(255, 127, 14),
+        RGBColor(44, 160, 44),
+        RGBColor(148, 103, 189),
+    ];
+    chart
+        .configure_mesh()
+        .disable_y_mesh()
+        .y_labels(n)
+        .y_label_formatter(&|y| {
+            let k = y.round();
+            if (y - k).abs() < 1e-6 && k >= 1.0 && (k as usize) <= n {
+                labels[k as usize - 1].clone()
+            } else {
+                String::new()
+            }
+        })
+        .x_desc("Index = Σ normalised RMS (x − min)/(max − min)")
+        .y_desc("Rank and case")
+        .label_style(tick_font())
+        .axis_desc_style(label_font())
+        .x_label_formatter(&|v| fmt_tick(*v))
+        .light_line_style(RGBColor(235, 235, 235))
+        .draw()?;
+    for (qi, name) in idx.quantities.iter().enumerate() {
+        let c = shares[qi % shares.len()];
+        chart
+            .draw_series(order.iter().enumerate().map(|(pos, &cs)| {
+                let start: f64 = idx.normalised[cs][..qi].iter().sum();
+                let y = (pos + 1) as f64;
+                Rectangle::new(
+                    [(start, y - 0.36), (start + idx.normalised[cs][qi], y + 0.36)],
+                    c.filled(),
+                )
+            }))?
+            .label(format!("normalised {name}"))
+            .legend(move |(x, y)| Rectangle::new([(x, y - 7), (x + 22, y + 7)], c.filled()));
+    }
+    chart.draw_series(order.iter().enumerate().map(|(pos, &cs)| {
+        Text::new(
+            format!("{:.3}  {}", idx.index[cs], r.cases[cs].case.name),
+            (idx.index[cs] + xmax * 0.01, (pos + 1) as f64 - 0.2),
+            font(16.0),
+        )
+    }))?;
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::LowerRight)
+        .label_font(font(17.0))
+        .background_style(WHITE.mix(0.9))
+        .border_style(RGBColor(180, 180, 180))
+        .draw()?;
+    Ok(())
+}
+
+/// Per case, how much the paper-as-printed equations change the mean RMS against the
+/// consistent ones, percent.
+pub fn formulations<DB: DrawingBackend>(input: &Input, root: &DrawingArea<DB, Shift>) -> DrawResult
+where
+    DB::ErrorType: 'static,
+{
+    let Some(other) = input.compare else {
+        return Ok(());
+    };
+    let (cons, printed) = if input.study.formulation == ridespec::model::Formulation::Consistent {
+        (input.result, other)
+    } else {
+        (other, input.result)
+    };
+    let root = root.titled(
+        "Mean RMS change, paper-as-printed against consistent",
+        title_font(),
+    )?;
+    let panels = root.split_evenly((1, 3));
+    for (q, panel) in BODY.iter().zip(&panels) {
+        let (Some(a), Some(b)) = (cons.column(q.column), printed.column(q.column)) else {
+            continue;
+        };
+        let d: Vec<f64> = (0..cons.cases.len().min(printed.cases.len()))
+            .map(|c| {
+                let x = mean_rms(cons, c, a);
+                let y = mean_rms(printed, c, b);
+                if x != 0.0 {
+                    100.0 * (y - x) / x
+                } else {
+                    0.0
+                }
+            })
+            .collect();
+        case_bars(
+            panel,
+            &format!("{} RMS", q.label),
+            &format!("{} RMS change (%)", q.label),
+            &d,
+        )?;
+    }
+    Ok(())
+}

@@ -1,0 +1,242 @@
+//! Figures of a study, drawn once per backend: SVG (for the report and for editing) and PNG.
+//!
+//! Every figure is a function generic over the plotters backend, so the SVG and the PNG come
+//! from the same drawing code. Text is laid out and rasterised with the DejaVu Sans font the
+//! crate ships (`assets/fonts/`), so the PNGs look the same on any machine; the SVGs name the
+//! same family, and `report.html` embeds it.
+
+mod bars;
+mod car;
+mod common;
+mod road;
+mod spectra;
+
+use crate::config::ProfileInfo;
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use rayon::prelude::*;
+use ridespec::study::{PsdSpeeds, Study, StudyResult};
+
+pub use common::FONT_BYTES;
+
+/// Which files to write for each figure.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Formats {
+    /// SVG only.
+    Svg,
+    /// PNG only.
+    Png,
+    /// SVG and PNG.
+    Both,
+}
+
+/// The figures, in report order.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Kind {
+    Road,
+    BatteryPositions,
+    PsdSpeeds,
+    PsdMap,
+    Frf,
+    RmsVsSpeed,
+    StaticRms,
+    Index,
+    ModeShapes,
+    Formulations,
+}
+
+impl Kind {
+    /// File stem under `figures/` and the element id in the report.
+    pub fn id(self) -> &'static str {
+        match self {
+            Kind::Road => "road",
+            Kind::BatteryPositions => "battery_positions",
+            Kind::PsdSpeeds => "psd_speeds",
+            Kind::PsdMap => "psd_map",
+            Kind::Frf => "frf_bode",
+            Kind::RmsVsSpeed => "rms_vs_speed",
+            Kind::StaticRms => "static_rms",
+            Kind::Index => "index_ranked",
+            Kind::ModeShapes => "mode_shapes",
+            Kind::Formulations => "formulations",
+        }
+    }
+
+    /// Pixel size of the PNG (and the SVG's view box).
+    fn size(self, input: &Input) -> (u32, u32) {
+        match self {
+            Kind::Road if input.profile.is_some() => (1200, 1000),
+            Kind::Road => (1200, 750),
+            Kind::BatteryPositions => (1200, 760),
+            Kind::PsdSpeeds | Kind::PsdMap | Kind::Frf | Kind::RmsVsSpeed => (1200, 1150),
+            Kind::StaticRms => (1200, 800),
+            Kind::Index => (1200, 720),
+            Kind::ModeShapes => (1200, 1150),
+            Kind::Formulations => (1200, 700),
+        }
+    }
+}
+
+/// The speed × frequency response PSD of the first case, for the heat map.
+pub struct PsdMap {
+    /// Speeds, m/s.
+    pub speeds_mps: Vec<f64>,
+    /// Frequencies, Hz.
+    pub freqs_hz: Vec<f64>,
+    /// `[quantity: heave, roll, pitch][speed][freq]`, SI units²/Hz.
+    pub psd: Vec<Vec<Vec<f64>>>,
+}
+
+/// What the figures are drawn from.
+pub struct Input<'a> {
+    pub study: &'a Study,
+    pub result: &'a StudyResult,
+    pub profile: Option<&'a ProfileInfo>,
+    pub map: Option<PsdMap>,
+    /// The same study under the other formulation, with `--compare-formulations`.
+    pub compare: Option<&'a StudyResult>,
+}
+
+/// One rendered figure.
+pub struct Rendered {
+    pub kind: Kind,
+    pub svg: String,
+    pub png: Option<Vec<u8>>,
+}
+
+/// Frequencies of the heat map: log-spaced over the band where the body and wheel resonances
+/// and the road's speed-dependent features show. Fewer columns than the study grid keep the
+/// SVG small; they are still finer than the map's pixels.
+const MAP_POINTS: usize = 72;
+const MAP_BAND_HZ: (f64, f64) = (0.2, 25.0);
+
+impl<'a> Input<'a> {
+    /// Gathers the inputs; computes the speed × frequency map of case 1 (a one-case study on a
+    /// coarse grid, every speed kept).
+    pub fn new(
+        study: &'a Study,
+        result: &'a StudyResult,
+        profile: Option<&'a ProfileInfo>,
+        compare: Option<&'a StudyResult>,
+    ) -> Self {
+        let map = psd_map(study, result);
+        Input {
+            study,
+            result,
+            profile,
+            map,
+            compare,
+        }
+    }
+
+    /// The figures this input supports.
+    pub fn kinds(&self) -> Vec<Kind> {
+        let mut k = vec![
+            Kind::Road,
+            Kind::BatteryPositions,
+            Kind::PsdSpeeds,
+            Kind::PsdMap,
+            Kind::Frf,
+            Kind::RmsVsSpeed,
+            Kind::StaticRms,
+            Kind::Index,
+            Kind::ModeShapes,
+        ];
+        if self.map.is_none() {
+            k.retain(|&x| x != Kind::PsdMap);
+        }
+        if self.compare.is_some() {
+            k.push(Kind::Formulations);
+        }
+        k
+    }
+}
+
+fn psd_map(study: &Study, result: &StudyResult) -> Option<PsdMap> {
+    let case = result.cases.first()?;
+    let mut one = study.clone();
+    one.cases = vec![case.case.clone()];
+    one.report_speeds_mps = study.speeds_mps.clone();
+    one.speed_weights = None;
+    one.outputs = Some(vec![]);
+    one.points = vec![];
+    one.index_sets = vec![ridespec::study::paper_index()];
+    one.grid = ridespec::study::GridSpec {
+        f_min_hz: MAP_BAND_HZ.0,
+        f_max_hz: MAP_BAND_HZ.1,
+        points: MAP_POINTS,
+        spacing: ridespec::frf::Spacing::Log,
+    };
+    one.integration_band_hz = None;
+    let r = one.run(PsdSpeeds::All, &|_| {}).ok()?;
+    let cols: Vec<usize> = ["heave_m", "roll_rad", "pitch_rad"]
+        .iter()
+        .map(|q| r.column(q))
+        .collect::<Option<_>>()?;
+    let c = r.cases.first()?;
+    let psd = cols
+        .iter()
+        .map(|&q| c.psd.iter().map(|(_, p)| p[q].clone()).collect())
+        .collect();
+    Some(PsdMap {
+        speeds_mps: c.psd.iter().map(|(v, _)| *v).collect(),
+        freqs_hz: r.freqs_hz.clone(),
+        psd,
+    })
+}
+
+type DrawResult = Result<(), Box<dyn std::error::Error>>;
+
+fn draw<DB: DrawingBackend>(kind: Kind, input: &Input, root: &DrawingArea<DB, Shift>) -> DrawResult
+where
+    DB::ErrorType: 'static,
+{
+    root.fill(&WHITE)?;
+    match kind {
+        Kind::Road => road::road(input, root),
+        Kind::BatteryPositions => car::battery_positions(input, root),
+        Kind::PsdSpeeds => spectra::psd_speeds(input, root),
+        Kind::PsdMap => spectra::psd_map(input, root),
+        Kind::Frf => spectra::frf(input, root),
+        Kind::RmsVsSpeed => bars::rms_vs_speed(input, root),
+        Kind::StaticRms => bars::static_rms(input, root),
+        Kind::Index => bars::index(input, root),
+        Kind::ModeShapes => car::mode_shapes(input, root),
+        Kind::Formulations => bars::formulations(input, root),
+    }
+}
+
+fn render(kind: Kind, input: &Input, png: bool) -> Result<Rendered, String> {
+    let size = kind.size(input);
+    let fail = |e: Box<dyn std::error::Error>| format!("figure {}: {e}", kind.id());
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
+        draw(kind, input, &root).map_err(fail)?;
+        root.present().map_err(|e| fail(e.into()))?;
+    }
+    let png = if png {
+        let mut rgb = vec![0u8; size.0 as usize * size.1 as usize * 3];
+        {
+            let root = BitMapBackend::with_buffer(&mut rgb, size).into_drawing_area();
+            draw(kind, input, &root).map_err(fail)?;
+            root.present().map_err(|e| fail(e.into()))?;
+        }
+        Some(common::encode_png(&rgb, size).map_err(|e| fail(e.into()))?)
+    } else {
+        None
+    };
+    Ok(Rendered { kind, svg, png })
+}
+
+/// Renders every figure, in parallel. The SVG is always drawn (the report inlines it, whatever
+/// `formats` says about the files); the PNG only when `formats` asks for it.
+pub fn render_all(input: &Input, formats: Formats) -> Result<Vec<Rendered>, String> {
+    common::register_font();
+    let png = formats != Formats::Svg;
+    input
+        .kinds()
+        .par_iter()
+        .map(|&k| render(k, input, png))
+        .collect()
+}

@@ -1,0 +1,349 @@
+//! Response spectra: PSDs at the report speeds, the speed × frequency map, the FRF (Bode).
+
+use super::common::*;
+use super::{DrawResult, Input};
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+/// The band the spectra are drawn over: the body modes (~1–2 Hz), the wheel hop (~10 Hz) and a
+/// decade either side.
+const BAND_HZ: (f64, f64) = (0.1, 50.0);
+
+/// Vertical dashed lines at the body-mode frequencies of case 1, labelled.
+fn mode_markers<DB: DrawingBackend>(
+    chart: &mut ChartContext<
+        '_,
+        DB,
+        Cartesian2d<plotters::coord::combinators::LogCoord<f64>, plotters::coord::combinators::LogCoord<f64>>,
+    >,
+    input: &Input,
+    y: (f64, f64),
+) -> DrawResult
+where
+    DB::ErrorType: 'static,
+{
+    let Some(case) = input.result.cases.first() else {
+        return Ok(());
+    };
+    let names = ["heave", "roll", "pitch"];
+    let grey = RGBColor(90, 90, 90);
+    for (i, m) in body_modes(&case.modal).iter().enumerate() {
+        chart.draw_series(DashedLineSeries::new(
+            vec![(m.freq_hz, y.0), (m.freq_hz, y.1)],
+            7,
+            5,
+            grey.stroke_width(1),
+        ))?;
+        let label = format!("{} {:.2} Hz", names[m.dominant_dof.min(2)], m.freq_hz);
+        // Stagger the labels so modes close together stay readable.
+        let yl = y.1 / 10f64.powf(0.35 * (1.0 + i as f64) * (y.1 / y.0).log10() / 8.0);
+        chart.draw_series(std::iter::once(Text::new(
+            label,
+            (m.freq_hz * 1.04, yl),
+            font(16.0).color(&grey),
+        )))?;
+    }
+    Ok(())
+}
+
+/// Response PSD of heave, roll and pitch for case 1 at the report speeds (paper Figs. 5, 7).
+pub fn psd_speeds<DB: DrawingBackend>(input: &Input, root: &DrawingArea<DB, Shift>) -> DrawResult
+where
+    DB::ErrorType: 'static,
+{
+    let r = input.result;
+    let case = &r.cases[0];
+    let root = root.titled(
+        &format!("Response PSD of case 1 ({}) at the report speeds", case.case.name),
+        title_font(),
+    )?;
+    let panels = root.split_evenly((3, 1));
+    let freqs = &r.freqs_hz;
+    let ks: Vec<usize> = (0..freqs.len())
+        .filter(|&k| freqs[k] >= BAND_HZ.0 && freqs[k] <= BAND_HZ.1)
+        .collect();
+    for (p, (q, panel)) in BODY.iter().zip(&panels).enumerate() {
+        let Some(col) = r.column(q.column) else {
+            continue;
+        };
+        let y = log_range(
+            case.psd
+                .iter()
+                .flat_map(|(_, s)| ks.iter().map(move |&k| s[col][k])),
+            9.0,
+        );
+        let mut chart = ChartBuilder::on(panel)
+            .margin(8)
+            .margin_right(24)
+            .caption(
+                format!("({}) {}", (b'a' + p as u8) as char, q.label),
+                label_font(),
+            )
+            .x_label_area_size(52)
+            .y_label_area_size(100)
+            .build_cartesian_2d(
+                (BAND_HZ.0..BAND_HZ.1).log_scale(),
+                (y.0..y.1).log_scale(),
+            )?;
+        chart
+            .configure_mesh()
+            .x_desc("Frequency (Hz)")
+            .y_desc(format!("{} PSD ({}²/Hz)", q.label, q.si_unit))
+            .label_style(tick_font())
+            .axis_desc_style(label_font())
+            .x_label_formatter(&|v| fmt_log_tick(*v))
+            .y_label_formatter(&|v| fmt_log_tick(*v))
+            .light_line_style(RGBColor(235, 235, 235))
+            .draw()?;
+        for (i, (v, s)) in case.psd.iter().enumerate() {
+            let c = colour(i);
+            chart
+                .draw_series(LineSeries::new(
+                    ks.iter().map(|&k| (freqs[k], s[col][k].clamp(y.0, y.1))),
+                    c.stroke_width(2),
+                ))?
+                .label(format!("{v} m/s"))
+                .legend(move |(x, yy)| PathElement::new(vec![(x, yy), (x + 28, yy)], c.stroke_width(3)));
+        }
+        mode_markers(&mut chart, input, y)?;
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperRight)
+            .label_font(font(17.0))
+            .background_style(WHITE.mix(0.85))
+            .border_style(RGBColor(180, 180, 180))
+            .draw()?;
+    }
+    Ok(())
+}
+
+/// A perceptually ordered colour map (viridis, five stops, linear between them).
+fn viridis(t: f64) -> RGBColor {
+    const STOPS: [(f64, f64, f64); 5] = [
+        (68.0, 1.0, 84.0),
+        (59.0, 82.0, 139.0),
+        (33.0, 145.0, 140.0),
+        (94.0, 201.0, 98.0),
+        (253.0, 231.0, 37.0),
+    ];
+    let t = t.clamp(0.0, 1.0) * (STOPS.len() - 1) as f64;
+    let i = (t.floor() as usize).min(STOPS.len() - 2);
+    let u = t - i as f64;
+    let (a, b) = (STOPS[i], STOPS[i + 1]);
+    let mix = |x: f64, y: f64| (x + (y - x) * u).round() as u8;
+    RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
+}
+
+/// Decades of the map's colour scale below its maximum.
+const MAP_DECADES: f64 = 6.0;
+
+/// The response PSDs of case 1 as a map over speed and frequency, log colour scale.
+pub fn psd_map<DB: DrawingBackend>(input: &Input, root: &DrawingArea<DB, Shift>) -> DrawResult
+where
+    DB::ErrorType: 'static,
+{
+    let Some(map) = &input.map else {
+        return Ok(());
+    };
+    let r = input.result;
+    let root = root.titled(
+        &format!(
+            "Response PSD of case 1 ({}) over speed and frequency",
+            r.cases[0].case.name
+        ),
+        title_font(),
+    )?;
+    let rows = root.split_evenly((3, 1));
+    let f = &map.freqs_hz;
+    let v = &map.speeds_mps;
+    let nf = f.len();
+    // Cell edges: geometric midpoints in frequency, arithmetic in speed.
+    let fe: Vec<f64> = (0..=nf)
+        .map(|k| match k {
+            0 => f[0] * (f[0] / f[1]).sqrt(),
+            k if k == nf => f[nf - 1] * (f[nf - 1] / f[nf - 2]).sqrt(),
+            k => (f[k - 1] * f[k]).sqrt(),
+        })
+        .collect();
+    let ve: Vec<f64> = (0..=v.len())
+        .map(|s| match s {
+            0 => v[0] - 0.5 * v.get(1).map_or(1.0, |v1| v1 - v[0]),
+            s if s == v.len() => v[s - 1] + 0.5 * (v[s - 1] - v[s.saturating_sub(2)]).max(1.0),
+            s => 0.5 * (v[s - 1] + v[s]),
+        })
+        .collect();
+    let wheelbase = input.study.vehicle.wheelbase_m();
+    let modes = body_modes(&r.cases[0].modal);
+    for (p, (q, row)) in BODY.iter().zip(&rows).enumerate() {
+        let (panel, bar) = row.split_horizontally(row.dim_in_pixel().0 as i32 - 150);
+        let data = &map.psd[p];
+        let hi = data
+            .iter()
+            .flatten()
+            .fold(0.0_f64, |m, &x| if x.is_finite() { m.max(x) } else { m });
+        let lhi = hi.max(1e-300).log10().ceil();
+        let llo = lhi - MAP_DECADES;
+        let shade = |x: f64| viridis((x.max(1e-300).log10() - llo) / MAP_DECADES);
+        let mut chart = ChartBuilder::on(&panel)
+            .margin(8)
+            .caption(
+                format!("({}) {}", (b'a' + p as u8) as char, q.label),
+                label_font(),
+            )
+            .x_label_area_size(52)
+            .y_label_area_size(80)
+            .build_cartesian_2d((fe[0]..fe[nf]).log_scale(), ve[0]..ve[v.len()])?;
+        chart.draw_series(data.iter().enumerate().flat_map(|(s, row)| {
+            let (fe, ve) = (&fe, &ve);
+            row.iter().enumerate().map(move |(k, &x)| {
+                Rectangle::new([(fe[k], ve[s]), (fe[k + 1], ve[s + 1])], shade(x).filled())
+            })
+        }))?;
+        chart
+            .configure_mesh()
+            .disable_mesh()
+            .x_desc("Frequency (Hz)")
+            .y_desc("Speed (m/s)")
+            .label_style(tick_font())
+            .axis_desc_style(label_font())
+            .x_label_formatter(&|x| fmt_log_tick(*x))
+            .draw()?;
+        // Vehicle resonances stand still: vertical lines at the body modes.
+        for m in &modes {
+            chart.draw_series(DashedLineSeries::new(
+                vec![(m.freq_hz, ve[0]), (m.freq_hz, ve[v.len()])],
+                8,
+                6,
+                WHITE.stroke_width(2),
+            ))?;
+        }
+        // Road-driven features move with speed: the wheelbase filter cancels heave where the
+        // rear wheels lag the front by half a period (f = v/2L) and pitch where they lag by a
+        // whole one (f = v/L).
+        let k = if p == 2 { 1.0 } else { 0.5 };
+        if p != 1 {
+            let line: Vec<(f64, f64)> = (0..=100)
+                .map(|i| ve[0] + (ve[v.len()] - ve[0]) * i as f64 / 100.0)
+                .map(|vv| (k * vv / wheelbase, vv))
+                .filter(|(ff, vv)| *ff >= fe[0] && *ff <= fe[nf] && *vv > 0.0)
+                .collect();
+            if let Some(&last) = line.last() {
+                chart.draw_series(DashedLineSeries::new(
+                    line,
+                    4,
+                    4,
+                    RGBColor(255, 120, 120).stroke_width(2),
+                ))?;
+                chart.draw_series(std::iter::once(Text::new(
+                    format!("wheelbase filter f = {}v/L", if p == 2 { "" } else { "½·" }),
+                    (last.0 * 1.05, last.1 - 3.0),
+                    font(16.0).color(&RGBColor(255, 200, 200)),
+                )))?;
+            }
+        }
+        // The colour bar.
+        let mut cb = ChartBuilder::on(&bar)
+            .margin_top(44)
+            .margin_bottom(60)
+            .margin_right(10)
+            .y_label_area_size(70)
+            .build_cartesian_2d(0.0..1.0, (10f64.powf(llo)..10f64.powf(lhi)).log_scale())?;
+        cb.draw_series((0..60).map(|i| {
+            let a = llo + MAP_DECADES * i as f64 / 60.0;
+            let b = llo + MAP_DECADES * (i + 1) as f64 / 60.0;
+            Rectangle::new(
+                [(0.0, 10f64.powf(a)), (1.0, 10f64.powf(b))],
+                viridis((i as f64 + 0.5) / 60.0).filled(),
+            )
+        }))?;
+        cb.configure_mesh()
+            .disable_mesh()
+            .disable_x_axis()
+            .y_desc(format!("{}²/Hz", q.si_unit))
+            .label_style(font(15.0))
+            .axis_desc_style(font(16.0))
+            .y_label_formatter(&|x| fmt_log_tick(*x))
+            .draw()?;
+    }
+    Ok(())
+}
+
+/// FRF magnitude of heave, roll and pitch from each road input, case 1 (paper Fig. 6).
+pub fn frf<DB: DrawingBackend>(input: &Input, root: &DrawingArea<DB, Shift>) -> DrawResult
+where
+    DB::ErrorType: 'static,
+{
+    let r = input.result;
+    let case = &r.cases[0];
+    let root = root.titled(
+        &format!(
+            "FRF magnitude of case 1 ({}) from each road input",
+            case.case.name
+        ),
+        title_font(),
+    )?;
+    let panels = root.split_evenly((3, 1));
+    let freqs = &r.freqs_hz;
+    let ks: Vec<usize> = (0..freqs.len())
+        .filter(|&k| freqs[k] >= BAND_HZ.0 && freqs[k] <= BAND_HZ.1)
+        .collect();
+    let inputs = ["u1 front right", "u2 front left", "u3 rear right", "u4 rear left"];
+    for (p, (q, panel)) in BODY.iter().zip(&panels).enumerate() {
+        let Some(h) = case.frf.iter().find(|h| h.name == q.column) else {
+            continue;
+        };
+        let y = log_range(
+            ks.iter().flat_map(|&k| h.at(k).iter().map(|z| z.norm())),
+            6.0,
+        );
+        let mut chart = ChartBuilder::on(panel)
+            .margin(8)
+            .margin_right(24)
+            .caption(
+                format!("({}) {}", (b'a' + p as u8) as char, q.label),
+                label_font(),
+            )
+            .x_label_area_size(52)
+            .y_label_area_size(100)
+            .build_cartesian_2d(
+                (BAND_HZ.0..BAND_HZ.1).log_scale(),
+                (y.0..y.1).log_scale(),
+            )?;
+        chart
+            .configure_mesh()
+            .x_desc("Frequency (Hz)")
+            .y_desc(format!("|H| {} ({}/m)", q.label.to_lowercase(), q.si_unit))
+            .label_style(tick_font())
+            .axis_desc_style(label_font())
+            .x_label_formatter(&|v| fmt_log_tick(*v))
+            .y_label_formatter(&|v| fmt_log_tick(*v))
+            .light_line_style(RGBColor(235, 235, 235))
+            .draw()?;
+        for (j, name) in inputs.iter().enumerate().take(h.n_inputs()) {
+            let c = colour(j);
+            // Mirror-image inputs coincide on a symmetric car; dash the second of each pair so
+            // both stay visible.
+            let pts: Vec<(f64, f64)> = ks
+                .iter()
+                .map(|&k| (freqs[k], h.at(k)[j].norm().clamp(y.0, y.1)))
+                .collect();
+            let series = if j % 2 == 1 {
+                chart.draw_series(DashedLineSeries::new(pts, 10, 6, c.stroke_width(2)))?
+            } else {
+                chart.draw_series(LineSeries::new(pts, c.stroke_width(3)))?
+            };
+            series
+                .label(name.to_string())
+                .legend(move |(x, yy)| PathElement::new(vec![(x, yy), (x + 28, yy)], c.stroke_width(3)));
+        }
+        mode_markers(&mut chart, input, y)?;
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::LowerLeft)
+            .label_font(font(17.0))
+            .background_style(WHITE.mix(0.85))
+            .border_style(RGBColor(180, 180, 180))
+            .draw()?;
+    }
+    Ok(())
+}

@@ -1,0 +1,517 @@
+//! `figures/` and `report.html`: what a person opens after a study.
+//!
+//! The report is one self-contained HTML file: inline CSS, the figures as inline SVG, the
+//! embedded font as a data URL, no scripts and nothing fetched from a network.
+
+use crate::config::{ProfileInfo, UserError};
+use crate::figures::{self, Formats, Kind, Rendered};
+use crate::output;
+use ridespec::model::Formulation;
+use ridespec::study::{Study, StudyResult};
+use std::fmt::Write as _;
+use std::path::Path;
+
+/// What to write besides the CSV files.
+#[derive(Debug, Clone, Copy)]
+pub struct Options {
+    /// Draw figures (false with `--no-figures`).
+    pub figures: bool,
+    /// Which figure files to write.
+    pub formats: Formats,
+    /// Also run the study under the other formulation and compare (`--compare-formulations`).
+    pub compare: bool,
+}
+
+/// Draws the figures (unless switched off), writes them under `dir/figures/` and writes
+/// `dir/report.html`. Returns the paths written, relative to `dir`.
+pub fn write(
+    dir: &Path,
+    study: &Study,
+    profile: Option<&ProfileInfo>,
+    result: &StudyResult,
+    opts: Options,
+) -> Result<Vec<String>, UserError> {
+    let other = if opts.compare {
+        let mut s = study.clone();
+        s.formulation = match study.formulation {
+            Formulation::Consistent => Formulation::PaperAsPrinted,
+            Formulation::PaperAsPrinted => Formulation::Consistent,
+        };
+        Some(
+            s.run(ridespec::study::PsdSpeeds::Report, &|_| {})
+                .map_err(|e| UserError(format!("--compare-formulations: {e}")))?,
+        )
+    } else {
+        None
+    };
+    let compare = other.as_ref();
+    let mut names = Vec::new();
+    let rendered = if opts.figures {
+        let input = figures::Input::new(study, result, profile, compare);
+        let rendered = figures::render_all(&input, opts.formats).map_err(UserError)?;
+        let fig_dir = dir.join("figures");
+        std::fs::create_dir_all(&fig_dir).map_err(|e| {
+            UserError(format!("{}: cannot create: {e}", fig_dir.display()))
+        })?;
+        let mut files: Vec<(String, &[u8])> = Vec::new();
+        for r in &rendered {
+            if opts.formats != Formats::Png {
+                files.push((format!("{}.svg", r.kind.id()), r.svg.as_bytes()));
+            }
+            if let Some(png) = &r.png {
+                files.push((format!("{}.png", r.kind.id()), png));
+            }
+        }
+        use rayon::prelude::*;
+        files
+            .par_iter()
+            .map(|(name, bytes)| output::write_bytes_atomic(&fig_dir.join(name), bytes))
+            .collect::<Result<Vec<()>, UserError>>()?;
+        names.extend(files.iter().map(|(n, _)| format!("figures/{n}")));
+        rendered
+    } else {
+        Vec::new()
+    };
+    let html = html(study, profile, result, compare, &rendered);
+    output::write_bytes_atomic(&dir.join("report.html"), html.as_bytes())?;
+    names.push("report.html".into());
+    Ok(names)
+}
+
+fn esc(s: &str) -> String {
+    let mut o = String::with_capacity(s.len());
+    for c in s.chars() {
+        match c {
+            '<' => o.push_str("&lt;"),
+            '>' => o.push_str("&gt;"),
+            '&' => o.push_str("&amp;"),
+            '"' => o.push_str("&quot;"),
+            c => o.push(c),
+        }
+    }
+    o
+}
+
+/// Standard base64 (RFC 4648) with padding, for the embedded font.
+fn base64(bytes: &[u8]) -> String {
+    const T: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    let mut o = String::with_capacity(bytes.len().div_ceil(3) * 4);
+    for c in bytes.chunks(3) {
+        let n = (c[0] as u32) << 16 | (*c.get(1).unwrap_or(&0) as u32) << 8 | *c.get(2).unwrap_or(&0) as u32;
+        for i in 0..4 {
+            if i <= c.len() {
+                o.push(T[(n >> (18 - 6 * i) & 63) as usize] as char);
+            } else {
+                o.push('=');
+            }
+        }
+    }
+    o
+}
+
+/// The SVG as it goes inline: the fixed pixel size replaced by a scalable one.
+fn inline_svg(svg: &str, id: &str, title: &str) -> String {
+    let body = svg.trim_start();
+    let end = body.find('>').unwrap_or(0);
+    let head = &body[..end];
+    let view_box = head
+        .split("viewBox=\"")
+        .nth(1)
+        .and_then(|s| s.split('"').next())
+        .unwrap_or("0 0 1200 800");
+    format!(
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"{view_box}\" id=\"svg-{id}\" role=\"img\" aria-label=\"{}\" preserveAspectRatio=\"xMidYMid meet\">{}",
+        esc(title),
+        &body[end + 1..]
+    )
+}
+
+struct FigText {
+    title: &'static str,
+    caption: &'static str,
+}
+
+fn fig_text(kind: Kind, profile: bool) -> FigText {
+    match kind {
+        Kind::Road if profile => FigText {
+            title: "The road (paper Fig. 2)",
+            caption: "Both tracks of the measured profile (min/max envelope per pixel column) and their Welch spatial PSDs over the ISO 8608 class bands (class k spans half to twice its mean, slope −2). Read the class from the band the PSD sits in; where the two tracks differ the road excites roll.",
+        },
+        Kind::Road => FigText {
+            title: "The road (paper Fig. 2)",
+            caption: "The study's track spatial PSD within its band, over the ISO 8608 class bands (class k spans half to twice its mean, slope −2). A formula road is one straight line in a class band; both tracks coincide.",
+        },
+        Kind::BatteryPositions => FigText {
+            title: "Battery positions (paper Fig. 3)",
+            caption: "Top view: x forward to the right, y left upwards, equal scales. Black rectangles are the wheels (corners 1 FR, 2 FL, 3 RR, 4 RL), the cross the body CG. Each disc is one case's battery position (e, f), numbered by case.",
+        },
+        Kind::PsdSpeeds => FigText {
+            title: "Response PSD at the report speeds (paper Figs. 5 and 7)",
+            caption: "Heave, roll and pitch PSD of case 1, one line per report speed, log–log. Dashed verticals are the body natural frequencies. The response is large at low frequency (the road's PSD falls as 1/n²) and falls with speed at a fixed frequency; peaks that stay at one frequency for every speed are vehicle resonances.",
+        },
+        Kind::PsdMap => FigText {
+            title: "Response PSD over speed and frequency (paper Fig. 5, as a map)",
+            caption: "The same PSDs at every speed of the sweep, colour on a log scale (six decades). White dashed verticals are the body modes: vehicle resonances stand still. Road-driven features move with speed: the red dashed line is the wheelbase filter, where rear and front inputs cancel (heave at f = v/2L, pitch at f = v/L).",
+        },
+        Kind::Frf => FigText {
+            title: "Frequency response (paper Fig. 6)",
+            caption: "FRF magnitude of heave (m/m), roll and pitch (rad/m) of case 1 from each road input u1…u4, log–log, with the body natural frequencies dashed. Mirror-image inputs (u1/u2, u3/u4) coincide in heave and pitch on a symmetric car and are drawn dashed for the second of each pair; they are opposite in roll.",
+        },
+        Kind::RmsVsSpeed => FigText {
+            title: "RMS against speed (paper Fig. 8)",
+            caption: "RMS about the static equilibrium against speed, one line per battery case. Read which speeds excite the body modes (local maxima) and how the battery position changes heave, roll and pitch.",
+        },
+        Kind::StaticRms => FigText {
+            title: "Static equilibrium and RMS per case (paper Fig. 9)",
+            caption: "(a) the static equilibrium δ = K⁻¹W of heave, roll and pitch (from the unloaded springs; pitch nose-down positive, roll right-side-down positive) and (b) the RMS about it, mean over speeds. Lateral offsets (f ≠ 0) shift roll; longitudinal ones (e) shift pitch.",
+        },
+        Kind::Index => FigText {
+            title: "Compound vibration index, ranked (paper Fig. 10)",
+            caption: "Each bar sums the normalised RMS (x − min)/(max − min) of heave, roll and pitch; its segments show each quantity's share. Rank 1 (top) has the least vibration. Mirror-image cases share a rank.",
+        },
+        Kind::ModeShapes => FigText {
+            title: "Body mode shapes",
+            caption: "The three body modes of case 1 on the top view. Colour is the mode's vertical displacement z + y·φ − x·θ (real part, normalised; red up, blue down) and the dashed line the nodal line where the body does not move: across the car for pitch, along it for roll, off the body for heave.",
+        },
+        Kind::Formulations => FigText {
+            title: "Formulation comparison",
+            caption: "Change of each case's mean RMS when the paper's equations are used as printed (SPEC §9) instead of the consistent ones, percent.",
+        },
+    }
+}
+
+const CSS: &str = r#"
+:root { --ink:#1d2430; --muted:#5a6472; --rule:#d9dee5; --accent:#1f77b4; }
+* { box-sizing:border-box; }
+body { font-family:"DejaVu Sans",sans-serif; color:var(--ink); margin:0; background:#fff; line-height:1.45; font-size:15px; }
+main { max-width:1100px; margin:0 auto; padding:24px 28px 60px; }
+h1 { font-size:1.7em; margin:0.2em 0 0.1em; }
+h2 { font-size:1.3em; border-bottom:2px solid var(--rule); padding-bottom:4px; margin-top:2em; }
+h3 { font-size:1.05em; margin:1.2em 0 0.4em; }
+p.lede { color:var(--muted); margin-top:0; }
+nav { font-size:0.9em; margin:1em 0; }
+nav a { margin-right:0.9em; color:var(--accent); text-decoration:none; }
+table { border-collapse:collapse; margin:0.6em 0 1em; font-size:0.9em; }
+.scroll { overflow-x:auto; }
+th, td { border-bottom:1px solid var(--rule); padding:4px 9px; text-align:right; white-space:nowrap; }
+th { background:#f3f5f8; font-weight:bold; }
+td.l, th.l { text-align:left; white-space:normal; }
+tr.best td { background:#eef7ee; }
+.headline { display:grid; grid-template-columns:repeat(auto-fit,minmax(230px,1fr)); gap:12px; margin:1em 0; }
+.card { border:1px solid var(--rule); border-radius:6px; padding:10px 14px; }
+.card .k { color:var(--muted); font-size:0.85em; }
+.card .v { font-size:1.25em; font-weight:bold; }
+figure { margin:1.6em 0; break-inside:avoid; page-break-inside:avoid; }
+figure svg { width:100%; height:auto; display:block; border:1px solid var(--rule); }
+figcaption { font-size:0.92em; color:var(--muted); margin-top:6px; }
+figcaption b { color:var(--ink); }
+code { font-family:"DejaVu Sans Mono",monospace; background:#f3f5f8; padding:0 3px; }
+ul.conv li { margin:0.25em 0; }
+@media (max-width: 900px) { main { padding:14px; } body { font-size:14px; } }
+@media print {
+  @page { size:A4; margin:14mm; }
+  body { font-size:10.5pt; }
+  main { max-width:none; padding:0; }
+  nav { display:none; }
+  figure { break-inside:avoid; page-break-inside:avoid; }
+  figure svg { max-height:230mm; width:auto; max-width:100%; margin:0 auto; border:none; }
+  h2 { break-after:avoid; page-break-after:avoid; }
+  table { break-inside:auto; } tr { break-inside:avoid; }
+}
+"#;
+
+fn mean_rms(r: &StudyResult, case: usize, col: Option<usize>) -> f64 {
+    col.map_or(f64::NAN, |k| {
+        let rows = &r.cases[case].rms;
+        rows.iter().map(|row| row[k]).sum::<f64>() / rows.len().max(1) as f64
+    })
+}
+
+const DEG: f64 = 180.0 / std::f64::consts::PI;
+
+fn road_text(study: &Study, profile: Option<&ProfileInfo>) -> String {
+    let road = output::road_json(study, profile);
+    let class = match profile {
+        Some(p) => format!(
+            "measured two-track profile <code>{}</code> ({:.0} m at {} m spacing, SHA-256 {}…), Welch spectra over {} segments of {} m",
+            esc(&p.path.display().to_string()),
+            p.length_m,
+            p.dx_m,
+            &p.sha256[..12.min(p.sha256.len())],
+            p.segments,
+            p.segment_m
+        ),
+        None => road["right"]["iso8608_class"]
+            .as_str()
+            .map_or("a custom track PSD".to_string(), |c| {
+                format!("ISO 8608 class {c} (mean), Gd(n) = Gd(n0)·(n/n0)^−2, n0 = 0.1 cycles/m")
+            }),
+    };
+    let coh = road["coherence"]["kind"].as_str().unwrap_or("?");
+    format!(
+        "{class}; band {}–{} cycles/m; {} left/right coherence.",
+        study.road.band_cpm.0,
+        study.road.band_cpm.1,
+        if profile.is_some() && coh == "table" {
+            "measured (complex)"
+        } else {
+            coh
+        }
+    )
+}
+
+fn html(
+    study: &Study,
+    profile: Option<&ProfileInfo>,
+    r: &StudyResult,
+    compare: Option<&StudyResult>,
+    figs: &[Rendered],
+) -> String {
+    let idx = r.index();
+    let car = &study.vehicle;
+    let cols = [r.column("heave_m"), r.column("roll_rad"), r.column("pitch_rad")];
+    let mut h = String::with_capacity(4 << 20);
+    let _ = write!(
+        h,
+        "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n<title>ridespec report: {name}</title>\n<style>\n@font-face {{ font-family:\"DejaVu Sans\"; src:url(data:font/ttf;base64,{font}) format(\"truetype\"); }}\n{CSS}</style>\n</head>\n<body>\n<main>\n",
+        name = esc(&study.name),
+        font = base64(figures::FONT_BYTES),
+    );
+    let _ = write!(
+        h,
+        "<h1>Ride study <code>{}</code></h1>\n<p class=\"lede\">{} battery cases × {} speeds ({}–{} m/s) × {} frequencies, <b>{}</b> formulation. ridespec {}.</p>\n",
+        esc(&study.name),
+        study.cases.len(),
+        study.speeds_mps.len(),
+        study.speeds_mps.first().copied().unwrap_or(0.0),
+        study.speeds_mps.last().copied().unwrap_or(0.0),
+        r.freqs_hz.len(),
+        study.formulation.name(),
+        env!("CARGO_PKG_VERSION"),
+    );
+    h.push_str("<nav><a href=\"#headline\">Headline</a><a href=\"#ranking\">Ranking</a><a href=\"#figures\">Figures</a><a href=\"#inputs\">Inputs</a>");
+    if compare.is_some() {
+        h.push_str("<a href=\"#formulations\">Formulations</a>");
+    }
+    h.push_str("<a href=\"#conventions\">Conventions</a></nav>\n");
+
+    // Headline.
+    let best = (0..r.cases.len()).filter(|&c| idx.rank[c] == 1).collect::<Vec<_>>();
+    let worst_rank = idx.rank.iter().copied().max().unwrap_or(1);
+    let worst = (0..r.cases.len()).filter(|&c| idx.rank[c] == worst_rank).collect::<Vec<_>>();
+    let list = |cs: &[usize]| {
+        cs.iter()
+            .map(|&c| format!("case {} ({})", r.cases[c].number, esc(&r.cases[c].case.name)))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let peak = |q: usize| -> String {
+        let Some(k) = cols[q] else { return "–".into() };
+        let c0 = &r.cases[0];
+        let (s, v) = c0
+            .rms
+            .iter()
+            .enumerate()
+            .fold((0, f64::NEG_INFINITY), |(bs, bv), (s, row)| if row[k] > bv { (s, row[k]) } else { (bs, bv) });
+        let scale = if q == 0 { 1e3 } else { DEG };
+        format!(
+            "{:.3} {} at {} m/s",
+            scale * v,
+            if q == 0 { "mm" } else { "deg" },
+            r.speeds_mps.get(s).copied().unwrap_or(0.0)
+        )
+    };
+    let modes = r.cases[0]
+        .modal
+        .modes
+        .iter()
+        .filter(|m| m.dominant_dof < 3)
+        .map(|m| format!("{} {:.2} Hz", ["heave", "roll", "pitch"][m.dominant_dof], m.freq_hz))
+        .collect::<Vec<_>>()
+        .join(", ");
+    let _ = write!(
+        h,
+        "<h2 id=\"headline\">Headline results</h2>\n<div class=\"headline\">\
+<div class=\"card\"><div class=\"k\">Least vibration (rank 1, index `{set}`)</div><div class=\"v\">{best}</div></div>\
+<div class=\"card\"><div class=\"k\">Most vibration (rank {worst_rank})</div><div class=\"v\">{worst}</div></div>\
+<div class=\"card\"><div class=\"k\">Case 1 peak heave RMS</div><div class=\"v\">{ph}</div></div>\
+<div class=\"card\"><div class=\"k\">Case 1 peak roll / pitch RMS</div><div class=\"v\">{pr}; {pp}</div></div>\
+<div class=\"card\"><div class=\"k\">Case 1 body modes</div><div class=\"v\">{modes}</div></div>\
+</div>\n<p>The index sums, over heave, roll and pitch, each case's RMS ({agg} over speeds) normalised across the cases as (x − min)/(max − min); rank 1 has the least vibration. RMS is about the static equilibrium.</p>\n",
+        set = esc(&idx.set),
+        best = list(&best),
+        worst = list(&worst),
+        ph = peak(0),
+        pr = peak(1),
+        pp = peak(2),
+        agg = idx.aggregation.name(),
+    );
+
+    // Ranked table.
+    let mut order: Vec<usize> = (0..r.cases.len()).collect();
+    order.sort_by(|&a, &b| idx.rank[a].cmp(&idx.rank[b]).then(a.cmp(&b)));
+    h.push_str("<h2 id=\"ranking\">Cases ranked</h2>\n<div class=\"scroll\"><table id=\"table-ranking\">\n<tr><th>rank</th><th>case</th><th class=\"l\">battery position</th><th>e (m)</th><th>f (m)</th><th>static heave (mm)</th><th>static pitch (deg)</th><th>heave RMS (mm)</th><th>roll RMS (deg)</th><th>pitch RMS (deg)</th><th>index</th><th>Δ heave vs case 1</th><th>Δ roll</th><th>Δ pitch</th></tr>\n");
+    for &c in &order {
+        let cr = &r.cases[c];
+        let pct = |q: usize| {
+            idx.change_pct
+                .get(c)
+                .and_then(|v| v.get(q))
+                .map_or("–".into(), |p| format!("{p:+.1} %"))
+        };
+        let _ = writeln!(
+            h,
+            "<tr{}><td>{}</td><td>{}</td><td class=\"l\">{}</td><td>{:.2}</td><td>{:.2}</td><td>{:.2}</td><td>{:.4}</td><td>{:.3}</td><td>{:.4}</td><td>{:.4}</td><td>{:.3}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
+            if idx.rank[c] == 1 { " class=\"best\"" } else { "" },
+            idx.rank[c],
+            cr.number,
+            esc(&cr.case.name),
+            cr.case.e_m,
+            cr.case.f_m,
+            1e3 * cr.static_q[0],
+            DEG * cr.static_q[2],
+            1e3 * mean_rms(r, c, cols[0]),
+            DEG * mean_rms(r, c, cols[1]),
+            DEG * mean_rms(r, c, cols[2]),
+            idx.index[c],
+            pct(0),
+            pct(1),
+            pct(2),
+        );
+    }
+    let _ = writeln!(
+        h,
+        "</table></div>\n<p>RMS columns are the {} over speeds; Δ columns are the change of that RMS against case 1, which does not depend on which cases are in the set.</p>",
+        idx.aggregation.name()
+    );
+
+    // Figures.
+    h.push_str("<h2 id=\"figures\">Figures</h2>\n");
+    if figs.is_empty() {
+        h.push_str("<p>Figures were not drawn (<code>--no-figures</code>).</p>\n");
+    }
+    for (i, f) in figs.iter().enumerate() {
+        let t = fig_text(f.kind, profile.is_some());
+        let id = f.kind.id();
+        let _ = write!(
+            h,
+            "<figure id=\"fig-{id}\">\n{}\n<figcaption><b>Figure {}. {}.</b> {} <span class=\"files\">(<code>figures/{id}.svg</code>, <code>.png</code>)</span></figcaption>\n</figure>\n",
+            inline_svg(&f.svg, id, t.title),
+            i + 1,
+            t.title,
+            t.caption,
+        );
+    }
+
+    // Inputs.
+    h.push_str("<h2 id=\"inputs\">Inputs</h2>\n<h3>Vehicle</h3>\n<div class=\"scroll\"><table id=\"table-vehicle\">\n<tr><th class=\"l\">parameter</th><th>symbol</th><th>value</th><th class=\"l\">unit</th></tr>\n");
+    let corners = |a: &[f64; 4]| {
+        if a.iter().all(|&x| x == a[0]) {
+            format!("{}", a[0])
+        } else {
+            a.iter().map(|x| x.to_string()).collect::<Vec<_>>().join(" / ")
+        }
+    };
+    let rows: Vec<(&str, &str, String, &str)> = vec![
+        ("body mass (without battery)", "Mc", car.body_mass_kg.to_string(), "kg"),
+        ("battery mass", "Mb", car.battery.mass_kg.to_string(), "kg"),
+        ("roll inertia", "Ixx", car.roll_inertia_kg_m2.to_string(), "kg·m²"),
+        ("pitch inertia", "Iyy", car.pitch_inertia_kg_m2.to_string(), "kg·m²"),
+        ("CG to front / rear axle", "a, b", format!("{}, {}", car.a_m, car.b_m), "m"),
+        ("CG to right / left wheels", "c, d", format!("{}, {}", car.c_m, car.d_m), "m"),
+        ("wheel mass (FR/FL/RR/RL)", "m_w", corners(&car.wheel_mass_kg), "kg"),
+        ("spring stiffness (FR/FL/RR/RL)", "k_s", corners(&car.spring_n_per_m), "N/m"),
+        ("damping (FR/FL/RR/RL)", "c_s", corners(&car.damper_n_s_per_m), "N·s/m"),
+        ("tyre stiffness (FR/FL/RR/RL)", "k_t", corners(&car.tyre_stiffness_n_per_m), "N/m"),
+        ("tyre damping (FR/FL/RR/RL)", "c_t", corners(&car.tyre_damping_n_s_per_m), "N·s/m"),
+    ];
+    for (p, s, v, u) in rows {
+        let _ = writeln!(h, "<tr><td class=\"l\">{p}</td><td>{s}</td><td>{}</td><td class=\"l\">{u}</td></tr>", esc(&v));
+    }
+    h.push_str("</table></div>\n");
+    let _ = write!(h, "<h3>Road</h3>\n<p id=\"road\">{}</p>\n", road_text(study, profile));
+    h.push_str("<h3>Cases</h3>\n<div class=\"scroll\"><table id=\"table-cases\">\n<tr><th>case</th><th class=\"l\">battery position</th><th>e (m, forward)</th><th>f (m, left)</th></tr>\n");
+    for c in &r.cases {
+        let _ = writeln!(
+            h,
+            "<tr><td>{}</td><td class=\"l\">{}</td><td>{}</td><td>{}</td></tr>",
+            c.number,
+            esc(&c.case.name),
+            c.case.e_m,
+            c.case.f_m
+        );
+    }
+    h.push_str("</table></div>\n");
+    let grid = &study.grid;
+    let _ = write!(
+        h,
+        "<h3>Analysis</h3>\n<p>Formulation <b>{}</b>{}. Speeds {}–{} m/s ({} speeds); PSDs kept at {} m/s. Frequency grid {} points, {}–{} Hz ({:?}); RMS integrated over {}. Index aggregation: {}.</p>\n",
+        study.formulation.name(),
+        if study.formulation == Formulation::Consistent {
+            " (SPEC §2 and §5: the paper's equations with the three corrections of SPEC §9)"
+        } else {
+            " (the paper's equations exactly as printed, SPEC §9)"
+        },
+        study.speeds_mps.first().copied().unwrap_or(0.0),
+        study.speeds_mps.last().copied().unwrap_or(0.0),
+        study.speeds_mps.len(),
+        study.report_speeds_mps.iter().map(|v| v.to_string()).collect::<Vec<_>>().join(", "),
+        grid.points,
+        grid.f_min_hz,
+        grid.f_max_hz,
+        grid.spacing,
+        study
+            .integration_band_hz
+            .map_or("the whole grid".to_string(), |(a, b)| format!("{a}–{b} Hz")),
+        study.aggregation.name(),
+    );
+
+    if let Some(other) = compare {
+        formulation_section(&mut h, study, r, other);
+    }
+
+    h.push_str(CONVENTIONS);
+    h.push_str("</main>\n</body>\n</html>\n");
+    h
+}
+
+fn formulation_section(h: &mut String, study: &Study, r: &StudyResult, other: &StudyResult) {
+    let (cons, printed) = if study.formulation == Formulation::Consistent {
+        (r, other)
+    } else {
+        (other, r)
+    };
+    let (ic, ip) = (cons.index(), printed.index());
+    h.push_str("<h2 id=\"formulations\">Consistent against paper-as-printed</h2>\n<p>The study was run twice (<code>--compare-formulations</code>): with the <b>consistent</b> equations and with the paper's equations <b>as printed</b>, which omit the heave–roll/pitch mass coupling of an offset battery, flip the sign of the battery's pitch moment, and use an input spectral matrix that describes a car driving backwards (SPEC §9). The table gives each case's mean RMS under both and the change.</p>\n<div class=\"scroll\"><table id=\"table-formulations\">\n<tr><th>case</th><th>heave RMS (mm) consistent</th><th>as printed</th><th>Δ</th><th>roll RMS (deg) consistent</th><th>as printed</th><th>Δ</th><th>pitch RMS (deg) consistent</th><th>as printed</th><th>Δ</th><th>index consistent</th><th>as printed</th><th>rank consistent</th><th>as printed</th></tr>\n");
+    let qs = ["heave_m", "roll_rad", "pitch_rad"];
+    for c in 0..cons.cases.len().min(printed.cases.len()) {
+        let _ = write!(h, "<tr><td>{}</td>", cons.cases[c].number);
+        for (q, name) in qs.iter().enumerate() {
+            let scale = if q == 0 { 1e3 } else { DEG };
+            let a = mean_rms(cons, c, cons.column(name));
+            let b = mean_rms(printed, c, printed.column(name));
+            let _ = write!(
+                h,
+                "<td>{:.4}</td><td>{:.4}</td><td>{:+.1} %</td>",
+                scale * a,
+                scale * b,
+                100.0 * (b - a) / a
+            );
+        }
+        let _ = writeln!(
+            h,
+            "<td>{:.3}</td><td>{:.3}</td><td>{}</td><td>{}</td></tr>",
+            ic.index[c], ip.index[c], ic.rank[c], ip.rank[c]
+        );
+    }
+    h.push_str("</table></div>\n");
+}
+
+const CONVENTIONS: &str = "<h2 id=\"conventions\">Conventions in force (SPEC §1)</h2>\n<ul class=\"conv\">\n\
+<li>Axes ISO 8855: x forward, y left, z up. Roll φ about +x (right side down positive), pitch θ about +y (nose down positive). A body point (x, y) moves vertically by z + y·φ − x·θ.</li>\n\
+<li>Coordinates q = [z, φ, θ, z1, z2, z3, z4] from the unloaded springs, SI units (m, rad); corners 1 front right, 2 front left, 3 rear right, 4 rear left.</li>\n\
+<li>Battery at (e, f) from the body CG: e &gt; 0 forward, f &gt; 0 left.</li>\n\
+<li>Spectra are one-sided in Hz, RMS² = ∫ G(f) df. Road spatial PSDs Gd(n) in m³ against cycles/m; at speed v the temporal PSD is G(f) = Gd(f/v)/v.</li>\n\
+<li>Cross-spectra G_xy ∝ E[X·Y*], so that G_yy = H G_uu Hᴴ. The rear wheels see the front wheels' track delayed by L/v.</li>\n\
+<li>RMS is about the static equilibrium; the static equilibrium itself is δ = K⁻¹W (static.csv).</li>\n\
+</ul>\n<p>The numbers behind every figure are in the CSV files beside this report (rms.csv, psd.csv, frf.csv, static.csv, modes.csv, index.csv).</p>\n";
