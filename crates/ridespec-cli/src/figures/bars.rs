@@ -51,6 +51,7 @@ where
         chart
             .configure_mesh()
             .x_desc("Speed (m/s)")
+            .x_label_formatter(&|v| fmt_tick(*v))
             .y_desc(format!("{} RMS ({})", q.label, q.unit))
             .label_style(tick_font())
             .axis_desc_style(label_font())
@@ -134,7 +135,7 @@ where
         let stat: Vec<f64> = r.cases.iter().map(|c| q.scale * c.static_q[j]).collect();
         case_bars(
             &panels[j],
-            &format!("(a) static {}", q.label.to_lowercase()),
+            &format!("(a) static equilibrium, {}", q.label.to_lowercase()),
             &format!("Static {} ({})", q.label.to_lowercase(), q.unit),
             &stat,
         )?;
@@ -144,7 +145,7 @@ where
                 .collect();
             case_bars(
                 &panels[3 + j],
-                &format!("(b) {} RMS", q.label.to_lowercase()),
+                &format!("(b) RMS, {}", q.label.to_lowercase()),
                 &format!("{} RMS ({})", q.label, q.unit),
                 &rms,
             )?;
@@ -230,7 +231,7 @@ where
     }))?;
     chart
         .configure_series_labels()
-        .position(SeriesLabelPosition::LowerRight)
+        .position(SeriesLabelPosition::UpperRight)
         .label_font(font(17.0))
         .background_style(WHITE.mix(0.9))
         .border_style(RGBColor(180, 180, 180))

@@ -89,9 +89,13 @@ where
             BLACK.stroke_width(3),
         )))?;
     }
+    chart.draw_series(std::iter::once(PathElement::new(
+        vec![(0.0, 0.0), (-0.12, -0.42)],
+        BLACK.stroke_width(1),
+    )))?;
     chart.draw_series(std::iter::once(Text::new(
         "body CG",
-        (0.1, -0.12),
+        (-0.42, -0.43),
         font(17.0),
     )))?;
     chart.draw_series(std::iter::once(Text::new(

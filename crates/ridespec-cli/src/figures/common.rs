@@ -126,7 +126,8 @@ pub fn lin_range(ys: impl Iterator<Item = f64>, include_zero: bool) -> (f64, f64
 
 /// Short numeric tick labels: no trailing zeros, scientific outside 1e-3…1e4.
 pub fn fmt_tick(v: f64) -> String {
-    if v == 0.0 {
+    // Ticks computed as sums of steps land a rounding error off zero.
+    if v.abs() < 1e-12 {
         return "0".into();
     }
     let a = v.abs();
@@ -165,6 +166,16 @@ pub fn body_modes(modal: &ridespec::modal::ModalAnalysis) -> Vec<&ridespec::moda
         .iter()
         .filter(|m| m.dominant_dof < 3 && m.freq_hz > 0.0)
         .collect()
+}
+
+/// "heave 1.11 Hz, roll 1.41 Hz, pitch 1.77 Hz" for the body modes.
+pub fn mode_list(modal: &ridespec::modal::ModalAnalysis) -> String {
+    let names = ["heave", "roll", "pitch"];
+    body_modes(modal)
+        .iter()
+        .map(|m| format!("{} {:.2} Hz", names[m.dominant_dof.min(2)], m.freq_hz))
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 
 /// Encodes an RGB buffer as PNG (fast compression: the figures are flat colours).

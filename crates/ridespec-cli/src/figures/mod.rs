@@ -71,7 +71,7 @@ impl Kind {
             Kind::PsdSpeeds | Kind::PsdMap | Kind::Frf | Kind::RmsVsSpeed => (1200, 1150),
             Kind::StaticRms => (1200, 800),
             Kind::Index => (1200, 720),
-            Kind::ModeShapes => (1200, 1150),
+            Kind::ModeShapes => (1000, 1150),
             Kind::Formulations => (1200, 700),
         }
     }

@@ -68,6 +68,7 @@ where
             chart
                 .configure_mesh()
                 .x_desc("Distance (m)")
+                .x_label_formatter(&|v| fmt_tick(*v))
                 .y_desc("Elevation (mm)")
                 .label_style(tick_font())
                 .axis_desc_style(label_font())
@@ -90,8 +91,15 @@ where
         .copied()
         .filter(|&n| n >= road.band_cpm.0 && n <= road.band_cpm.1)
         .collect();
-    let right: Vec<(f64, f64)> = in_band.iter().map(|&n| (n, road.right.gd(n))).collect();
-    let left: Vec<(f64, f64)> = in_band.iter().map(|&n| (n, road.left.gd(n))).collect();
+    // A Welch table starts at its first bin: where it gives nothing there is no line.
+    let track = |p: &ridespec::road::TrackPsd| -> Vec<(f64, f64)> {
+        in_band
+            .iter()
+            .map(|&n| (n, p.gd(n)))
+            .filter(|&(_, g)| g > 0.0)
+            .collect()
+    };
+    let (right, left) = (track(&road.right), track(&road.left));
     let y = log_range(right.iter().chain(&left).map(|p| p.1), 8.0);
     let y = (y.0 / 10.0, y.1 * 10.0);
     let cap = if input.profile.is_some() {
@@ -129,9 +137,13 @@ where
             RGBColor(250, 244, 232)
         };
         chart.draw_series(std::iter::once(Polygon::new(poly, shade.filled())))?;
-        // Label each class where its mean line crosses n = 0.25 cycles/m, if visible.
-        let nl = 0.25;
-        let gl = g * (nl / ISO_N0_CPM).powi(-2);
+    }
+    // Labels after every band, so no band covers a label.
+    for class in IsoClass::ALL {
+        let g = class.mean_gd_n0_m3();
+        // In the upper half of the band, so the study's own line (a class mean) stays clear.
+        let nl = 0.5;
+        let gl = 1.75 * g * (nl / ISO_N0_CPM).powi(-2);
         if gl > y.0 * 1.5 && gl < y.1 / 1.5 {
             chart.draw_series(std::iter::once(Text::new(
                 format!("class {}", class.letter()),
@@ -163,7 +175,7 @@ where
             rc.stroke_width(3),
         ))?
         .label(format!("right track ({what})"))
-        .legend(move |(x, yy)| PathElement::new(vec![(x, yy), (x + 28, yy)], rc.stroke_width(3)));
+        .legend(move |(x, yy)| PathElement::new(vec![(x, yy), (x + 20, yy)], rc.stroke_width(3)));
     chart
         .draw_series(DashedLineSeries::new(
             left.iter().map(|&(n, g)| (n, g.clamp(y.0, y.1))),
@@ -172,7 +184,7 @@ where
             lc.stroke_width(3),
         ))?
         .label(format!("left track ({what})"))
-        .legend(move |(x, yy)| PathElement::new(vec![(x, yy), (x + 28, yy)], lc.stroke_width(3)));
+        .legend(move |(x, yy)| PathElement::new(vec![(x, yy), (x + 20, yy)], lc.stroke_width(3)));
     chart
         .configure_series_labels()
         .position(SeriesLabelPosition::UpperRight)

@@ -25,23 +25,14 @@ where
     let Some(case) = input.result.cases.first() else {
         return Ok(());
     };
-    let names = ["heave", "roll", "pitch"];
     let grey = RGBColor(90, 90, 90);
-    for (i, m) in body_modes(&case.modal).iter().enumerate() {
+    for m in body_modes(&case.modal) {
         chart.draw_series(DashedLineSeries::new(
             vec![(m.freq_hz, y.0), (m.freq_hz, y.1)],
             7,
             5,
             grey.stroke_width(1),
         ))?;
-        let label = format!("{} {:.2} Hz", names[m.dominant_dof.min(2)], m.freq_hz);
-        // Stagger the labels so modes close together stay readable.
-        let yl = y.1 / 10f64.powf(0.35 * (1.0 + i as f64) * (y.1 / y.0).log10() / 8.0);
-        chart.draw_series(std::iter::once(Text::new(
-            label,
-            (m.freq_hz * 1.04, yl),
-            font(16.0).color(&grey),
-        )))?;
     }
     Ok(())
 }
@@ -70,13 +61,18 @@ where
             case.psd
                 .iter()
                 .flat_map(|(_, s)| ks.iter().map(move |&k| s[col][k])),
-            9.0,
+            7.0,
         );
         let mut chart = ChartBuilder::on(panel)
             .margin(8)
             .margin_right(24)
             .caption(
-                format!("({}) {}", (b'a' + p as u8) as char, q.label),
+                format!(
+                    "({}) {}; dashed: body modes {}",
+                    (b'a' + p as u8) as char,
+                    q.label,
+                    mode_list(&case.modal)
+                ),
                 label_font(),
             )
             .x_label_area_size(52)
@@ -97,13 +93,28 @@ where
             .draw()?;
         for (i, (v, s)) in case.psd.iter().enumerate() {
             let c = colour(i);
-            chart
-                .draw_series(LineSeries::new(
-                    ks.iter().map(|&k| (freqs[k], s[col][k].clamp(y.0, y.1))),
-                    c.stroke_width(2),
-                ))?
+            // Outside the road's band (and in the deepest notches) the PSD is below the axis:
+            // the line breaks there rather than running along the axis.
+            let mut runs: Vec<Vec<(f64, f64)>> = vec![Vec::new()];
+            for &k in &ks {
+                let g = s[col][k];
+                if g >= y.0 {
+                    runs.last_mut().map(|r| r.push((freqs[k], g.min(y.1))));
+                } else if runs.last().is_some_and(|r| !r.is_empty()) {
+                    runs.push(Vec::new());
+                }
+            }
+            runs.retain(|r| r.len() >= 2);
+            let longest = (0..runs.len()).max_by_key(|&j| runs[j].len());
+            for (j, run) in runs.into_iter().enumerate() {
+                let series = chart.draw_series(LineSeries::new(run, c.stroke_width(2)))?;
+                if Some(j) != longest {
+                    continue;
+                }
+                series
                 .label(format!("{v} m/s"))
-                .legend(move |(x, yy)| PathElement::new(vec![(x, yy), (x + 28, yy)], c.stroke_width(3)));
+                .legend(move |(x, yy)| PathElement::new(vec![(x, yy), (x + 20, yy)], c.stroke_width(3)));
+            }
         }
         mode_markers(&mut chart, input, y)?;
         chart
@@ -183,11 +194,23 @@ where
             .fold(0.0_f64, |m, &x| if x.is_finite() { m.max(x) } else { m });
         let lhi = hi.max(1e-300).log10().ceil();
         let llo = lhi - MAP_DECADES;
-        let shade = |x: f64| viridis((x.max(1e-300).log10() - llo) / MAP_DECADES);
+        // Zero PSD (no road input at that wavelength) is grey, not the bottom of the scale.
+        let shade = |x: f64| {
+            if x > 0.0 {
+                viridis((x.log10() - llo) / MAP_DECADES)
+            } else {
+                RGBColor(200, 200, 200)
+            }
+        };
         let mut chart = ChartBuilder::on(&panel)
             .margin(8)
             .caption(
-                format!("({}) {}", (b'a' + p as u8) as char, q.label),
+                format!(
+                    "({}) {}; white dashed: body modes{}",
+                    (b'a' + p as u8) as char,
+                    q.label,
+                    if p == 1 { "" } else { "; red dotted: wheelbase filter" }
+                ),
                 label_font(),
             )
             .x_label_area_size(52)
@@ -204,6 +227,7 @@ where
             .disable_mesh()
             .x_desc("Frequency (Hz)")
             .y_desc("Speed (m/s)")
+            .y_label_formatter(&|v| fmt_tick(*v))
             .label_style(tick_font())
             .axis_desc_style(label_font())
             .x_label_formatter(&|x| fmt_log_tick(*x))
@@ -236,8 +260,13 @@ where
                 ))?;
                 chart.draw_series(std::iter::once(Text::new(
                     format!("wheelbase filter f = {}v/L", if p == 2 { "" } else { "½·" }),
-                    (last.0 * 1.05, last.1 - 3.0),
-                    font(16.0).color(&RGBColor(255, 200, 200)),
+                    (last.0 * 0.93, last.1 - 1.0),
+                    font(16.0).color(&RGBColor(255, 210, 210)).pos(
+                        plotters::style::text_anchor::Pos::new(
+                            plotters::style::text_anchor::HPos::Right,
+                            plotters::style::text_anchor::VPos::Top,
+                        ),
+                    ),
                 )))?;
             }
         }
@@ -259,7 +288,7 @@ where
         cb.configure_mesh()
             .disable_mesh()
             .disable_x_axis()
-            .y_desc(format!("{}²/Hz", q.si_unit))
+            .y_desc(format!("{} PSD ({}²/Hz)", q.label, q.si_unit))
             .label_style(font(15.0))
             .axis_desc_style(font(16.0))
             .y_label_formatter(&|x| fmt_log_tick(*x))
@@ -300,7 +329,12 @@ where
             .margin(8)
             .margin_right(24)
             .caption(
-                format!("({}) {}", (b'a' + p as u8) as char, q.label),
+                format!(
+                    "({}) {}; dashed: body modes {}",
+                    (b'a' + p as u8) as char,
+                    q.label,
+                    mode_list(&case.modal)
+                ),
                 label_font(),
             )
             .x_label_area_size(52)
@@ -334,7 +368,7 @@ where
             };
             series
                 .label(name.to_string())
-                .legend(move |(x, yy)| PathElement::new(vec![(x, yy), (x + 28, yy)], c.stroke_width(3)));
+                .legend(move |(x, yy)| PathElement::new(vec![(x, yy), (x + 20, yy)], c.stroke_width(3)));
         }
         mode_markers(&mut chart, input, y)?;
         chart
