@@ -34,6 +34,8 @@ macro_rules! clitest {
 
 mod bad_input;
 mod battery_test;
+mod browser;
+mod figures;
 mod init;
 mod quick;
 mod road;

@@ -4,14 +4,16 @@ use crate::{num, rel_diff, run_ok, Csv, TestDir, PAPER_CASES};
 use std::collections::BTreeSet;
 
 /// The files `study` writes, SPEC §6 and the CLI's help.
-pub const STUDY_FILES: [&str; 11] = [
+pub const STUDY_FILES: [&str; 13] = [
     "charpoly.csv",
     "comfort.csv",
+    "figures",
     "frf.csv",
     "index.csv",
     "mode_shapes.csv",
     "modes.csv",
     "psd.csv",
+    "report.html",
     "rms.csv",
     "static.csv",
     "stats.csv",
@@ -573,7 +575,13 @@ clitest!(
             .iter()
             .map(|f| f.as_str().unwrap().to_string())
             .collect();
-        files.sort();
+        // Figures are listed one by one (`figures/road.svg`); the directory holds `figures`.
+        let top: std::collections::BTreeSet<String> = files
+            .iter()
+            .map(|f| f.split('/').next().unwrap_or(f).to_string())
+            .collect();
+        assert!(files.iter().any(|f| f == "figures/rms_vs_speed.svg"));
+        files = top.into_iter().collect();
         assert_eq!(files, dir.listing("out"));
     }
 );
