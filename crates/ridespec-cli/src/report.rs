@@ -151,7 +151,7 @@ fn fig_text(kind: Kind, profile: bool) -> FigText {
         },
         Kind::PsdMap => FigText {
             title: "Response PSD over speed and frequency (paper Fig. 5, as a map)",
-            caption: "The same PSDs at every speed of the sweep, colour on a log scale (six decades). White dashed verticals are the body modes: vehicle resonances stand still. Road-driven features move with speed: the red dashed line is the wheelbase filter, where rear and front inputs cancel (heave at f = v/2L, pitch at f = v/L).",
+            caption: "The same PSDs at every speed of the sweep, colour on a log scale (six decades). White dashed verticals are the body modes: vehicle resonances stand still. Road-driven features move with speed: the red dotted line is the wheelbase filter, where rear and front inputs cancel (heave at f = v/2L, pitch at f = v/L).",
         },
         Kind::Frf => FigText {
             title: "Frequency response (paper Fig. 6)",
@@ -184,7 +184,7 @@ const CSS: &str = r#"
 :root { --ink:#1d2430; --muted:#5a6472; --rule:#d9dee5; --accent:#1f77b4; }
 * { box-sizing:border-box; }
 body { font-family:"DejaVu Sans",sans-serif; color:var(--ink); margin:0; background:#fff; line-height:1.45; font-size:15px; }
-main { max-width:1100px; margin:0 auto; padding:24px 28px 60px; }
+main { max-width:1180px; margin:0 auto; padding:24px 28px 60px; }
 h1 { font-size:1.7em; margin:0.2em 0 0.1em; }
 h2 { font-size:1.3em; border-bottom:2px solid var(--rule); padding-bottom:4px; margin-top:2em; }
 h3 { font-size:1.05em; margin:1.2em 0 0.4em; }
@@ -193,8 +193,9 @@ nav { font-size:0.9em; margin:1em 0; }
 nav a { margin-right:0.9em; color:var(--accent); text-decoration:none; }
 table { border-collapse:collapse; margin:0.6em 0 1em; font-size:0.9em; }
 .scroll { overflow-x:auto; }
-th, td { border-bottom:1px solid var(--rule); padding:4px 9px; text-align:right; white-space:nowrap; }
-th { background:#f3f5f8; font-weight:bold; }
+th, td { border-bottom:1px solid var(--rule); padding:4px 7px; text-align:right; white-space:nowrap; }
+th { background:#f3f5f8; font-weight:bold; white-space:normal; vertical-align:bottom; font-size:0.92em; }
+td.l { min-width:10em; }
 td.l, th.l { text-align:left; white-space:normal; }
 tr.best td { background:#eef7ee; }
 .headline { display:grid; grid-template-columns:repeat(auto-fit,minmax(230px,1fr)); gap:12px; margin:1em 0; }
@@ -332,7 +333,7 @@ fn html(
     let _ = write!(
         h,
         "<h2 id=\"headline\">Headline results</h2>\n<div class=\"headline\">\
-<div class=\"card\"><div class=\"k\">Least vibration (rank 1, index `{set}`)</div><div class=\"v\">{best}</div></div>\
+<div class=\"card\"><div class=\"k\">Least vibration (rank 1, index <code>{set}</code>)</div><div class=\"v\">{best}</div></div>\
 <div class=\"card\"><div class=\"k\">Most vibration (rank {worst_rank})</div><div class=\"v\">{worst}</div></div>\
 <div class=\"card\"><div class=\"k\">Case 1 peak heave RMS</div><div class=\"v\">{ph}</div></div>\
 <div class=\"card\"><div class=\"k\">Case 1 peak roll / pitch RMS</div><div class=\"v\">{pr}; {pp}</div></div>\
@@ -350,7 +351,7 @@ fn html(
     // Ranked table.
     let mut order: Vec<usize> = (0..r.cases.len()).collect();
     order.sort_by(|&a, &b| idx.rank[a].cmp(&idx.rank[b]).then(a.cmp(&b)));
-    h.push_str("<h2 id=\"ranking\">Cases ranked</h2>\n<div class=\"scroll\"><table id=\"table-ranking\">\n<tr><th>rank</th><th>case</th><th class=\"l\">battery position</th><th>e (m)</th><th>f (m)</th><th>static heave (mm)</th><th>static pitch (deg)</th><th>heave RMS (mm)</th><th>roll RMS (deg)</th><th>pitch RMS (deg)</th><th>index</th><th>Δ heave vs case 1</th><th>Δ roll</th><th>Δ pitch</th></tr>\n");
+    h.push_str("<h2 id=\"ranking\">Cases ranked</h2>\n<div class=\"scroll\"><table id=\"table-ranking\">\n<tr><th>rank</th><th>case</th><th class=\"l\">battery position</th><th>e (m)</th><th>f (m)</th><th>static heave (mm)</th><th>static pitch (deg)</th><th>heave RMS (mm)</th><th>roll RMS (deg)</th><th>pitch RMS (deg)</th><th>index</th><th>Δ heave vs case 1</th><th>Δ roll vs case 1</th><th>Δ pitch vs case 1</th></tr>\n");
     for &c in &order {
         let cr = &r.cases[c];
         let pct = |q: usize| {

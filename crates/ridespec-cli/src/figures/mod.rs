@@ -215,6 +215,11 @@ fn render(kind: Kind, input: &Input, png: bool) -> Result<Rendered, String> {
         draw(kind, input, &root).map_err(fail)?;
         root.present().map_err(|e| fail(e.into()))?;
     }
+    // Adjacent cells of the map and the mode shapes would show hairline seams where a viewer
+    // anti-aliases each rectangle's edges; rectangles here are axis-aligned, so draw them crisp.
+    if let Some(end) = svg.find('>') {
+        svg.insert_str(end + 1, "\n<style>rect{shape-rendering:crispEdges}</style>");
+    }
     let png = if png {
         let mut rgb = vec![0u8; size.0 as usize * size.1 as usize * 3];
         {
