@@ -50,9 +50,8 @@ pub fn write(
         let input = figures::Input::new(study, result, profile, compare);
         let rendered = figures::render_all(&input, opts.formats).map_err(UserError)?;
         let fig_dir = dir.join("figures");
-        std::fs::create_dir_all(&fig_dir).map_err(|e| {
-            UserError(format!("{}: cannot create: {e}", fig_dir.display()))
-        })?;
+        std::fs::create_dir_all(&fig_dir)
+            .map_err(|e| UserError(format!("{}: cannot create: {e}", fig_dir.display())))?;
         let mut files: Vec<(String, &[u8])> = Vec::new();
         for r in &rendered {
             if opts.formats != Formats::Png {
@@ -97,7 +96,9 @@ fn base64(bytes: &[u8]) -> String {
     const T: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
     let mut o = String::with_capacity(bytes.len().div_ceil(3) * 4);
     for c in bytes.chunks(3) {
-        let n = (c[0] as u32) << 16 | (*c.get(1).unwrap_or(&0) as u32) << 8 | *c.get(2).unwrap_or(&0) as u32;
+        let n = (c[0] as u32) << 16
+            | (*c.get(1).unwrap_or(&0) as u32) << 8
+            | *c.get(2).unwrap_or(&0) as u32;
         for i in 0..4 {
             if i <= c.len() {
                 o.push(T[(n >> (18 - 6 * i) & 63) as usize] as char);
@@ -270,7 +271,11 @@ fn html(
 ) -> String {
     let idx = r.index();
     let car = &study.vehicle;
-    let cols = [r.column("heave_m"), r.column("roll_rad"), r.column("pitch_rad")];
+    let cols = [
+        r.column("heave_m"),
+        r.column("roll_rad"),
+        r.column("pitch_rad"),
+    ];
     let mut h = String::with_capacity(4 << 20);
     let _ = write!(
         h,
@@ -297,23 +302,41 @@ fn html(
     h.push_str("<a href=\"#conventions\">Conventions</a></nav>\n");
 
     // Headline.
-    let best = (0..r.cases.len()).filter(|&c| idx.rank[c] == 1).collect::<Vec<_>>();
+    let best = (0..r.cases.len())
+        .filter(|&c| idx.rank[c] == 1)
+        .collect::<Vec<_>>();
     let worst_rank = idx.rank.iter().copied().max().unwrap_or(1);
-    let worst = (0..r.cases.len()).filter(|&c| idx.rank[c] == worst_rank).collect::<Vec<_>>();
+    let worst = (0..r.cases.len())
+        .filter(|&c| idx.rank[c] == worst_rank)
+        .collect::<Vec<_>>();
     let list = |cs: &[usize]| {
         cs.iter()
-            .map(|&c| format!("case {} ({})", r.cases[c].number, esc(&r.cases[c].case.name)))
+            .map(|&c| {
+                format!(
+                    "case {} ({})",
+                    r.cases[c].number,
+                    esc(&r.cases[c].case.name)
+                )
+            })
             .collect::<Vec<_>>()
             .join(", ")
     };
     let peak = |q: usize| -> String {
-        let Some(k) = cols[q] else { return "–".into() };
+        let Some(k) = cols[q] else {
+            return "–".into();
+        };
         let c0 = &r.cases[0];
-        let (s, v) = c0
-            .rms
-            .iter()
-            .enumerate()
-            .fold((0, f64::NEG_INFINITY), |(bs, bv), (s, row)| if row[k] > bv { (s, row[k]) } else { (bs, bv) });
+        let (s, v) =
+            c0.rms
+                .iter()
+                .enumerate()
+                .fold((0, f64::NEG_INFINITY), |(bs, bv), (s, row)| {
+                    if row[k] > bv {
+                        (s, row[k])
+                    } else {
+                        (bs, bv)
+                    }
+                });
         let scale = if q == 0 { 1e3 } else { DEG };
         format!(
             "{:.3} {} at {} m/s",
@@ -327,7 +350,13 @@ fn html(
         .modes
         .iter()
         .filter(|m| m.dominant_dof < 3)
-        .map(|m| format!("{} {:.2} Hz", ["heave", "roll", "pitch"][m.dominant_dof], m.freq_hz))
+        .map(|m| {
+            format!(
+                "{} {:.2} Hz",
+                ["heave", "roll", "pitch"][m.dominant_dof],
+                m.freq_hz
+            )
+        })
         .collect::<Vec<_>>()
         .join(", ");
     let _ = write!(
@@ -410,27 +439,88 @@ fn html(
         if a.iter().all(|&x| x == a[0]) {
             format!("{}", a[0])
         } else {
-            a.iter().map(|x| x.to_string()).collect::<Vec<_>>().join(" / ")
+            a.iter()
+                .map(|x| x.to_string())
+                .collect::<Vec<_>>()
+                .join(" / ")
         }
     };
     let rows: Vec<(&str, &str, String, &str)> = vec![
-        ("body mass (without battery)", "Mc", car.body_mass_kg.to_string(), "kg"),
+        (
+            "body mass (without battery)",
+            "Mc",
+            car.body_mass_kg.to_string(),
+            "kg",
+        ),
         ("battery mass", "Mb", car.battery.mass_kg.to_string(), "kg"),
-        ("roll inertia", "Ixx", car.roll_inertia_kg_m2.to_string(), "kg·m²"),
-        ("pitch inertia", "Iyy", car.pitch_inertia_kg_m2.to_string(), "kg·m²"),
-        ("CG to front / rear axle", "a, b", format!("{}, {}", car.a_m, car.b_m), "m"),
-        ("CG to right / left wheels", "c, d", format!("{}, {}", car.c_m, car.d_m), "m"),
-        ("wheel mass (FR/FL/RR/RL)", "m_w", corners(&car.wheel_mass_kg), "kg"),
-        ("spring stiffness (FR/FL/RR/RL)", "k_s", corners(&car.spring_n_per_m), "N/m"),
-        ("damping (FR/FL/RR/RL)", "c_s", corners(&car.damper_n_s_per_m), "N·s/m"),
-        ("tyre stiffness (FR/FL/RR/RL)", "k_t", corners(&car.tyre_stiffness_n_per_m), "N/m"),
-        ("tyre damping (FR/FL/RR/RL)", "c_t", corners(&car.tyre_damping_n_s_per_m), "N·s/m"),
+        (
+            "roll inertia",
+            "Ixx",
+            car.roll_inertia_kg_m2.to_string(),
+            "kg·m²",
+        ),
+        (
+            "pitch inertia",
+            "Iyy",
+            car.pitch_inertia_kg_m2.to_string(),
+            "kg·m²",
+        ),
+        (
+            "CG to front / rear axle",
+            "a, b",
+            format!("{}, {}", car.a_m, car.b_m),
+            "m",
+        ),
+        (
+            "CG to right / left wheels",
+            "c, d",
+            format!("{}, {}", car.c_m, car.d_m),
+            "m",
+        ),
+        (
+            "wheel mass (FR/FL/RR/RL)",
+            "m_w",
+            corners(&car.wheel_mass_kg),
+            "kg",
+        ),
+        (
+            "spring stiffness (FR/FL/RR/RL)",
+            "k_s",
+            corners(&car.spring_n_per_m),
+            "N/m",
+        ),
+        (
+            "damping (FR/FL/RR/RL)",
+            "c_s",
+            corners(&car.damper_n_s_per_m),
+            "N·s/m",
+        ),
+        (
+            "tyre stiffness (FR/FL/RR/RL)",
+            "k_t",
+            corners(&car.tyre_stiffness_n_per_m),
+            "N/m",
+        ),
+        (
+            "tyre damping (FR/FL/RR/RL)",
+            "c_t",
+            corners(&car.tyre_damping_n_s_per_m),
+            "N·s/m",
+        ),
     ];
     for (p, s, v, u) in rows {
-        let _ = writeln!(h, "<tr><td class=\"l\">{p}</td><td>{s}</td><td>{}</td><td class=\"l\">{u}</td></tr>", esc(&v));
+        let _ = writeln!(
+            h,
+            "<tr><td class=\"l\">{p}</td><td>{s}</td><td>{}</td><td class=\"l\">{u}</td></tr>",
+            esc(&v)
+        );
     }
     h.push_str("</table></div>\n");
-    let _ = write!(h, "<h3>Road</h3>\n<p id=\"road\">{}</p>\n", road_text(study, profile));
+    let _ = write!(
+        h,
+        "<h3>Road</h3>\n<p id=\"road\">{}</p>\n",
+        road_text(study, profile)
+    );
     h.push_str("<h3>Cases</h3>\n<div class=\"scroll\"><table id=\"table-cases\">\n<tr><th>case</th><th class=\"l\">battery position</th><th>e (m, forward)</th><th>f (m, left)</th></tr>\n");
     for c in &r.cases {
         let _ = writeln!(

@@ -215,7 +215,10 @@ where
                 let start: f64 = idx.normalised[cs][..qi].iter().sum();
                 let y = (pos + 1) as f64;
                 Rectangle::new(
-                    [(start, y - 0.36), (start + idx.normalised[cs][qi], y + 0.36)],
+                    [
+                        (start, y - 0.36),
+                        (start + idx.normalised[cs][qi], y + 0.36),
+                    ],
                     c.filled(),
                 )
             }))?

@@ -137,11 +137,7 @@ where
     let cases = &input.result.cases;
     for (i, c) in cases.iter().enumerate() {
         let (x, y) = (c.case.e_m, c.case.f_m);
-        chart.draw_series(std::iter::once(Circle::new(
-            (x, y),
-            15,
-            colour(i).filled(),
-        )))?;
+        chart.draw_series(std::iter::once(Circle::new((x, y), 15, colour(i).filled())))?;
         // Numbers sit in the disc; another disc at the same place gets its number beside it.
         let shared = cases[..i]
             .iter()
@@ -183,7 +179,10 @@ where
     let car = &input.study.vehicle;
     let case = &input.result.cases[0];
     let root = root.titled(
-        &format!("Body mode shapes of case 1 ({}), seen from above", case.case.name),
+        &format!(
+            "Body mode shapes of case 1 ({}), seen from above",
+            case.case.name
+        ),
         title_font(),
     )?;
     let (panels, bar) = root.split_horizontally(root.dim_in_pixel().0 as i32 - 150);
@@ -247,10 +246,7 @@ where
         .build_cartesian_2d(0.0..1.0, -1.0..1.0)?;
     cb.draw_series((0..40).map(|i| {
         let a = -1.0 + 2.0 * i as f64 / 40.0;
-        Rectangle::new(
-            [(0.0, a), (1.0, a + 0.05)],
-            diverging(a + 0.025).filled(),
-        )
+        Rectangle::new([(0.0, a), (1.0, a + 0.05)], diverging(a + 0.025).filled())
     }))?;
     cb.configure_mesh()
         .disable_mesh()

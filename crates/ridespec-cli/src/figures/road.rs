@@ -30,7 +30,11 @@ fn envelope(x0: f64, dx: f64, y: &[f64], buckets: usize) -> Vec<(f64, f64)> {
             )
         });
         let base = b * per;
-        let (i1, i2) = if imin < imax { (imin, imax) } else { (imax, imin) };
+        let (i1, i2) = if imin < imax {
+            (imin, imax)
+        } else {
+            (imax, imin)
+        };
         out.push((x0 + dx * (base + i1) as f64, 1e3 * chunk[i1]));
         out.push((x0 + dx * (base + i2) as f64, 1e3 * chunk[i2]));
     }
@@ -45,7 +49,9 @@ where
     let title = match input.profile {
         Some(p) => format!(
             "Road: measured profile {} and its Welch spectra",
-            p.path.file_name().map_or(String::new(), |n| n.to_string_lossy().into_owned())
+            p.path
+                .file_name()
+                .map_or(String::new(), |n| n.to_string_lossy().into_owned())
         ),
         None => "Road: track spatial PSD over the ISO 8608 classes".to_string(),
     };
@@ -53,7 +59,10 @@ where
     let psd_area = if let Some(p) = input.profile {
         let (top, bottom) = root.split_vertically(root.dim_in_pixel().1 as i32 * 9 / 20);
         let pr = &p.profile;
-        let tracks = [("(a) right track", &pr.right_m), ("(b) left track", &pr.left_m)];
+        let tracks = [
+            ("(a) right track", &pr.right_m),
+            ("(b) left track", &pr.left_m),
+        ];
         for ((cap, y), area) in tracks.iter().zip(&top.split_evenly((2, 1))) {
             let pts = envelope(pr.start_m, pr.dx_m, y, 1500);
             let yr = lin_range(pts.iter().map(|p| p.1), false);
@@ -113,10 +122,7 @@ where
         .caption(cap, label_font())
         .x_label_area_size(52)
         .y_label_area_size(100)
-        .build_cartesian_2d(
-            (N_RANGE.0..N_RANGE.1).log_scale(),
-            (y.0..y.1).log_scale(),
-        )?;
+        .build_cartesian_2d((N_RANGE.0..N_RANGE.1).log_scale(), (y.0..y.1).log_scale())?;
     // Class bands behind: class k spans [Gd/2, 2·Gd] of its mean at n0, slope −2.
     let band_line = |g0: f64| -> Vec<(f64, f64)> {
         (0..=60)

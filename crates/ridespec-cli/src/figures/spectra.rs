@@ -14,7 +14,10 @@ fn mode_markers<DB: DrawingBackend>(
     chart: &mut ChartContext<
         '_,
         DB,
-        Cartesian2d<plotters::coord::combinators::LogCoord<f64>, plotters::coord::combinators::LogCoord<f64>>,
+        Cartesian2d<
+            plotters::coord::combinators::LogCoord<f64>,
+            plotters::coord::combinators::LogCoord<f64>,
+        >,
     >,
     input: &Input,
     y: (f64, f64),
@@ -45,7 +48,10 @@ where
     let r = input.result;
     let case = &r.cases[0];
     let root = root.titled(
-        &format!("Response PSD of case 1 ({}) at the report speeds", case.case.name),
+        &format!(
+            "Response PSD of case 1 ({}) at the report speeds",
+            case.case.name
+        ),
         title_font(),
     )?;
     let panels = root.split_evenly((3, 1));
@@ -77,10 +83,7 @@ where
             )
             .x_label_area_size(52)
             .y_label_area_size(100)
-            .build_cartesian_2d(
-                (BAND_HZ.0..BAND_HZ.1).log_scale(),
-                (y.0..y.1).log_scale(),
-            )?;
+            .build_cartesian_2d((BAND_HZ.0..BAND_HZ.1).log_scale(), (y.0..y.1).log_scale())?;
         chart
             .configure_mesh()
             .x_desc("Frequency (Hz)")
@@ -99,7 +102,9 @@ where
             for &k in &ks {
                 let g = s[col][k];
                 if g >= y.0 {
-                    runs.last_mut().map(|r| r.push((freqs[k], g.min(y.1))));
+                    if let Some(r) = runs.last_mut() {
+                        r.push((freqs[k], g.min(y.1)));
+                    }
                 } else if runs.last().is_some_and(|r| !r.is_empty()) {
                     runs.push(Vec::new());
                 }
@@ -111,9 +116,9 @@ where
                 if Some(j) != longest {
                     continue;
                 }
-                series
-                .label(format!("{v} m/s"))
-                .legend(move |(x, yy)| PathElement::new(vec![(x, yy), (x + 20, yy)], c.stroke_width(3)));
+                series.label(format!("{v} m/s")).legend(move |(x, yy)| {
+                    PathElement::new(vec![(x, yy), (x + 20, yy)], c.stroke_width(3))
+                });
             }
         }
         mode_markers(&mut chart, input, y)?;
@@ -209,7 +214,11 @@ where
                     "({}) {}; white dashed: body modes{}",
                     (b'a' + p as u8) as char,
                     q.label,
-                    if p == 1 { "" } else { "; red dotted: wheelbase filter" }
+                    if p == 1 {
+                        ""
+                    } else {
+                        "; red dotted: wheelbase filter"
+                    }
                 ),
                 label_font(),
             )
@@ -316,7 +325,12 @@ where
     let ks: Vec<usize> = (0..freqs.len())
         .filter(|&k| freqs[k] >= BAND_HZ.0 && freqs[k] <= BAND_HZ.1)
         .collect();
-    let inputs = ["u1 front right", "u2 front left", "u3 rear right", "u4 rear left"];
+    let inputs = [
+        "u1 front right",
+        "u2 front left",
+        "u3 rear right",
+        "u4 rear left",
+    ];
     for (p, (q, panel)) in BODY.iter().zip(&panels).enumerate() {
         let Some(h) = case.frf.iter().find(|h| h.name == q.column) else {
             continue;
@@ -339,10 +353,7 @@ where
             )
             .x_label_area_size(52)
             .y_label_area_size(100)
-            .build_cartesian_2d(
-                (BAND_HZ.0..BAND_HZ.1).log_scale(),
-                (y.0..y.1).log_scale(),
-            )?;
+            .build_cartesian_2d((BAND_HZ.0..BAND_HZ.1).log_scale(), (y.0..y.1).log_scale())?;
         chart
             .configure_mesh()
             .x_desc("Frequency (Hz)")
@@ -366,9 +377,9 @@ where
             } else {
                 chart.draw_series(LineSeries::new(pts, c.stroke_width(3)))?
             };
-            series
-                .label(name.to_string())
-                .legend(move |(x, yy)| PathElement::new(vec![(x, yy), (x + 20, yy)], c.stroke_width(3)));
+            series.label(name.to_string()).legend(move |(x, yy)| {
+                PathElement::new(vec![(x, yy), (x + 20, yy)], c.stroke_width(3))
+            });
         }
         mode_markers(&mut chart, input, y)?;
         chart

@@ -15,10 +15,15 @@ const TIMEOUT: Duration = Duration::from_secs(120);
 
 fn find_browser() -> Option<PathBuf> {
     let path = std::env::var_os("PATH")?;
-    ["chromium", "chromium-browser", "google-chrome", "google-chrome-stable"]
-        .iter()
-        .flat_map(|name| std::env::split_paths(&path).map(move |d| d.join(name)))
-        .find(|p| p.is_file())
+    [
+        "chromium",
+        "chromium-browser",
+        "google-chrome",
+        "google-chrome-stable",
+    ]
+    .iter()
+    .flat_map(|name| std::env::split_paths(&path).map(move |d| d.join(name)))
+    .find(|p| p.is_file())
 }
 
 /// Runs the browser headless on `url` with a fresh profile directory, killing it after
@@ -64,7 +69,10 @@ fn browse(bin: &Path, profile: &Path, args: &[String], url: &str) -> Output {
         if start.elapsed() > TIMEOUT {
             let _ = child.kill();
             let _ = child.wait();
-            panic!("{} did not finish within {TIMEOUT:?}: {args:?}", bin.display());
+            panic!(
+                "{} did not finish within {TIMEOUT:?}: {args:?}",
+                bin.display()
+            );
         }
         std::thread::sleep(Duration::from_millis(100));
     };
@@ -83,7 +91,14 @@ clitest!(report_renders_in_a_real_browser, |dir, cmd| {
         eprintln!("SKIPPED report_renders_in_a_real_browser: no chromium/chromium-browser/google-chrome on PATH");
         return;
     };
-    run_ok(cmd.args(["study", "paper", "--out", "out", "-q", "--compare-formulations"]));
+    run_ok(cmd.args([
+        "study",
+        "paper",
+        "--out",
+        "out",
+        "-q",
+        "--compare-formulations",
+    ]));
     let report = std::fs::canonicalize(dir.join("out/report.html")).expect("report.html");
     let url = format!("file://{}", report.display());
 
@@ -121,9 +136,19 @@ clitest!(report_renders_in_a_real_browser, |dir, cmd| {
         String::from_utf8_lossy(&out.stderr)
     );
     for id in report_ids(true) {
-        assert!(dom.contains(&format!("id=\"{id}\"")), "the rendered DOM lacks #{id}");
+        assert!(
+            dom.contains(&format!("id=\"{id}\"")),
+            "the rendered DOM lacks #{id}"
+        );
     }
     assert_eq!(dom.matches("<figure").count(), 10, "ten figures in the DOM");
-    assert_eq!(dom.matches("<svg").count(), 10, "ten inline SVGs in the DOM");
-    assert!(dom.matches("<table").count() >= 4, "ranking, vehicle, cases, formulations");
+    assert_eq!(
+        dom.matches("<svg").count(),
+        10,
+        "ten inline SVGs in the DOM"
+    );
+    assert!(
+        dom.matches("<table").count() >= 4,
+        "ranking, vehicle, cases, formulations"
+    );
 });

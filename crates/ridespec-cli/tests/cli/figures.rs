@@ -10,39 +10,93 @@ use std::path::{Path, PathBuf};
 pub const FIGURES: [(&str, &[&str]); 9] = [
     (
         "road",
-        &["Road", "Spatial frequency n (cycles/m)", "Track PSD Gd(n) (m³)", "class A"],
+        &[
+            "Road",
+            "Spatial frequency n (cycles/m)",
+            "Track PSD Gd(n) (m³)",
+            "class A",
+        ],
     ),
     (
         "battery_positions",
-        &["Battery positions", "x, forward (m)", "y, left (m)", "body CG"],
+        &[
+            "Battery positions",
+            "x, forward (m)",
+            "y, left (m)",
+            "body CG",
+        ],
     ),
     (
         "psd_speeds",
-        &["Response PSD", "Frequency (Hz)", "Heave PSD (m²/Hz)", "Roll PSD (rad²/Hz)", "Pitch PSD (rad²/Hz)", "18 m/s"],
+        &[
+            "Response PSD",
+            "Frequency (Hz)",
+            "Heave PSD (m²/Hz)",
+            "Roll PSD (rad²/Hz)",
+            "Pitch PSD (rad²/Hz)",
+            "18 m/s",
+        ],
     ),
     (
         "psd_map",
-        &["over speed and frequency", "Frequency (Hz)", "Speed (m/s)", "Heave PSD (m²/Hz)", "wheelbase filter"],
+        &[
+            "over speed and frequency",
+            "Frequency (Hz)",
+            "Speed (m/s)",
+            "Heave PSD (m²/Hz)",
+            "wheelbase filter",
+        ],
     ),
     (
         "frf_bode",
-        &["FRF magnitude", "Frequency (Hz)", "|H| heave (m/m)", "|H| roll (rad/m)", "|H| pitch (rad/m)", "u4 rear left"],
+        &[
+            "FRF magnitude",
+            "Frequency (Hz)",
+            "|H| heave (m/m)",
+            "|H| roll (rad/m)",
+            "|H| pitch (rad/m)",
+            "u4 rear left",
+        ],
     ),
     (
         "rms_vs_speed",
-        &["RMS", "Speed (m/s)", "Heave RMS (mm)", "Roll RMS (deg)", "Pitch RMS (deg)", "case 9"],
+        &[
+            "RMS",
+            "Speed (m/s)",
+            "Heave RMS (mm)",
+            "Roll RMS (deg)",
+            "Pitch RMS (deg)",
+            "case 9",
+        ],
     ),
     (
         "static_rms",
-        &["Static equilibrium", "Static heave (mm)", "Static pitch (deg)", "Heave RMS (mm)", "Case"],
+        &[
+            "Static equilibrium",
+            "Static heave (mm)",
+            "Static pitch (deg)",
+            "Heave RMS (mm)",
+            "Case",
+        ],
     ),
     (
         "index_ranked",
-        &["Compound vibration index", "#1 case", "Rank and case", "normalised heave_m"],
+        &[
+            "Compound vibration index",
+            "#1 case",
+            "Rank and case",
+            "normalised heave_m",
+        ],
     ),
     (
         "mode_shapes",
-        &["mode shapes", "dominant heave", "dominant roll", "dominant pitch", "x, forward (m)"],
+        &[
+            "mode shapes",
+            "dominant heave",
+            "dominant roll",
+            "dominant pitch",
+            "x, forward (m)",
+        ],
     ),
 ];
 
@@ -56,7 +110,12 @@ fn svg_texts(path: &Path) -> (String, Vec<String>) {
         .unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()));
     let doc = roxmltree::Document::parse(&text)
         .unwrap_or_else(|e| panic!("{} is not well-formed XML: {e}", path.display()));
-    assert_eq!(doc.root_element().tag_name().name(), "svg", "{}", path.display());
+    assert_eq!(
+        doc.root_element().tag_name().name(),
+        "svg",
+        "{}",
+        path.display()
+    );
     let texts = doc
         .descendants()
         .filter(|n| n.has_tag_name("text"))
@@ -73,7 +132,10 @@ fn polylines(svg: &str) -> Vec<(String, usize)> {
         .map(|n| {
             (
                 n.attribute("stroke").unwrap_or("").to_string(),
-                n.attribute("points").unwrap_or("").split_whitespace().count(),
+                n.attribute("points")
+                    .unwrap_or("")
+                    .split_whitespace()
+                    .count(),
             )
         })
         .collect()
@@ -82,8 +144,8 @@ fn polylines(svg: &str) -> Vec<(String, usize)> {
 /// Decodes a PNG and checks it is a real picture: its size, many colours, and a good share
 /// of pixels that are not the white background.
 pub fn assert_png_not_blank(path: &Path, min_width: u32) {
-    let file = std::fs::File::open(path)
-        .unwrap_or_else(|e| panic!("cannot open {}: {e}", path.display()));
+    let file =
+        std::fs::File::open(path).unwrap_or_else(|e| panic!("cannot open {}: {e}", path.display()));
     let mut dec = png::Decoder::new(std::io::BufReader::new(file))
         .read_info()
         .unwrap_or_else(|e| panic!("{} does not decode: {e}", path.display()));
@@ -91,7 +153,12 @@ pub fn assert_png_not_blank(path: &Path, min_width: u32) {
     let info = dec
         .next_frame(&mut buf)
         .unwrap_or_else(|e| panic!("{} does not decode: {e}", path.display()));
-    assert!(info.width >= min_width, "{}: {} px wide", path.display(), info.width);
+    assert!(
+        info.width >= min_width,
+        "{}: {} px wide",
+        path.display(),
+        info.width
+    );
     let ch = info.color_type.samples();
     let px = &buf[..info.buffer_size()];
     let mut colours = std::collections::HashSet::new();
@@ -124,7 +191,10 @@ clitest!(every_figure_is_svg_and_png_with_its_labels, |dir, cmd| {
         let (_, texts) = svg_texts(&figs.join(format!("{id}.svg")));
         let all = texts.join("\n");
         for w in want {
-            assert!(all.contains(w), "{id}.svg lacks the text `{w}`; it has:\n{all}");
+            assert!(
+                all.contains(w),
+                "{id}.svg lacks the text `{w}`; it has:\n{all}"
+            );
         }
         assert_png_not_blank(&figs.join(format!("{id}.png")), 1000);
     }
@@ -137,45 +207,61 @@ clitest!(every_figure_is_svg_and_png_with_its_labels, |dir, cmd| {
     assert_eq!(dir.listing("out/figures"), want);
 });
 
-clitest!(rms_figure_has_one_line_per_case_in_each_panel, |dir, cmd| {
-    run_ok(cmd.args(["study", "paper", "--out", "out", "-q"]));
-    let svg = dir.read("out/figures/rms_vs_speed.svg");
-    // A series is a polyline through all 46 speeds; mesh lines and legend keys have 2 points.
-    let series: Vec<(String, usize)> = polylines(&svg).into_iter().filter(|p| p.1 == 46).collect();
-    assert_eq!(series.len(), 3 * 9, "3 panels × 9 cases: {series:?}");
-    for panel in series.chunks(9) {
-        let colours: std::collections::HashSet<&String> = panel.iter().map(|p| &p.0).collect();
-        assert_eq!(colours.len(), 9, "each case its own colour: {panel:?}");
+clitest!(
+    rms_figure_has_one_line_per_case_in_each_panel,
+    |dir, cmd| {
+        run_ok(cmd.args(["study", "paper", "--out", "out", "-q"]));
+        let svg = dir.read("out/figures/rms_vs_speed.svg");
+        // A series is a polyline through all 46 speeds; mesh lines and legend keys have 2 points.
+        let series: Vec<(String, usize)> =
+            polylines(&svg).into_iter().filter(|p| p.1 == 46).collect();
+        assert_eq!(series.len(), 3 * 9, "3 panels × 9 cases: {series:?}");
+        for panel in series.chunks(9) {
+            let colours: std::collections::HashSet<&String> = panel.iter().map(|p| &p.0).collect();
+            assert_eq!(colours.len(), 9, "each case its own colour: {panel:?}");
+        }
     }
-});
+);
 
-clitest!(psd_figures_have_a_line_per_speed_and_a_cell_per_speed_and_frequency, |dir, cmd| {
-    run_ok(cmd.args(["study", "paper", "--out", "out", "-q"]));
-    let svg = dir.read("out/figures/psd_speeds.svg");
-    // Five report speeds, each a long line in each panel (broken only outside the road band
-    // and in notches below the axis).
-    let long: Vec<String> = polylines(&svg)
-        .into_iter()
-        .filter(|p| p.1 > 50)
-        .map(|p| p.0)
-        .collect();
-    let colours: std::collections::HashSet<&String> = long.iter().collect();
-    assert_eq!(colours.len(), 5, "one colour per report speed");
-    let (_, texts) = svg_texts(&dir.join("out/figures/psd_speeds.svg"));
-    for v in ["3 m/s", "10 m/s", "18 m/s", "27 m/s", "40 m/s"] {
-        assert_eq!(texts.iter().filter(|t| *t == v).count(), 3, "legend `{v}` in 3 panels");
+clitest!(
+    psd_figures_have_a_line_per_speed_and_a_cell_per_speed_and_frequency,
+    |dir, cmd| {
+        run_ok(cmd.args(["study", "paper", "--out", "out", "-q"]));
+        let svg = dir.read("out/figures/psd_speeds.svg");
+        // Five report speeds, each a long line in each panel (broken only outside the road band
+        // and in notches below the axis).
+        let long: Vec<String> = polylines(&svg)
+            .into_iter()
+            .filter(|p| p.1 > 50)
+            .map(|p| p.0)
+            .collect();
+        let colours: std::collections::HashSet<&String> = long.iter().collect();
+        assert_eq!(colours.len(), 5, "one colour per report speed");
+        let (_, texts) = svg_texts(&dir.join("out/figures/psd_speeds.svg"));
+        for v in ["3 m/s", "10 m/s", "18 m/s", "27 m/s", "40 m/s"] {
+            assert_eq!(
+                texts.iter().filter(|t| *t == v).count(),
+                3,
+                "legend `{v}` in 3 panels"
+            );
+        }
+        // The map: 46 speeds × 72 frequencies per panel, three panels (plus background and
+        // colour-bar rectangles).
+        let map = dir.read("out/figures/psd_map.svg");
+        let rects = map.matches("<rect").count();
+        assert!(rects >= 3 * 46 * 72, "{rects} rectangles in psd_map.svg");
+        // The FRF: four inputs in each of three panels.
+        let (_, texts) = svg_texts(&dir.join("out/figures/frf_bode.svg"));
+        for u in [
+            "u1 front right",
+            "u2 front left",
+            "u3 rear right",
+            "u4 rear left",
+        ] {
+            assert_eq!(texts.iter().filter(|t| *t == u).count(), 3, "legend `{u}`");
+        }
     }
-    // The map: 46 speeds × 72 frequencies per panel, three panels (plus background and
-    // colour-bar rectangles).
-    let map = dir.read("out/figures/psd_map.svg");
-    let rects = map.matches("<rect").count();
-    assert!(rects >= 3 * 46 * 72, "{rects} rectangles in psd_map.svg");
-    // The FRF: four inputs in each of three panels.
-    let (_, texts) = svg_texts(&dir.join("out/figures/frf_bode.svg"));
-    for u in ["u1 front right", "u2 front left", "u3 rear right", "u4 rear left"] {
-        assert_eq!(texts.iter().filter(|t| *t == u).count(), 3, "legend `{u}`");
-    }
-});
+);
 
 clitest!(battery_figure_numbers_every_case, |dir, cmd| {
     run_ok(cmd.args(["study", "paper", "--out", "out", "-q"]));
@@ -183,10 +269,16 @@ clitest!(battery_figure_numbers_every_case, |dir, cmd| {
     assert_eq!(svg.matches("<circle").count(), 9, "one disc per case");
     let (_, texts) = svg_texts(&dir.join("out/figures/battery_positions.svg"));
     for c in 1..=9 {
-        assert!(texts.iter().any(|t| *t == c.to_string()), "case {c} is numbered");
+        assert!(
+            texts.iter().any(|t| *t == c.to_string()),
+            "case {c} is numbered"
+        );
     }
     let (_, texts) = svg_texts(&dir.join("out/figures/index_ranked.svg"));
-    let ranked = texts.iter().filter(|t| t.starts_with('#') && t.contains(" case ")).count();
+    let ranked = texts
+        .iter()
+        .filter(|t| t.starts_with('#') && t.contains(" case "))
+        .count();
     assert_eq!(ranked, 9, "every case ranked: {texts:?}");
 });
 
@@ -195,13 +287,24 @@ clitest!(figure_options_select_the_files, |dir, cmd| {
     let l = dir.listing("svg/figures");
     assert_eq!(l.len(), 9);
     assert!(l.iter().all(|n| n.ends_with(".svg")), "{l:?}");
-    run_ok(dir.command().args(["study", "paper", "--out", "png", "-q", "--figures", "png"]));
+    run_ok(
+        dir.command()
+            .args(["study", "paper", "--out", "png", "-q", "--figures", "png"]),
+    );
     let l = dir.listing("png/figures");
     assert_eq!(l.len(), 9);
     assert!(l.iter().all(|n| n.ends_with(".png")), "{l:?}");
     // The report inlines the SVGs whatever the file format.
-    assert_eq!(dir.read("png/report.html").matches("<figure id=\"fig-").count(), 9);
-    run_ok(dir.command().args(["study", "paper", "--out", "none", "-q", "--no-figures"]));
+    assert_eq!(
+        dir.read("png/report.html")
+            .matches("<figure id=\"fig-")
+            .count(),
+        9
+    );
+    run_ok(
+        dir.command()
+            .args(["study", "paper", "--out", "none", "-q", "--no-figures"]),
+    );
     assert!(!dir.join("none/figures").exists());
     let html = dir.read("none/report.html");
     assert!(html.contains("--no-figures"));
@@ -211,7 +314,16 @@ clitest!(figure_options_select_the_files, |dir, cmd| {
 /// The element ids the report must hold: one figure each, and its tables.
 pub fn report_ids(compare: bool) -> Vec<String> {
     let mut ids: Vec<String> = FIGURES.iter().map(|(id, _)| format!("fig-{id}")).collect();
-    ids.extend(["table-ranking", "table-vehicle", "table-cases", "road", "conventions"].map(String::from));
+    ids.extend(
+        [
+            "table-ranking",
+            "table-vehicle",
+            "table-cases",
+            "road",
+            "conventions",
+        ]
+        .map(String::from),
+    );
     if compare {
         ids.push("fig-formulations".into());
         ids.push("table-formulations".into());
@@ -220,7 +332,14 @@ pub fn report_ids(compare: bool) -> Vec<String> {
 }
 
 clitest!(report_is_self_contained_and_complete, |dir, cmd| {
-    run_ok(cmd.args(["study", "paper", "--out", "out", "-q", "--compare-formulations"]));
+    run_ok(cmd.args([
+        "study",
+        "paper",
+        "--out",
+        "out",
+        "-q",
+        "--compare-formulations",
+    ]));
     let html = dir.read("out/report.html");
     for id in report_ids(true) {
         assert!(html.contains(&format!("id=\"{id}\"")), "report lacks #{id}");
@@ -236,22 +355,50 @@ clitest!(report_is_self_contained_and_complete, |dir, cmd| {
     // Self-contained: no scripts, nothing fetched; the only URLs are XML namespaces and the
     // embedded font's data URL.
     assert!(!html.contains("<script"), "no scripts");
-    for bad in ["src=\"http", "href=\"http", "url(http", "@import", "<img", "<link"] {
+    for bad in [
+        "src=\"http",
+        "href=\"http",
+        "url(http",
+        "@import",
+        "<img",
+        "<link",
+    ] {
         assert!(!html.contains(bad), "report references `{bad}`");
     }
-    assert!(html.contains("url(data:font/ttf;base64,"), "the font is embedded");
+    assert!(
+        html.contains("url(data:font/ttf;base64,"),
+        "the font is embedded"
+    );
     assert!(html.contains("@media print"));
     assert!(html.contains("consistent") && html.contains("paper-as-printed"));
     let (_, texts) = svg_texts(&dir.join("out/figures/formulations.svg"));
-    assert!(texts.iter().any(|t| t.contains("Pitch RMS change (%)")), "{texts:?}");
+    assert!(
+        texts.iter().any(|t| t.contains("Pitch RMS change (%)")),
+        "{texts:?}"
+    );
 });
 
 clitest!(road_figure_on_a_profile_shows_both_tracks, |dir, cmd| {
-    let example = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/paper_on_profile.toml");
-    run_ok(cmd.args(["study"]).arg(&example).args(["--out", "out", "-q", "--figures", "both"]));
+    let example =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/paper_on_profile.toml");
+    run_ok(
+        cmd.args(["study"])
+            .arg(&example)
+            .args(["--out", "out", "-q", "--figures", "both"]),
+    );
     let (_, texts) = svg_texts(&dir.join("out/figures/road.svg"));
-    for w in ["(a) right track", "(b) left track", "Distance (m)", "Elevation (mm)", "right track (Welch)", "left track (Welch)"] {
-        assert!(texts.iter().any(|t| t.contains(w)), "road.svg lacks `{w}`: {texts:?}");
+    for w in [
+        "(a) right track",
+        "(b) left track",
+        "Distance (m)",
+        "Elevation (mm)",
+        "right track (Welch)",
+        "left track (Welch)",
+    ] {
+        assert!(
+            texts.iter().any(|t| t.contains(w)),
+            "road.svg lacks `{w}`: {texts:?}"
+        );
     }
     let svg = dir.read("out/figures/road.svg");
     // Both tracks drawn as long lines (min/max envelope of the 2 km profile).
