@@ -686,6 +686,13 @@ fn run_study(
     for w in writes {
         w?;
     }
+    if std::env::var_os("RIDESPEC_TIMINGS").is_some() {
+        eprintln!(
+            "timings: load {:.1} ms, compute {compute_ms:.1} ms, format {format_ms:.1} ms, write {:.1} ms",
+            (tc - t0).as_secs_f64() * 1e3,
+            tc.elapsed().as_secs_f64() * 1e3 - compute_ms - format_ms
+        );
+    }
     let tr = Instant::now();
     names.extend(report::write(
         dir.path(),
@@ -697,13 +704,6 @@ fn run_study(
     let report_ms = tr.elapsed().as_secs_f64() * 1e3;
     if std::env::var_os("RIDESPEC_TIMINGS").is_some() {
         eprintln!("timings: figures and report {report_ms:.1} ms");
-    }
-    if std::env::var_os("RIDESPEC_TIMINGS").is_some() {
-        eprintln!(
-            "timings: load {:.1} ms, compute {compute_ms:.1} ms, format {format_ms:.1} ms, write {:.1} ms",
-            (tc - t0).as_secs_f64() * 1e3,
-            tc.elapsed().as_secs_f64() * 1e3 - compute_ms - format_ms
-        );
     }
     dir.write(
         "summary.json",

@@ -67,14 +67,38 @@ pub fn write(
             .map(|(name, bytes)| output::write_bytes_atomic(&fig_dir.join(name), bytes))
             .collect::<Result<Vec<()>, UserError>>()?;
         names.extend(files.iter().map(|(n, _)| format!("figures/{n}")));
+        let kept: Vec<&str> = files.iter().map(|(n, _)| n.as_str()).collect();
+        remove_stale_figures(&fig_dir, &kept)?;
         rendered
     } else {
+        remove_stale_figures(&dir.join("figures"), &[])?;
         Vec::new()
     };
     let html = html(study, profile, result, compare, &rendered);
     output::write_bytes_atomic(&dir.join("report.html"), html.as_bytes())?;
     names.push("report.html".into());
     Ok(names)
+}
+
+/// Removes figure files an earlier run left in `fig_dir` that this run did not write (another
+/// `--figures` format, `--no-figures`, a study without `--compare-formulations`), so the
+/// directory never mixes figures of two studies. Only ridespec's own file names are touched.
+fn remove_stale_figures(fig_dir: &Path, kept: &[&str]) -> Result<(), UserError> {
+    for kind in Kind::ALL {
+        for ext in ["svg", "png"] {
+            let name = format!("{}.{ext}", kind.id());
+            let path = fig_dir.join(&name);
+            if !kept.contains(&name.as_str()) && path.is_file() {
+                std::fs::remove_file(&path).map_err(|e| {
+                    UserError(format!(
+                        "{}: cannot remove a stale figure: {e}",
+                        path.display()
+                    ))
+                })?;
+            }
+        }
+    }
+    Ok(())
 }
 
 fn esc(s: &str) -> String {

@@ -46,6 +46,20 @@ pub enum Kind {
 }
 
 impl Kind {
+    /// Every figure ridespec draws.
+    pub const ALL: [Kind; 10] = [
+        Kind::Road,
+        Kind::BatteryPositions,
+        Kind::PsdSpeeds,
+        Kind::PsdMap,
+        Kind::Frf,
+        Kind::RmsVsSpeed,
+        Kind::StaticRms,
+        Kind::Index,
+        Kind::ModeShapes,
+        Kind::Formulations,
+    ];
+
     /// File stem under `figures/` and the element id in the report.
     pub fn id(self) -> &'static str {
         match self {

@@ -406,3 +406,31 @@ clitest!(road_figure_on_a_profile_shows_both_tracks, |dir, cmd| {
     assert!(long >= 2, "{long} long polylines");
     assert_png_not_blank(&dir.join("out/figures/road.png"), 1000);
 });
+
+clitest!(a_second_run_leaves_no_stale_figures, |dir, cmd| {
+    run_ok(cmd.args([
+        "study",
+        "paper",
+        "--out",
+        "out",
+        "-q",
+        "--compare-formulations",
+    ]));
+    assert_eq!(dir.listing("out/figures").len(), 20);
+    // Another format: the other format's files of the first run are gone, and so is the
+    // comparison figure of a run that no longer compares.
+    run_ok(
+        dir.command()
+            .args(["study", "paper", "--out", "out", "-q", "--figures", "svg"]),
+    );
+    let l = dir.listing("out/figures");
+    assert_eq!(l.len(), 9, "{l:?}");
+    assert!(l.iter().all(|n| n.ends_with(".svg")), "{l:?}");
+    // A file that is not ridespec's stays.
+    dir.write("out/figures/mine.txt", "keep me");
+    run_ok(
+        dir.command()
+            .args(["study", "paper", "--out", "out", "-q", "--no-figures"]),
+    );
+    assert_eq!(dir.listing("out/figures"), ["mine.txt"]);
+});
