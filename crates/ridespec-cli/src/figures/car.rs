@@ -180,7 +180,7 @@ where
     let case = &input.result.cases[0];
     let root = root.titled(
         &format!(
-            "Body mode shapes of case 1 ({}), seen from above",
+            "Body mode shapes of case 1, {}, seen from above",
             case.case.name
         ),
         title_font(),

@@ -25,15 +25,15 @@ pub fn font(size: f64) -> TextStyle<'static> {
 }
 
 pub fn title_font() -> TextStyle<'static> {
-    font(30.0)
+    font(32.0)
 }
 
 pub fn label_font() -> TextStyle<'static> {
-    font(21.0)
+    font(23.0)
 }
 
 pub fn tick_font() -> TextStyle<'static> {
-    font(18.0)
+    font(20.0)
 }
 
 /// Ten distinguishable colours (the matplotlib "tab10" cycle), one per case.

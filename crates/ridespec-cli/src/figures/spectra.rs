@@ -49,7 +49,7 @@ where
     let case = &r.cases[0];
     let root = root.titled(
         &format!(
-            "Response PSD of case 1 ({}) at the report speeds",
+            "Response PSD of case 1, {}, at the report speeds",
             case.case.name
         ),
         title_font(),
@@ -164,7 +164,7 @@ where
     let r = input.result;
     let root = root.titled(
         &format!(
-            "Response PSD of case 1 ({}) over speed and frequency",
+            "Response PSD of case 1, {}, over speed and frequency",
             r.cases[0].case.name
         ),
         title_font(),
@@ -315,7 +315,7 @@ where
     let case = &r.cases[0];
     let root = root.titled(
         &format!(
-            "FRF magnitude of case 1 ({}) from each road input",
+            "FRF magnitude of case 1, {}, from each road input",
             case.case.name
         ),
         title_font(),
@@ -372,14 +372,26 @@ where
                 .iter()
                 .map(|&k| (freqs[k], h.at(k)[j].norm().clamp(y.0, y.1)))
                 .collect();
-            let series = if j % 2 == 1 {
-                chart.draw_series(DashedLineSeries::new(pts, 10, 6, c.stroke_width(2)))?
+            if j % 2 == 1 {
+                chart
+                    .draw_series(DashedLineSeries::new(pts, 10, 6, c.stroke_width(2)))?
+                    .label(name.to_string())
+                    .legend(move |(x, yy)| {
+                        plotters::element::DashedPathElement::new(
+                            vec![(x, yy), (x + 20, yy)],
+                            6,
+                            3,
+                            c.stroke_width(2),
+                        )
+                    });
             } else {
-                chart.draw_series(LineSeries::new(pts, c.stroke_width(3)))?
-            };
-            series.label(name.to_string()).legend(move |(x, yy)| {
-                PathElement::new(vec![(x, yy), (x + 20, yy)], c.stroke_width(3))
-            });
+                chart
+                    .draw_series(LineSeries::new(pts, c.stroke_width(4)))?
+                    .label(name.to_string())
+                    .legend(move |(x, yy)| {
+                        PathElement::new(vec![(x, yy), (x + 20, yy)], c.stroke_width(4))
+                    });
+            }
         }
         mode_markers(&mut chart, input, y)?;
         chart
