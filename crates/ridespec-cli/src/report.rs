@@ -184,7 +184,7 @@ fn fig_text(kind: Kind, profile: bool) -> FigText {
         },
         Kind::RmsVsSpeed => FigText {
             title: "RMS against speed (paper Fig. 8)",
-            caption: "RMS about the static equilibrium against speed, one line per battery case. Read which speeds excite the body modes (local maxima) and how the battery position changes heave, roll and pitch.",
+            caption: "RMS about the static equilibrium against speed, one line per battery case. Read which speeds excite the body modes (local maxima) and how the battery position changes heave, roll and pitch. On a car symmetric about its x-axis, mirror-image batteries (f → −f) give the same heave and pitch and their lines coincide, so one hides the other.",
         },
         Kind::StaticRms => FigText {
             title: "Static equilibrium and RMS per case (paper Fig. 9)",

@@ -3,8 +3,12 @@
 use plotters::prelude::*;
 use plotters::style::FontStyle;
 
-/// The font family every figure uses; registered from the bytes the crate embeds.
-pub const FONT_FAMILY: &str = "DejaVu Sans";
+/// The font family every figure uses, registered under this name from the bytes the crate
+/// embeds. plotters writes the name verbatim into the SVG's `font-family`, so it carries its
+/// own CSS fallback: a standalone SVG opened where DejaVu Sans is not installed falls back to
+/// the viewer's sans-serif rather than its default (often serif) face. The PNGs and the report
+/// (which embeds the font) always use DejaVu Sans.
+pub const FONT_FAMILY: &str = "DejaVu Sans, sans-serif";
 
 /// DejaVu Sans (Bitstream Vera licence, `assets/fonts/LICENSE-DejaVu.txt`).
 pub static FONT_BYTES: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
