@@ -404,14 +404,14 @@ fn html(
     // Ranked table.
     let mut order: Vec<usize> = (0..r.cases.len()).collect();
     order.sort_by(|&a, &b| idx.rank[a].cmp(&idx.rank[b]).then(a.cmp(&b)));
-    h.push_str("<h2 id=\"ranking\">Cases ranked</h2>\n<div class=\"scroll\"><table id=\"table-ranking\">\n<tr><th>rank</th><th>case</th><th class=\"l\">battery position</th><th>e (m)</th><th>f (m)</th><th>static heave (mm)</th><th>static pitch (deg)</th><th>heave RMS (mm)</th><th>roll RMS (deg)</th><th>pitch RMS (deg)</th><th>index</th><th>Δ heave vs case 1</th><th>Δ roll vs case 1</th><th>Δ pitch vs case 1</th></tr>\n");
+    h.push_str("<h2 id=\"ranking\">Cases ranked</h2>\n<div class=\"scroll\"><table id=\"table-ranking\">\n<tr><th>rank</th><th>case</th><th class=\"l\">battery position</th><th>e (m)</th><th>f (m)</th><th>static heave (mm)</th><th>static pitch (deg)</th><th>heave RMS (mm)</th><th>roll RMS (deg)</th><th>pitch RMS (deg)</th><th>index</th><th>Δ heave (%)</th><th>Δ roll (%)</th><th>Δ pitch (%)</th></tr>\n");
     for &c in &order {
         let cr = &r.cases[c];
         let pct = |q: usize| {
             idx.change_pct
                 .get(c)
                 .and_then(|v| v.get(q))
-                .map_or("–".into(), |p| format!("{p:+.1} %"))
+                .map_or("–".into(), |p| format!("{p:+.1}"))
         };
         let _ = writeln!(
             h,
@@ -435,7 +435,7 @@ fn html(
     }
     let _ = writeln!(
         h,
-        "</table></div>\n<p>RMS columns are the {} over speeds; Δ columns are the change of that RMS against case 1, which does not depend on which cases are in the set.</p>",
+        "</table></div>\n<p>RMS columns are the {} over speeds; Δ columns are the change of that RMS against case 1, in percent, which does not depend on which cases are in the set.</p>",
         idx.aggregation.name()
     );
 
