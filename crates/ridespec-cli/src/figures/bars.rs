@@ -59,12 +59,15 @@ where
             .light_line_style(RGBColor(235, 235, 235))
             .draw()?;
         for (i, c) in r.cases.iter().enumerate() {
-            chart.draw_series(LineSeries::new(
-                v.iter()
-                    .zip(&c.rms)
-                    .map(|(&s, row)| (s, q.scale * row[col])),
-                colour(i).stroke_width(2),
-            ))?;
+            let pts = v
+                .iter()
+                .zip(&c.rms)
+                .map(|(&s, row)| (s, q.scale * row[col]));
+            chart.draw_series(LineSeries::new(pts.clone(), colour(i).stroke_width(2)))?;
+            // A short sweep (one speed, say) would be an invisible line: mark its points.
+            if v.len() <= 12 {
+                chart.draw_series(pts.map(|p| Circle::new(p, 5, colour(i).filled())))?;
+            }
         }
     }
     Ok(())

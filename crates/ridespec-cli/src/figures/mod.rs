@@ -167,6 +167,10 @@ impl<'a> Input<'a> {
 }
 
 fn psd_map(study: &Study, result: &StudyResult) -> Option<PsdMap> {
+    // A map over one speed says nothing a PSD plot does not.
+    if study.speeds_mps.len() < 2 {
+        return None;
+    }
     let case = result.cases.first()?;
     let mut one = study.clone();
     one.cases = vec![case.case.clone()];
