@@ -441,18 +441,33 @@ impl SpectralKernel {
     /// PSD is its factors times its base row's, one multiplication per frequency.
     pub fn psds(&self, road: &InputSpectra, n: usize) -> Vec<Vec<f64>> {
         let n = n.min(self.n_outputs);
+        let (k0, k1) = road.support;
+        let s = self.stride.max(1);
         let mut out: Vec<Vec<f64>> = Vec::with_capacity(n);
         for o in 0..n {
-            let mut g = vec![0.0; self.n_freqs];
+            // Built in one pass (zeros outside the support), no zeroing first.
+            let mut g = Vec::with_capacity(self.n_freqs);
+            g.resize(k0, 0.0);
             match &self.scaled[o] {
                 Some((of, factors)) if *of < o => {
-                    let (k0, k1) = road.support;
-                    for k in k0..k1 {
-                        g[k] = out[*of][k] * factors[k];
-                    }
+                    g.extend(
+                        out[*of][k0..k1]
+                            .iter()
+                            .zip(&factors[k0..k1])
+                            .map(|(b, a)| b * a),
+                    );
                 }
-                _ => self.psd_on_support(road, o, &mut g),
+                _ => {
+                    let r = k0 * s..k1 * s;
+                    g.extend(
+                        self.row(o)[r.clone()]
+                            .chunks_exact(s)
+                            .zip(road.q[r].chunks_exact(s))
+                            .map(|(c, q)| c.iter().zip(q).map(|(a, b)| a * b).sum::<f64>()),
+                    );
+                }
             }
+            g.resize(self.n_freqs, 0.0);
             out.push(g);
         }
         out
