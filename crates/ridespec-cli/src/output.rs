@@ -45,8 +45,9 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), UserError> {
     write_parts_atomic(path, &[String::from_utf8_lossy(bytes).into_owned()])
 }
 
-/// Writes raw bytes (a PNG, say) to `path` through a temporary sibling and a rename.
-pub fn write_bytes_atomic(path: &Path, bytes: &[u8]) -> Result<(), UserError> {
+/// The temporary name every atomic writer uses for `path`: a hidden sibling in the same
+/// directory (so the final rename stays on one file system), unique to this process.
+fn temp_sibling(path: &Path) -> std::path::PathBuf {
     let dir = path
         .parent()
         .filter(|p| !p.as_os_str().is_empty())
@@ -54,7 +55,12 @@ pub fn write_bytes_atomic(path: &Path, bytes: &[u8]) -> Result<(), UserError> {
     let name = path
         .file_name()
         .map_or("out".into(), |n| n.to_string_lossy().into_owned());
-    let tmp = dir.join(format!(".{name}.{}.tmp", std::process::id()));
+    dir.join(format!(".{name}.{}.tmp", std::process::id()))
+}
+
+/// Writes raw bytes (a PNG, say) to `path` through a temporary sibling and a rename.
+pub fn write_bytes_atomic(path: &Path, bytes: &[u8]) -> Result<(), UserError> {
+    let tmp = temp_sibling(path);
     if let Err(e) = std::fs::write(&tmp, bytes).and_then(|_| std::fs::rename(&tmp, path)) {
         let _ = std::fs::remove_file(&tmp);
         return Err(UserError(format!("{}: cannot write: {e}", path.display())));
@@ -66,14 +72,7 @@ pub fn write_bytes_atomic(path: &Path, bytes: &[u8]) -> Result<(), UserError> {
 /// an interrupted run never leaves a half-written file under the final name.
 pub fn write_parts_atomic(path: &Path, parts: &[String]) -> Result<(), UserError> {
     use std::io::Write;
-    let dir = path
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    let name = path
-        .file_name()
-        .map_or("out".into(), |n| n.to_string_lossy().into_owned());
-    let tmp = dir.join(format!(".{name}.{}.tmp", std::process::id()));
+    let tmp = temp_sibling(path);
     let written = std::fs::File::create(&tmp).and_then(|mut f| {
         for p in parts {
             f.write_all(p.as_bytes())?;
@@ -100,14 +99,7 @@ pub struct AtomicStream {
 impl AtomicStream {
     /// Opens the temporary file for `path`.
     pub fn create(path: &Path) -> Result<Self, UserError> {
-        let dir = path
-            .parent()
-            .filter(|p| !p.as_os_str().is_empty())
-            .unwrap_or(Path::new("."));
-        let name = path
-            .file_name()
-            .map_or("out".into(), |n| n.to_string_lossy().into_owned());
-        let tmp = dir.join(format!(".{name}.{}.tmp", std::process::id()));
+        let tmp = temp_sibling(path);
         let f = std::fs::File::create(&tmp)
             .map_err(|e| UserError(format!("{}: cannot write: {e}", path.display())))?;
         Ok(AtomicStream {
