@@ -9,6 +9,7 @@
 //! around.)
 
 use crate::config::{self, UserError};
+use crate::figures::simulate as sim_figs;
 use crate::output::{self, num, AtomicStream, OutDir};
 use crate::road_cmd::{self, Channels};
 use crate::table::Table;
@@ -109,6 +110,12 @@ pub(crate) struct SimulateArgs {
     /// Window of the running RMS (speed profiles), s.
     #[arg(long, default_value_t = 10.0, allow_hyphen_values = true)]
     window_s: f64,
+    /// Skip the figures (no figures/ directory is written; stale ones are removed).
+    #[arg(long)]
+    no_figures: bool,
+    /// Figure files to write under figures/.
+    #[arg(long, value_enum, default_value = "both", value_name = "FORMAT")]
+    figures: crate::figures::Formats,
     /// Output directory (created if missing).
     #[arg(long, short, default_value = "sim")]
     out: PathBuf,
@@ -351,8 +358,18 @@ pub(crate) fn run(a: &SimulateArgs) -> Result<(), UserError> {
     let mut written: u64 = 0;
     let mut windows: u64 = 0;
     let every = a.every;
+    // The figures' envelopes, filled as the run streams (bounded memory).
+    let row_names: Vec<String> = rows.iter().map(|r| r.name.clone()).collect();
+    let input_names: Vec<String> = model.inputs.iter().map(|i| format!("{}_m", i.name)).collect();
+    let mut hist = (!a.no_figures)
+        .then(|| sim_figs::Histories::new(drive.steps() as f64 * h, &row_names, &input_names));
+    let mut run_fig = (!a.no_figures && !constant)
+        .then(|| sim_figs::RunningSeries::new((block_len * blocks) as f64 * h, &row_names));
     drive.run(|s| {
         stats.push(s.outputs);
+        if let Some(hs) = hist.as_mut() {
+            hs.push(s.time_s, s.outputs, s.inputs_m);
+        }
         if s.index % every == 0 {
             line.clear();
             num(&mut line, s.time_s);
@@ -385,6 +402,9 @@ pub(crate) fn run(a: &SimulateArgs) -> Result<(), UserError> {
                     // block `blocks/2` back.
                     let (t, x, v) = block_ends[0];
                     let est = qs.as_ref().and_then(|q| q.rms_at(v));
+                    if let Some(f) = run_fig.as_mut() {
+                        f.push(t, v, &rms, est.as_deref());
+                    }
                     line.clear();
                     num(&mut line, t);
                     line.push(',');
@@ -423,6 +443,27 @@ pub(crate) fn run(a: &SimulateArgs) -> Result<(), UserError> {
         csv.finish()?;
         files.push("running_rms.csv".into());
     }
+
+    // Figures.
+    let fig_dir = dir.path().join("figures");
+    let mut kept: Vec<String> = Vec::new();
+    if let Some(hs) = &hist {
+        let what = run_description(&source, &speed, drive.steps() as f64 * h);
+        let input = sim_figs::SimInput {
+            what,
+            histories: hs,
+            running: run_fig.as_ref(),
+        };
+        let rendered = sim_figs::render_all(&input, a.figures).map_err(UserError)?;
+        std::fs::create_dir_all(&fig_dir)
+            .map_err(|e| UserError(format!("{}: cannot create: {e}", fig_dir.display())))?;
+        for (name, bytes) in &rendered {
+            output::write_bytes_atomic(&fig_dir.join(name), bytes)?;
+            files.push(format!("figures/{name}"));
+            kept.push(name.clone());
+        }
+    }
+    remove_stale_figures(&fig_dir, &kept)?;
 
     // time_stats.csv.
     let st = stats.finish();
@@ -532,6 +573,54 @@ pub(crate) fn run(a: &SimulateArgs) -> Result<(), UserError> {
             &dir,
             t0,
         ));
+    }
+    Ok(())
+}
+
+/// "class B road (seed 1), 20 m/s, 60 s" for the figure titles.
+fn run_description(source: &RoadSource, speed: &SpeedProfile, duration_s: f64) -> String {
+    let road = match source {
+        RoadSource::File { path, .. } => path
+            .file_name()
+            .map_or("measured profile".into(), |n| n.to_string_lossy().into_owned()),
+        RoadSource::Synth { class, seed } => {
+            format!("ISO class {} road (seed {seed})", class.letter())
+        }
+    };
+    let sp = match speed {
+        SpeedProfile::Constant(v) => format!("{} m/s", num_short(*v)),
+        _ => {
+            let (lo, hi) = speed.speed_range();
+            format!("{}–{} m/s", num_short(lo), num_short(hi))
+        }
+    };
+    format!("{road}, {sp}, {} s", num_short(duration_s))
+}
+
+/// A number for a title: at most three decimals, no trailing zeros.
+fn num_short(v: f64) -> String {
+    let s = format!("{v:.3}");
+    s.trim_end_matches('0').trim_end_matches('.').to_string()
+}
+
+/// Removes the figure files of an earlier run that this run did not write (another format,
+/// `--no-figures`, a constant speed after a speed profile), and the directory if it is left
+/// empty. Only `simulate`'s own file names are touched.
+fn remove_stale_figures(fig_dir: &std::path::Path, kept: &[String]) -> Result<(), UserError> {
+    for id in sim_figs::ALL_IDS {
+        for ext in ["svg", "png"] {
+            let name = format!("{id}.{ext}");
+            let path = fig_dir.join(&name);
+            if !kept.contains(&name) && path.is_file() {
+                std::fs::remove_file(&path).map_err(|e| {
+                    UserError(format!("{}: cannot remove a stale figure: {e}", path.display()))
+                })?;
+            }
+        }
+    }
+    if kept.is_empty() {
+        // Only when empty: a directory holding anything else is left alone.
+        let _ = std::fs::remove_dir(fig_dir);
     }
     Ok(())
 }

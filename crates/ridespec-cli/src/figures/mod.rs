@@ -9,6 +9,7 @@ mod bars;
 mod car;
 mod common;
 mod road;
+pub mod simulate;
 mod spectra;
 
 use crate::config::ProfileInfo;

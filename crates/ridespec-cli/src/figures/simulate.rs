@@ -1,0 +1,548 @@
+//! Figures of `ridespec simulate`: the main time histories, and (along a speed profile) the
+//! running RMS next to the quasi-stationary spectral estimate, against time and speed.
+//!
+//! Nothing here holds a history. [`Histories`] keeps a min/max envelope of a fixed number of
+//! time buckets (one per pixel column or so), filled while the run streams, so every peak is
+//! drawn and the SVG has a bounded number of points however long the run. [`RunningSeries`]
+//! keeps at most [`MAX_RUNNING_POINTS`] window rows, halving its resolution when full (the
+//! running RMS is smooth over a window, so the subsample loses nothing visible).
+
+use super::common::*;
+use super::DrawResult;
+use plotters::coord::Shift;
+use plotters::element::DashedPathElement;
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+
+/// Time buckets of the history envelope: each holds its minimum and maximum, so a series has
+/// at most twice this many points.
+pub const BUCKETS: usize = 1000;
+
+/// Most window rows kept for the running-RMS figures.
+pub const MAX_RUNNING_POINTS: usize = 2000;
+
+/// File stems under `figures/`, every one `simulate` can write.
+pub const ALL_IDS: [&str; 3] = ["histories", "running_rms_time", "running_rms_speed"];
+
+/// Where a plotted channel comes from in each sample.
+#[derive(Clone, Copy)]
+enum Source {
+    Output(usize),
+    Input(usize),
+}
+
+/// A panel of the history figure: caption, y-axis label (with unit), display scale from SI and
+/// the series (column name, legend label).
+struct PanelSpec {
+    caption: &'static str,
+    y_desc: &'static str,
+    scale: f64,
+    series: &'static [(&'static str, &'static str)],
+}
+
+const CORNERS_TRAVEL: [(&str, &str); 4] = [
+    ("suspension_travel_fr_m", "front right"),
+    ("suspension_travel_fl_m", "front left"),
+    ("suspension_travel_rr_m", "rear right"),
+    ("suspension_travel_rl_m", "rear left"),
+];
+const CORNERS_FORCE: [(&str, &str); 4] = [
+    ("tyre_force_fr_n", "front right"),
+    ("tyre_force_fl_n", "front left"),
+    ("tyre_force_rr_n", "rear right"),
+    ("tyre_force_rl_n", "rear left"),
+];
+const CORNERS_ROAD: [(&str, &str); 4] = [
+    ("u_fr_m", "front right"),
+    ("u_fl_m", "front left"),
+    ("u_rr_m", "rear right"),
+    ("u_rl_m", "rear left"),
+];
+
+const PANELS: [PanelSpec; 6] = [
+    PanelSpec {
+        caption: "(a) body heave",
+        y_desc: "Heave (mm)",
+        scale: 1e3,
+        series: &[("heave_m", "heave")],
+    },
+    PanelSpec {
+        caption: "(b) body roll and pitch",
+        y_desc: "Angle (deg)",
+        scale: DEG,
+        series: &[("roll_rad", "roll"), ("pitch_rad", "pitch")],
+    },
+    PanelSpec {
+        caption: "(c) seat and battery vertical acceleration",
+        y_desc: "Acceleration (m/s²)",
+        scale: 1.0,
+        series: &[("seat_acc_m_s2", "seat"), ("battery_acc_m_s2", "battery")],
+    },
+    PanelSpec {
+        caption: "(d) suspension travel",
+        y_desc: "Travel (mm)",
+        scale: 1e3,
+        series: &CORNERS_TRAVEL,
+    },
+    PanelSpec {
+        caption: "(e) dynamic tyre force",
+        y_desc: "Force (N)",
+        scale: 1.0,
+        series: &CORNERS_FORCE,
+    },
+    PanelSpec {
+        caption: "(f) road elevation under each tyre",
+        y_desc: "Elevation (mm)",
+        scale: 1e3,
+        series: &CORNERS_ROAD,
+    },
+];
+
+/// One bucket of one channel: the extreme samples and their times.
+#[derive(Clone, Copy)]
+struct Bucket {
+    n: u32,
+    t_min: f64,
+    y_min: f64,
+    t_max: f64,
+    y_max: f64,
+}
+
+const EMPTY: Bucket = Bucket {
+    n: 0,
+    t_min: 0.0,
+    y_min: f64::INFINITY,
+    t_max: 0.0,
+    y_max: f64::NEG_INFINITY,
+};
+
+/// The min/max envelope of the plotted histories, filled sample by sample.
+pub struct Histories {
+    duration_s: f64,
+    /// `(panel, series in panel, source)` of each channel.
+    channels: Vec<(usize, usize, Source)>,
+    /// `[channel * BUCKETS + bucket]`.
+    buckets: Vec<Bucket>,
+}
+
+impl Histories {
+    /// An empty envelope over `0..=duration_s` for the channels found among `outputs` (the
+    /// catalogue names) and `inputs` (the `u_*_m` names); missing names are left out.
+    pub fn new(duration_s: f64, outputs: &[String], inputs: &[String]) -> Self {
+        let mut channels = Vec::new();
+        for (p, spec) in PANELS.iter().enumerate() {
+            for (s, (name, _)) in spec.series.iter().enumerate() {
+                let src = if let Some(i) = outputs.iter().position(|n| n == name) {
+                    Source::Output(i)
+                } else if let Some(i) = inputs.iter().position(|n| n == name) {
+                    Source::Input(i)
+                } else {
+                    continue;
+                };
+                channels.push((p, s, src));
+            }
+        }
+        Histories {
+            duration_s: duration_s.max(f64::MIN_POSITIVE),
+            buckets: vec![EMPTY; channels.len() * BUCKETS],
+            channels,
+        }
+    }
+
+    /// Adds one sample.
+    pub fn push(&mut self, t: f64, outputs: &[f64], inputs: &[f64]) {
+        let b = ((t / self.duration_s * BUCKETS as f64) as usize).min(BUCKETS - 1);
+        for (c, &(_, _, src)) in self.channels.iter().enumerate() {
+            let y = match src {
+                Source::Output(i) => outputs[i],
+                Source::Input(i) => inputs[i],
+            };
+            let k = &mut self.buckets[c * BUCKETS + b];
+            k.n += 1;
+            if y < k.y_min {
+                k.y_min = y;
+                k.t_min = t;
+            }
+            if y > k.y_max {
+                k.y_max = y;
+                k.t_max = t;
+            }
+        }
+    }
+
+    /// The envelope of channel `c` as a polyline in time order, scaled for display.
+    fn points(&self, c: usize, scale: f64) -> Vec<(f64, f64)> {
+        let mut out = Vec::with_capacity(2 * BUCKETS);
+        for k in &self.buckets[c * BUCKETS..(c + 1) * BUCKETS] {
+            if k.n == 0 {
+                continue;
+            }
+            let (a, b) = ((k.t_min, k.y_min), (k.t_max, k.y_max));
+            let (first, second) = if a.0 <= b.0 { (a, b) } else { (b, a) };
+            out.push((first.0, scale * first.1));
+            if k.n > 1 {
+                out.push((second.0, scale * second.1));
+            }
+        }
+        out
+    }
+}
+
+/// The quantities of the running-RMS figures: column name, axis label (with unit) and
+/// display scale from SI.
+const RUNNING: [(&str, &str, f64); 6] = [
+    ("seat_acc_m_s2", "Seat acc. RMS (m/s²)", 1.0),
+    ("battery_acc_m_s2", "Battery acc. RMS (m/s²)", 1.0),
+    ("heave_m", "Heave RMS (mm)", 1e3),
+    ("pitch_rad", "Pitch RMS (deg)", DEG),
+    ("tyre_force_fl_n", "Tyre force FL RMS (N)", 1.0),
+    ("suspension_travel_fl_m", "Susp. travel FL RMS (mm)", 1e3),
+];
+
+/// Window rows of the running RMS and its quasi-stationary estimate, for the plotted
+/// quantities, subsampled to at most [`MAX_RUNNING_POINTS`] rows.
+pub struct RunningSeries {
+    /// `(RUNNING index, catalogue index)`.
+    cols: Vec<(usize, usize)>,
+    window_s: f64,
+    /// Per row: time, speed, then per column running RMS and estimate (NaN where none).
+    rows: Vec<Vec<f64>>,
+    stride: u64,
+    seen: u64,
+}
+
+impl RunningSeries {
+    /// An empty set of rows for the plotted quantities found among `outputs`.
+    pub fn new(window_s: f64, outputs: &[String]) -> Self {
+        let cols = RUNNING
+            .iter()
+            .enumerate()
+            .filter_map(|(k, (name, _, _))| {
+                outputs.iter().position(|n| n == name).map(|i| (k, i))
+            })
+            .collect();
+        RunningSeries {
+            cols,
+            window_s,
+            rows: Vec::new(),
+            stride: 1,
+            seen: 0,
+        }
+    }
+
+    /// Adds one window: centre time and speed, every quantity's running RMS and, where there
+    /// is one, its quasi-stationary estimate.
+    pub fn push(&mut self, t: f64, v: f64, rms: &[f64], qs: Option<&[f64]>) {
+        let k = self.seen;
+        self.seen += 1;
+        if k % self.stride != 0 {
+            return;
+        }
+        let mut row = Vec::with_capacity(2 + 2 * self.cols.len());
+        row.push(t);
+        row.push(v);
+        for &(_, i) in &self.cols {
+            row.push(rms[i]);
+            row.push(qs.map_or(f64::NAN, |q| q[i]));
+        }
+        self.rows.push(row);
+        if self.rows.len() >= MAX_RUNNING_POINTS {
+            let mut j = 0;
+            self.rows.retain(|_| {
+                j += 1;
+                j % 2 == 1
+            });
+            self.stride *= 2;
+        }
+    }
+
+    fn has_estimate(&self) -> bool {
+        self.rows
+            .iter()
+            .any(|r| r.iter().skip(3).step_by(2).any(|v| v.is_finite()))
+    }
+}
+
+/// What the figures are drawn from.
+pub struct SimInput<'a> {
+    /// Run description for the titles ("class B road, 20 m/s, 60 s").
+    pub what: String,
+    pub histories: &'a Histories,
+    pub running: Option<&'a RunningSeries>,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Fig {
+    Histories,
+    RunningTime,
+    RunningSpeed,
+}
+
+impl Fig {
+    fn id(self) -> &'static str {
+        match self {
+            Fig::Histories => ALL_IDS[0],
+            Fig::RunningTime => ALL_IDS[1],
+            Fig::RunningSpeed => ALL_IDS[2],
+        }
+    }
+
+    fn size(self) -> (u32, u32) {
+        match self {
+            Fig::Histories => (1400, 2000),
+            Fig::RunningTime | Fig::RunningSpeed => (1400, 1350),
+        }
+    }
+}
+
+/// Draws the figures this run supports and returns `(file name, bytes)` for each file
+/// `formats` asks for.
+pub fn render_all(
+    input: &SimInput,
+    formats: super::Formats,
+) -> Result<Vec<(String, Vec<u8>)>, String> {
+    use rayon::prelude::*;
+    super::common::register_font();
+    let mut figs = vec![Fig::Histories];
+    if input.running.is_some_and(|r| !r.rows.is_empty()) {
+        figs.extend([Fig::RunningTime, Fig::RunningSpeed]);
+    }
+    let done: Vec<Vec<(String, Vec<u8>)>> = figs
+        .par_iter()
+        .map(|&f| render(f, input, formats))
+        .collect::<Result<_, _>>()?;
+    Ok(done.into_iter().flatten().collect())
+}
+
+fn render(
+    fig: Fig,
+    input: &SimInput,
+    formats: super::Formats,
+) -> Result<Vec<(String, Vec<u8>)>, String> {
+    let size = fig.size();
+    let fail = |e: Box<dyn std::error::Error>| format!("figure {}: {e}", fig.id());
+    let mut out = Vec::new();
+    if formats != super::Formats::Png {
+        let mut svg = String::new();
+        {
+            let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
+            draw(fig, input, &root).map_err(fail)?;
+            root.present().map_err(|e| fail(e.into()))?;
+        }
+        out.push((format!("{}.svg", fig.id()), svg.into_bytes()));
+    }
+    if formats != super::Formats::Svg {
+        let mut rgb = vec![0u8; size.0 as usize * size.1 as usize * 3];
+        {
+            let root = BitMapBackend::with_buffer(&mut rgb, size).into_drawing_area();
+            draw(fig, input, &root).map_err(fail)?;
+            root.present().map_err(|e| fail(e.into()))?;
+        }
+        let png = encode_png(&rgb, size).map_err(|e| fail(e.into()))?;
+        out.push((format!("{}.png", fig.id()), png));
+    }
+    Ok(out)
+}
+
+fn draw<DB: DrawingBackend>(fig: Fig, input: &SimInput, root: &DrawingArea<DB, Shift>) -> DrawResult
+where
+    DB::ErrorType: 'static,
+{
+    root.fill(&WHITE)?;
+    match fig {
+        Fig::Histories => histories(input, root),
+        Fig::RunningTime => running(input, root, false),
+        Fig::RunningSpeed => running(input, root, true),
+    }
+}
+
+/// Width of the legend column right of each history panel, px.
+const LEGEND_W: u32 = 210;
+
+fn histories<DB: DrawingBackend>(input: &SimInput, root: &DrawingArea<DB, Shift>) -> DrawResult
+where
+    DB::ErrorType: 'static,
+{
+    let h = input.histories;
+    let title = format!("Time histories: {}", input.what);
+    let root = root.titled(&title, title_font())?;
+    let areas = root.split_evenly((PANELS.len(), 1));
+    for (p, (spec, area)) in PANELS.iter().zip(&areas).enumerate() {
+        let (chart_area, legend_area) = area.split_horizontally(area.dim_in_pixel().0 - LEGEND_W);
+        let series: Vec<(usize, Vec<(f64, f64)>)> = h
+            .channels
+            .iter()
+            .enumerate()
+            .filter(|(_, ch)| ch.0 == p)
+            .map(|(c, ch)| (ch.1, h.points(c, spec.scale)))
+            .collect();
+        let yr = lin_range(series.iter().flat_map(|s| s.1.iter().map(|q| q.1)), true);
+        let mut chart = ChartBuilder::on(&chart_area)
+            .margin(6)
+            .margin_right(16)
+            .caption(spec.caption, label_font())
+            .x_label_area_size(48)
+            .y_label_area_size(100)
+            .build_cartesian_2d(0.0..h.duration_s, yr.0..yr.1)?;
+        chart
+            .configure_mesh()
+            .x_desc("Time (s)")
+            .y_desc(spec.y_desc)
+            .x_labels(12)
+            .y_labels(6)
+            .x_label_formatter(&|v| fmt_tick(*v))
+            .y_label_formatter(&|v| fmt_tick(*v))
+            .label_style(tick_font())
+            .axis_desc_style(label_font())
+            .light_line_style(RGBColor(235, 235, 235))
+            .draw()?;
+        let mut entries = Vec::new();
+        for (s, pts) in series {
+            let c = colour(s);
+            chart.draw_series(LineSeries::new(pts, c.stroke_width(1)))?;
+            entries.push((spec.series[s].1.to_string(), c));
+        }
+        side_legend(&legend_area.margin(40, 0, 0, 0), "", &entries)?;
+    }
+    Ok(())
+}
+
+/// Colours of the two series of a running-RMS panel.
+const RUN_COLOUR: RGBColor = PALETTE[0];
+const QS_COLOUR: RGBColor = PALETTE[3];
+
+/// Splits a series at its missing values (NaN), so a gap is drawn as a gap.
+fn segments(pts: impl Iterator<Item = (f64, f64)>) -> Vec<Vec<(f64, f64)>> {
+    let mut out: Vec<Vec<(f64, f64)>> = vec![Vec::new()];
+    for p in pts {
+        if p.0.is_finite() && p.1.is_finite() {
+            out.last_mut().map(|s| s.push(p));
+        } else if out.last().is_some_and(|s| !s.is_empty()) {
+            out.push(Vec::new());
+        }
+    }
+    out.retain(|s| !s.is_empty());
+    out
+}
+
+fn running<DB: DrawingBackend>(
+    input: &SimInput,
+    root: &DrawingArea<DB, Shift>,
+    against_speed: bool,
+) -> DrawResult
+where
+    DB::ErrorType: 'static,
+{
+    let Some(r) = input.running else {
+        return Ok(());
+    };
+    // The run description goes on a line of its own: title and description together do not
+    // fit the width.
+    let title = format!(
+        "Running RMS and quasi-stationary estimate against {}",
+        if against_speed { "speed" } else { "time" }
+    );
+    let root = root.titled(&title, title_font())?;
+    // One legend for every panel, in a strip of its own under the title.
+    let (legend, grid) = root.split_vertically(76);
+    let centre = legend.dim_in_pixel().0 as i32 / 2;
+    legend.draw(&Text::new(
+        input.what.clone(),
+        (centre, 4),
+        font(22.0).pos(Pos::new(HPos::Center, VPos::Top)),
+    ))?;
+    let run_label = format!("simulated running RMS ({} s window)", fmt_tick(r.window_s));
+    let qs_label = if r.has_estimate() {
+        "quasi-stationary spectral RMS at the instantaneous speed"
+    } else {
+        "no quasi-stationary estimate (no road spectrum)"
+    };
+    let f = font(20.0);
+    let (x0, y) = (120, 48);
+    legend.draw(&PathElement::new(
+        vec![(x0, y), (x0 + 44, y)],
+        RUN_COLOUR.stroke_width(3),
+    ))?;
+    legend.draw(&Text::new(run_label, (x0 + 54, y - 11), f.clone()))?;
+    let x1 = x0 + 560;
+    legend.draw(&DashedPathElement::new(
+        vec![(x1, y), (x1 + 44, y)],
+        10,
+        6,
+        QS_COLOUR.stroke_width(3),
+    ))?;
+    legend.draw(&Text::new(qs_label, (x1 + 54, y - 11), f))?;
+
+    let (xi, x_desc) = if against_speed {
+        (1, "Speed (m/s)")
+    } else {
+        (0, "Time (s)")
+    };
+    let xr = {
+        let (lo, hi) = r.rows.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), row| {
+            (a.min(row[xi]), b.max(row[xi]))
+        });
+        if hi > lo {
+            (lo, hi)
+        } else {
+            (lo - 0.5, hi + 0.5)
+        }
+    };
+    let areas = grid.split_evenly((3, 2));
+    for (k, &(q, _)) in r.cols.iter().enumerate() {
+        let Some(area) = areas.get(k) else { break };
+        let (name, y_desc, scale) = RUNNING[q];
+        let run = || r.rows.iter().map(|row| (row[xi], scale * row[2 + 2 * k]));
+        let est = || r.rows.iter().map(|row| (row[xi], scale * row[3 + 2 * k]));
+        let yr = lin_range(run().chain(est()).map(|p| p.1), true);
+        let caption = format!("({}) {}", (b'a' + k as u8) as char, output_label(name));
+        let mut chart = ChartBuilder::on(area)
+            .margin(8)
+            .margin_right(24)
+            .caption(caption, label_font())
+            .x_label_area_size(48)
+            .y_label_area_size(100)
+            .build_cartesian_2d(xr.0..xr.1, yr.0..yr.1)?;
+        chart
+            .configure_mesh()
+            .x_desc(x_desc)
+            .y_desc(y_desc)
+            .x_labels(8)
+            .y_labels(6)
+            .x_label_formatter(&|v| fmt_tick(*v))
+            .y_label_formatter(&|v| fmt_tick(*v))
+            .label_style(tick_font())
+            .axis_desc_style(label_font())
+            .light_line_style(RGBColor(235, 235, 235))
+            .draw()?;
+        for s in segments(run()) {
+            chart.draw_series(LineSeries::new(s, RUN_COLOUR.stroke_width(2)))?;
+        }
+        // Against speed the estimate is a function of speed: drawn once, in speed order (a
+        // profile that passes a speed twice would otherwise overlay its dashes out of phase).
+        let est_pts: Vec<(f64, f64)> = if against_speed {
+            let mut v: Vec<(f64, f64)> = est().filter(|p| p.1.is_finite()).collect();
+            v.sort_by(|a, b| a.0.total_cmp(&b.0));
+            v.dedup_by(|a, b| (a.0 - b.0).abs() <= 1e-9 * xr.1.abs());
+            v
+        } else {
+            est().collect()
+        };
+        for s in segments(est_pts.into_iter()) {
+            chart.draw_series(DashedLineSeries::new(s, 10, 6, QS_COLOUR.stroke_width(2)))?;
+        }
+    }
+    Ok(())
+}
+
+fn output_label(name: &str) -> &'static str {
+    match name {
+        "seat_acc_m_s2" => "seat vertical acceleration",
+        "battery_acc_m_s2" => "battery vertical acceleration",
+        "heave_m" => "body heave",
+        "pitch_rad" => "body pitch",
+        "tyre_force_fl_n" => "dynamic tyre force, front left",
+        "suspension_travel_fl_m" => "suspension travel, front left",
+        _ => "",
+    }
+}
