@@ -326,16 +326,19 @@ fn render(
         let mut svg = String::new();
         {
             let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
-            draw(fig, input, &root).map_err(fail)?;
+            draw(fig, input, &root, false).map_err(fail)?;
             root.present().map_err(|e| fail(e.into()))?;
         }
+        // plotters draws a dashed line as one element per dash; in the SVG the estimate is one
+        // polyline per series instead, dashed by the viewer (and editable as one line).
+        let svg = svg.replace(QS_STROKE, &format!("{QS_STROKE} stroke-dasharray=\"10,6\""));
         out.push((format!("{}.svg", fig.id()), svg.into_bytes()));
     }
     if formats != super::Formats::Svg {
         let mut rgb = vec![0u8; size.0 as usize * size.1 as usize * 3];
         {
             let root = BitMapBackend::with_buffer(&mut rgb, size).into_drawing_area();
-            draw(fig, input, &root).map_err(fail)?;
+            draw(fig, input, &root, true).map_err(fail)?;
             root.present().map_err(|e| fail(e.into()))?;
         }
         let png = encode_png(&rgb, size).map_err(|e| fail(e.into()))?;
@@ -344,15 +347,22 @@ fn render(
     Ok(out)
 }
 
-fn draw<DB: DrawingBackend>(fig: Fig, input: &SimInput, root: &DrawingArea<DB, Shift>) -> DrawResult
+/// `dashes`: draw the dashed lines dash by dash (the bitmap); otherwise solid, in
+/// [`QS_COLOUR`], for the SVG to dash.
+fn draw<DB: DrawingBackend>(
+    fig: Fig,
+    input: &SimInput,
+    root: &DrawingArea<DB, Shift>,
+    dashes: bool,
+) -> DrawResult
 where
     DB::ErrorType: 'static,
 {
     root.fill(&WHITE)?;
     match fig {
         Fig::Histories => histories(input, root),
-        Fig::RunningTime => running(input, root, false),
-        Fig::RunningSpeed => running(input, root, true),
+        Fig::RunningTime => running(input, root, false, dashes),
+        Fig::RunningSpeed => running(input, root, true, dashes),
     }
 }
 
@@ -365,7 +375,7 @@ where
 {
     let h = input.histories;
     let title = format!("Time histories: {}", input.what);
-    let root = root.titled(&title, title_font())?;
+    let root = root.margin(8, 0, 0, 0).titled(&title, title_font())?;
     let areas = root.split_evenly((PANELS.len(), 1));
     for (p, (spec, area)) in PANELS.iter().zip(&areas).enumerate() {
         let (chart_area, legend_area) = area.split_horizontally(area.dim_in_pixel().0 - LEGEND_W);
@@ -397,9 +407,12 @@ where
             .light_line_style(RGBColor(235, 235, 235))
             .draw()?;
         let mut entries = Vec::new();
+        // Over a long run the corners' envelopes overlap almost everywhere: translucent lines
+        // let the ones drawn first show through the last.
+        let alpha = if spec.series.len() > 1 { 0.6 } else { 1.0 };
         for (s, pts) in series {
             let c = colour(s);
-            chart.draw_series(LineSeries::new(pts, c.stroke_width(1)))?;
+            chart.draw_series(LineSeries::new(pts, c.mix(alpha).stroke_width(1)))?;
             entries.push((spec.series[s].1.to_string(), c));
         }
         side_legend(&legend_area.margin(40, 0, 0, 0), "", &entries)?;
@@ -410,6 +423,9 @@ where
 /// Colours of the two series of a running-RMS panel.
 const RUN_COLOUR: RGBColor = PALETTE[0];
 const QS_COLOUR: RGBColor = PALETTE[3];
+/// The stroke attribute plotters writes for [`QS_COLOUR`] (used by nothing else in these
+/// figures).
+const QS_STROKE: &str = "stroke=\"#D62728\"";
 
 /// Splits a series at its missing values (NaN), so a gap is drawn as a gap.
 fn segments(pts: impl Iterator<Item = (f64, f64)>) -> Vec<Vec<(f64, f64)>> {
@@ -429,6 +445,7 @@ fn running<DB: DrawingBackend>(
     input: &SimInput,
     root: &DrawingArea<DB, Shift>,
     against_speed: bool,
+    dashes: bool,
 ) -> DrawResult
 where
     DB::ErrorType: 'static,
@@ -442,7 +459,7 @@ where
         "Running RMS and quasi-stationary estimate against {}",
         if against_speed { "speed" } else { "time" }
     );
-    let root = root.titled(&title, title_font())?;
+    let root = root.margin(8, 0, 0, 0).titled(&title, title_font())?;
     // One legend for every panel, in a strip of its own under the title.
     let (legend, grid) = root.split_vertically(76);
     let centre = legend.dim_in_pixel().0 as i32 / 2;
@@ -465,12 +482,12 @@ where
     ))?;
     legend.draw(&Text::new(run_label, (x0 + 54, y - 11), f.clone()))?;
     let x1 = x0 + 560;
-    legend.draw(&DashedPathElement::new(
-        vec![(x1, y), (x1 + 44, y)],
-        10,
-        6,
-        QS_COLOUR.stroke_width(3),
-    ))?;
+    let sample = vec![(x1, y), (x1 + 44, y)];
+    if dashes {
+        legend.draw(&DashedPathElement::new(sample, 10, 6, QS_COLOUR.stroke_width(3)))?;
+    } else {
+        legend.draw(&PathElement::new(sample, QS_COLOUR.stroke_width(3)))?;
+    }
     legend.draw(&Text::new(qs_label, (x1 + 54, y - 11), f))?;
 
     let (xi, x_desc) = if against_speed {
@@ -529,7 +546,11 @@ where
             est().collect()
         };
         for s in segments(est_pts.into_iter()) {
-            chart.draw_series(DashedLineSeries::new(s, 10, 6, QS_COLOUR.stroke_width(2)))?;
+            if dashes {
+                chart.draw_series(DashedLineSeries::new(s, 10, 6, QS_COLOUR.stroke_width(2)))?;
+            } else {
+                chart.draw_series(LineSeries::new(s, QS_COLOUR.stroke_width(2)))?;
+            }
         }
     }
     Ok(())
@@ -544,5 +565,46 @@ fn output_label(name: &str) -> &'static str {
         "tyre_force_fl_n" => "dynamic tyre force, front left",
         "suspension_travel_fl_m" => "suspension travel, front left",
         _ => "",
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A one-sample spike survives the envelope of a long run, at its time; a series never
+    /// has more than two points a bucket.
+    #[test]
+    fn envelope_keeps_peaks_and_is_bounded() {
+        let names = vec!["heave_m".to_string()];
+        let n = 1_000_000usize;
+        let mut h = Histories::new(100.0, &names, &[]);
+        for k in 0..n {
+            let t = 100.0 * k as f64 / (n - 1) as f64;
+            let y = if k == 123_457 { 0.5 } else { 1e-3 * (t * 7.0).sin() };
+            h.push(t, &[y], &[]);
+        }
+        let pts = h.points(0, 1.0);
+        assert!(pts.len() <= 2 * BUCKETS, "{}", pts.len());
+        let top = pts.iter().fold((0.0, 0.0), |m, p| if p.1 > m.1 { *p } else { m });
+        assert_eq!(top.1, 0.5);
+        assert!((top.0 - 100.0 * 123_457.0 / (n - 1) as f64).abs() < 1e-9);
+        assert!(pts.windows(2).all(|w| w[0].0 <= w[1].0), "in time order");
+        let low = pts.iter().fold(f64::INFINITY, |m, p| m.min(p.1));
+        assert!((low + 1e-3).abs() < 1e-6, "the troughs too: {low}");
+    }
+
+    /// The running rows are subsampled to a bounded count, evenly.
+    #[test]
+    fn running_rows_are_bounded() {
+        let names = vec!["heave_m".to_string()];
+        let mut r = RunningSeries::new(10.0, &names);
+        for k in 0..100_000 {
+            r.push(k as f64, 10.0, &[1.0], Some(&[2.0]));
+        }
+        assert!(r.rows.len() < MAX_RUNNING_POINTS && r.rows.len() > MAX_RUNNING_POINTS / 4);
+        let step = r.rows[1][0] - r.rows[0][0];
+        assert!(r.rows.windows(2).all(|w| w[1][0] - w[0][0] == step));
+        assert_eq!(r.rows[0][0], 0.0);
     }
 }
