@@ -331,7 +331,12 @@ fn render(
         }
         // plotters draws a dashed line as one element per dash; in the SVG the estimate is one
         // polyline per series instead, dashed by the viewer (and editable as one line).
-        let svg = svg.replace(QS_STROKE, &format!("{QS_STROKE} stroke-dasharray=\"10,6\""));
+        // (The histories use that colour for a corner: only the running-RMS figures are dashed.)
+        let svg = if fig == Fig::Histories {
+            svg
+        } else {
+            svg.replace(QS_STROKE, &format!("{QS_STROKE} stroke-dasharray=\"10,6\""))
+        };
         out.push((format!("{}.svg", fig.id()), svg.into_bytes()));
     }
     if formats != super::Formats::Svg {
@@ -423,8 +428,8 @@ where
 /// Colours of the two series of a running-RMS panel.
 const RUN_COLOUR: RGBColor = PALETTE[0];
 const QS_COLOUR: RGBColor = PALETTE[3];
-/// The stroke attribute plotters writes for [`QS_COLOUR`] (used by nothing else in these
-/// figures).
+/// The stroke attribute plotters writes for [`QS_COLOUR`] (used by nothing else in the
+/// running-RMS figures).
 const QS_STROKE: &str = "stroke=\"#D62728\"";
 
 /// Splits a series at its missing values (NaN), so a gap is drawn as a gap.

@@ -105,7 +105,7 @@ fn out(dir: &TestDir) -> PathBuf {
 }
 
 /// Parses an SVG file, failing the test if it is not well-formed XML with an `svg` root.
-fn svg_texts(path: &Path) -> (String, Vec<String>) {
+pub fn svg_texts(path: &Path) -> (String, Vec<String>) {
     let text = std::fs::read_to_string(path)
         .unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()));
     let doc = roxmltree::Document::parse(&text)
@@ -125,7 +125,7 @@ fn svg_texts(path: &Path) -> (String, Vec<String>) {
 }
 
 /// The polylines of an SVG: (stroke colour, number of points).
-fn polylines(svg: &str) -> Vec<(String, usize)> {
+pub fn polylines(svg: &str) -> Vec<(String, usize)> {
     let doc = roxmltree::Document::parse(svg).expect("well-formed");
     doc.descendants()
         .filter(|n| n.has_tag_name("polyline"))

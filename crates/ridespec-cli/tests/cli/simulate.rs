@@ -3,6 +3,7 @@
 //! inputs from the profile the test wrote), and every bad input (exit status 2, the file and
 //! line or the flag named, nothing written). Test names start with `simulate_`.
 
+use crate::figures::{assert_png_not_blank, polylines, svg_texts};
 use crate::{rel_diff, run_fails, run_ok, Csv, TestDir};
 
 /// The catalogue quantities the full car reports (battery CG and the default seat point).
@@ -43,7 +44,7 @@ clitest!(
         files.sort();
         assert_eq!(
             files,
-            ["simulate.json", "time.csv", "time_stats.csv"],
+            ["figures", "simulate.json", "time.csv", "time_stats.csv"],
             "no temporary files are left"
         );
         let t = Csv::read(&dir.join("sim/time.csv"));
@@ -311,5 +312,165 @@ clitest!(
             "{err}"
         );
         let _ = cmd;
+    }
+);
+
+/// The data series of an SVG figure: polylines in a colour (not the black axes) with more
+/// points than a legend sample, as (stroke, dashed, points).
+fn data_series(svg: &str) -> Vec<(String, bool, usize)> {
+    let doc = roxmltree::Document::parse(svg).expect("well-formed");
+    let dashed: Vec<bool> = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("polyline"))
+        .map(|n| n.attribute("stroke-dasharray").is_some())
+        .collect();
+    polylines(svg)
+        .into_iter()
+        .zip(dashed)
+        .filter(|((stroke, n), _)| stroke != "#000000" && *n > 2)
+        .map(|((stroke, n), d)| (stroke, d, n))
+        .collect()
+}
+
+/// Checks an SVG figure is well-formed, holds every text of `want` and returns its data
+/// series.
+fn check_svg(path: &std::path::Path, want: &[&str]) -> Vec<(String, bool, usize)> {
+    let (text, texts) = svg_texts(path);
+    let all = texts.join("\n");
+    for w in want {
+        assert!(all.contains(w), "{} lacks `{w}`; it has:\n{all}", path.display());
+    }
+    data_series(&text)
+}
+
+/// Texts of the history figure: title, the axis labels with their units, legend entries.
+const HISTORY_TEXTS: [&str; 16] = [
+    "Time histories",
+    "Time (s)",
+    "Heave (mm)",
+    "Angle (deg)",
+    "Acceleration (m/s²)",
+    "Travel (mm)",
+    "Force (N)",
+    "Elevation (mm)",
+    "heave",
+    "roll",
+    "pitch",
+    "seat",
+    "battery",
+    "front right",
+    "rear left",
+    "dynamic tyre force",
+];
+
+/// Series of the history figure: heave; roll, pitch; seat, battery; four corners × 3.
+const HISTORY_SERIES: usize = 1 + 2 + 2 + 4 + 4 + 4;
+
+/// The y-axis labels (with units) of the running-RMS panels.
+const RUNNING_AXES: [&str; 6] = [
+    "Seat acc. RMS (m/s²)",
+    "Battery acc. RMS (m/s²)",
+    "Heave RMS (mm)",
+    "Pitch RMS (deg)",
+    "Tyre force FL RMS (N)",
+    "Susp. travel FL RMS (mm)",
+];
+
+clitest!(
+    /// Along a speed profile: figures/ holds the histories and the running RMS against time
+    /// and speed, as SVG and PNG; every SVG is well-formed with its title, unit-bearing axis
+    /// labels and legend, the history figure has its 17 series, each running-RMS panel a solid
+    /// running RMS and a dashed estimate; every PNG decodes and is not blank; simulate.json
+    /// lists them.
+    simulate_figures_along_a_speed_profile,
+    |dir, cmd| {
+        dir.write("ramp.csv", "time_s,speed_mps\n0,8\n6,16\n12,10\n");
+        run_ok(cmd.args([
+            "simulate", "--class", "B", "--speed-profile", "ramp.csv", "--duration-s", "12",
+            "--window-s", "2", "--every", "50", "--out", "sim", "-q",
+        ]));
+        let ids = ["histories", "running_rms_speed", "running_rms_time"];
+        let mut want: Vec<String> = ids
+            .iter()
+            .flat_map(|id| [format!("{id}.png"), format!("{id}.svg")])
+            .collect();
+        want.sort();
+        assert_eq!(dir.listing("sim/figures"), want);
+        let figs = dir.join("sim/figures");
+
+        let series = check_svg(&figs.join("histories.svg"), &HISTORY_TEXTS);
+        assert_eq!(series.len(), HISTORY_SERIES, "{series:?}");
+        assert!(series.iter().all(|s| !s.1), "histories are solid lines");
+
+        for (id, x_desc) in [("running_rms_time", "Time (s)"), ("running_rms_speed", "Speed (m/s)")] {
+            let mut texts = vec![
+                "Running RMS and quasi-stationary estimate",
+                x_desc,
+                "simulated running RMS (2 s window)",
+                "quasi-stationary spectral RMS at the instantaneous speed",
+                "ISO class B road (seed 1), 8–16 m/s, 12 s",
+            ];
+            texts.extend(RUNNING_AXES);
+            let series = check_svg(&figs.join(format!("{id}.svg")), &texts);
+            let solid = series.iter().filter(|s| !s.1).count();
+            let dashed = series.iter().filter(|s| s.1).count();
+            assert_eq!((solid, dashed), (6, 6), "{id}: two series in each of 6 panels: {series:?}");
+            assert!(
+                series.iter().all(|s| s.0 != series[0].0 || !s.1),
+                "{id}: the estimate is in its own colour"
+            );
+        }
+        for id in ids {
+            assert_png_not_blank(&figs.join(format!("{id}.png")), 1000);
+        }
+        let json: serde_json::Value = serde_json::from_str(&dir.read("sim/simulate.json")).unwrap();
+        let files: Vec<&str> = json["files"].as_array().unwrap().iter().filter_map(|v| v.as_str()).collect();
+        for w in &want {
+            assert!(files.contains(&format!("figures/{w}").as_str()), "{w} not in {files:?}");
+        }
+    }
+);
+
+clitest!(
+    /// `--figures svg|png` writes only that format (and removes the other format an earlier
+    /// run left); at a constant speed only the histories are drawn; `--no-figures` writes no
+    /// figures directory and removes an earlier run's.
+    simulate_figure_formats_and_no_figures,
+    |dir, cmd| {
+        let base = ["simulate", "--class", "A", "--speed-mps", "15", "--duration-s", "3", "--every", "100", "-q"];
+        run_ok(cmd.args(base).args(["--out", "fresh", "--no-figures"]));
+        assert!(!dir.join("fresh/figures").exists(), "--no-figures writes no figures dir");
+        assert!(dir.join("fresh/time.csv").is_file());
+
+        run_ok(dir.command().args(base).args(["--out", "sim", "--figures", "svg"]));
+        assert_eq!(dir.listing("sim/figures"), ["histories.svg"]);
+        check_svg(&dir.join("sim/figures/histories.svg"), &HISTORY_TEXTS);
+        run_ok(dir.command().args(base).args(["--out", "sim", "--figures", "png"]));
+        assert_eq!(dir.listing("sim/figures"), ["histories.png"]);
+        assert_png_not_blank(&dir.join("sim/figures/histories.png"), 1000);
+        run_ok(dir.command().args(base).args(["--out", "sim", "--no-figures"]));
+        assert!(!dir.join("sim/figures").exists(), "an earlier run's figures are removed");
+    }
+);
+
+clitest!(
+    /// A long run (10 min at 30 m/s, 360 000 steps) draws a bounded envelope: at most 2 000
+    /// points a series and a small SVG (the peaks kept by the envelope: its unit test).
+    simulate_long_run_histories_stay_small,
+    |dir, cmd| {
+        run_ok(cmd.args([
+            "simulate", "--class", "C", "--speed-mps", "30", "--duration-s", "600", "--every",
+            "100000", "--figures", "svg", "--out", "sim", "-q",
+        ]));
+        let json: serde_json::Value = serde_json::from_str(&dir.read("sim/simulate.json")).unwrap();
+        assert!(json["steps"].as_u64().unwrap() > 100 * 2000);
+        let path = dir.join("sim/figures/histories.svg");
+        let bytes = std::fs::metadata(&path).unwrap().len();
+        assert!(bytes < 800_000, "histories.svg is {bytes} bytes");
+        let series = check_svg(&path, &HISTORY_TEXTS);
+        assert_eq!(series.len(), HISTORY_SERIES);
+        for (stroke, _, n) in &series {
+            assert!(*n <= 2000 && *n > 1000, "{stroke}: {n} points");
+        }
     }
 );
