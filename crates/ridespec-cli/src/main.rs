@@ -160,7 +160,7 @@ Examples:
     #[command(subcommand)]
     Road(RoadCommand),
     /// Drive the vehicle over a road profile at a constant speed or along a speed profile:
-    /// time histories, statistics, and the spectral estimate beside them.
+    /// time histories, statistics, the spectral estimate beside them, and figures.
     #[command(after_help = simulate_cmd::AFTER_HELP)]
     Simulate(simulate_cmd::SimulateArgs),
 }

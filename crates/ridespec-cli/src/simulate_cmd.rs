@@ -31,6 +31,7 @@ Examples:
       --distance-m 1900 --out sim
   ridespec simulate --class A --speed-profile ramp.csv --duration-s 80 --window-s 10 --out sim
   ridespec simulate --class C --speed-mps 30 --duration-s 3600 --every 100 --out long
+  ridespec simulate --class B --speed-mps 20 --duration-s 60 --figures svg --out sim
 
 The speed profile is a CSV with the header `time_s,speed_mps` or `distance_m,speed_mps`
 (linear between rows, end speeds held). The front axle starts at the profile's first sample,
@@ -46,7 +47,17 @@ Files written to --out:
   running_rms.csv   speed profiles: time_s,distance_m,speed_mps (window centre), then per
                     quantity <name>_running_rms<unit> and <name>_qs_rms<unit> (spectral RMS at
                     the instantaneous speed)
-  simulate.json     inputs, step, conventions
+  simulate.json     inputs, step, conventions, the files written
+  figures/histories.svg|png
+                    the main histories against time: body heave (mm), roll and pitch (deg),
+                    seat and battery acceleration (m/s²), suspension travel and dynamic tyre
+                    force per corner (mm, N), road inputs (mm); a min/max envelope of 1000 time
+                    buckets, so peaks show and the files stay small for any duration
+  figures/running_rms_time.svg|png, figures/running_rms_speed.svg|png
+                    speed profiles: running RMS (solid) vs quasi-stationary estimate (dashed) of
+                    seat and battery acceleration, heave, pitch, tyre force and suspension
+                    travel FL, against time and against speed
+--figures svg|png|both picks the figure files (default both); --no-figures skips them.
 The spectral estimate uses the class PSD of a synthesised road, or the Welch spectra of a
 measured profile (as `ridespec study` does with `[road] profile`).";
 
@@ -360,7 +371,11 @@ pub(crate) fn run(a: &SimulateArgs) -> Result<(), UserError> {
     let every = a.every;
     // The figures' envelopes, filled as the run streams (bounded memory).
     let row_names: Vec<String> = rows.iter().map(|r| r.name.clone()).collect();
-    let input_names: Vec<String> = model.inputs.iter().map(|i| format!("{}_m", i.name)).collect();
+    let input_names: Vec<String> = model
+        .inputs
+        .iter()
+        .map(|i| format!("{}_m", i.name))
+        .collect();
     let mut hist = (!a.no_figures)
         .then(|| sim_figs::Histories::new(drive.steps() as f64 * h, &row_names, &input_names));
     let mut run_fig = (!a.no_figures && !constant)
@@ -580,9 +595,9 @@ pub(crate) fn run(a: &SimulateArgs) -> Result<(), UserError> {
 /// "class B road (seed 1), 20 m/s, 60 s" for the figure titles.
 fn run_description(source: &RoadSource, speed: &SpeedProfile, duration_s: f64) -> String {
     let road = match source {
-        RoadSource::File { path, .. } => path
-            .file_name()
-            .map_or("measured profile".into(), |n| n.to_string_lossy().into_owned()),
+        RoadSource::File { path, .. } => path.file_name().map_or("measured profile".into(), |n| {
+            n.to_string_lossy().into_owned()
+        }),
         RoadSource::Synth { class, seed } => {
             format!("ISO class {} road (seed {seed})", class.letter())
         }
@@ -613,7 +628,10 @@ fn remove_stale_figures(fig_dir: &std::path::Path, kept: &[String]) -> Result<()
             let path = fig_dir.join(&name);
             if !kept.contains(&name) && path.is_file() {
                 std::fs::remove_file(&path).map_err(|e| {
-                    UserError(format!("{}: cannot remove a stale figure: {e}", path.display()))
+                    UserError(format!(
+                        "{}: cannot remove a stale figure: {e}",
+                        path.display()
+                    ))
                 })?;
             }
         }

@@ -217,9 +217,7 @@ impl RunningSeries {
         let cols = RUNNING
             .iter()
             .enumerate()
-            .filter_map(|(k, (name, _, _))| {
-                outputs.iter().position(|n| n == name).map(|i| (k, i))
-            })
+            .filter_map(|(k, (name, _, _))| outputs.iter().position(|n| n == name).map(|i| (k, i)))
             .collect();
         RunningSeries {
             cols,
@@ -235,7 +233,7 @@ impl RunningSeries {
     pub fn push(&mut self, t: f64, v: f64, rms: &[f64], qs: Option<&[f64]>) {
         let k = self.seen;
         self.seen += 1;
-        if k % self.stride != 0 {
+        if !k.is_multiple_of(self.stride) {
             return;
         }
         let mut row = Vec::with_capacity(2 + 2 * self.cols.len());
@@ -437,7 +435,9 @@ fn segments(pts: impl Iterator<Item = (f64, f64)>) -> Vec<Vec<(f64, f64)>> {
     let mut out: Vec<Vec<(f64, f64)>> = vec![Vec::new()];
     for p in pts {
         if p.0.is_finite() && p.1.is_finite() {
-            out.last_mut().map(|s| s.push(p));
+            if let Some(s) = out.last_mut() {
+                s.push(p);
+            }
         } else if out.last().is_some_and(|s| !s.is_empty()) {
             out.push(Vec::new());
         }
@@ -489,7 +489,12 @@ where
     let x1 = x0 + 560;
     let sample = vec![(x1, y), (x1 + 44, y)];
     if dashes {
-        legend.draw(&DashedPathElement::new(sample, 10, 6, QS_COLOUR.stroke_width(3)))?;
+        legend.draw(&DashedPathElement::new(
+            sample,
+            10,
+            6,
+            QS_COLOUR.stroke_width(3),
+        ))?;
     } else {
         legend.draw(&PathElement::new(sample, QS_COLOUR.stroke_width(3)))?;
     }
@@ -501,9 +506,12 @@ where
         (0, "Time (s)")
     };
     let xr = {
-        let (lo, hi) = r.rows.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), row| {
-            (a.min(row[xi]), b.max(row[xi]))
-        });
+        let (lo, hi) = r
+            .rows
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), row| {
+                (a.min(row[xi]), b.max(row[xi]))
+            });
         if hi > lo {
             (lo, hi)
         } else {
@@ -586,12 +594,18 @@ mod tests {
         let mut h = Histories::new(100.0, &names, &[]);
         for k in 0..n {
             let t = 100.0 * k as f64 / (n - 1) as f64;
-            let y = if k == 123_457 { 0.5 } else { 1e-3 * (t * 7.0).sin() };
+            let y = if k == 123_457 {
+                0.5
+            } else {
+                1e-3 * (t * 7.0).sin()
+            };
             h.push(t, &[y], &[]);
         }
         let pts = h.points(0, 1.0);
         assert!(pts.len() <= 2 * BUCKETS, "{}", pts.len());
-        let top = pts.iter().fold((0.0, 0.0), |m, p| if p.1 > m.1 { *p } else { m });
+        let top = pts
+            .iter()
+            .fold((0.0, 0.0), |m, p| if p.1 > m.1 { *p } else { m });
         assert_eq!(top.1, 0.5);
         assert!((top.0 - 100.0 * 123_457.0 / (n - 1) as f64).abs() < 1e-9);
         assert!(pts.windows(2).all(|w| w[0].0 <= w[1].0), "in time order");

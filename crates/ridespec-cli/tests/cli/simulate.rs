@@ -338,7 +338,11 @@ fn check_svg(path: &std::path::Path, want: &[&str]) -> Vec<(String, bool, usize)
     let (text, texts) = svg_texts(path);
     let all = texts.join("\n");
     for w in want {
-        assert!(all.contains(w), "{} lacks `{w}`; it has:\n{all}", path.display());
+        assert!(
+            all.contains(w),
+            "{} lacks `{w}`; it has:\n{all}",
+            path.display()
+        );
     }
     data_series(&text)
 }
