@@ -512,7 +512,11 @@ where
             .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), row| {
                 (a.min(row[xi]), b.max(row[xi]))
             });
-        if hi > lo {
+        if hi > lo && against_speed {
+            // A speed held for a while is a vertical run of points: keep it off the frame.
+            let m = 0.03 * (hi - lo);
+            ((lo - m).max(0.0), hi + m)
+        } else if hi > lo {
             (lo, hi)
         } else {
             (lo - 0.5, hi + 0.5)
