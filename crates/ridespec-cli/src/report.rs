@@ -115,27 +115,10 @@ fn esc(s: &str) -> String {
     o
 }
 
-/// Standard base64 (RFC 4648) with padding, for the embedded font.
-fn base64(bytes: &[u8]) -> String {
-    const T: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-    let mut o = String::with_capacity(bytes.len().div_ceil(3) * 4);
-    for c in bytes.chunks(3) {
-        let n = (c[0] as u32) << 16
-            | (*c.get(1).unwrap_or(&0) as u32) << 8
-            | *c.get(2).unwrap_or(&0) as u32;
-        for i in 0..4 {
-            if i <= c.len() {
-                o.push(T[(n >> (18 - 6 * i) & 63) as usize] as char);
-            } else {
-                o.push('=');
-            }
-        }
-    }
-    o
-}
-
-/// The SVG as it goes inline: the fixed pixel size replaced by a scalable one.
+/// The SVG as it goes inline: the fixed pixel size replaced by a scalable one, and without its
+/// embedded font subset (the report embeds the full font once).
 fn inline_svg(svg: &str, id: &str, title: &str) -> String {
+    let svg = figures::without_font(svg);
     let body = svg.trim_start();
     let end = body.find('>').unwrap_or(0);
     let head = &body[..end];
@@ -303,9 +286,9 @@ fn html(
     let mut h = String::with_capacity(4 << 20);
     let _ = write!(
         h,
-        "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n<title>ridespec report: {name}</title>\n<style>\n@font-face {{ font-family:\"DejaVu Sans\"; src:url(data:font/ttf;base64,{font}) format(\"truetype\"); }}\n{CSS}</style>\n</head>\n<body>\n<main>\n",
+        "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n<title>ridespec report: {name}</title>\n<style>\n{font}\n{CSS}</style>\n</head>\n<body>\n<main>\n",
         name = esc(&study.name),
-        font = base64(figures::FONT_BYTES),
+        font = figures::font_face("font/ttf", "truetype", figures::FONT_BYTES),
     );
     let _ = write!(
         h,

@@ -4,10 +4,9 @@ use plotters::prelude::*;
 use plotters::style::FontStyle;
 
 /// The font family every figure uses, registered under this name from the bytes the crate
-/// embeds. plotters writes the name verbatim into the SVG's `font-family`, so it carries its
-/// own CSS fallback: a standalone SVG opened where DejaVu Sans is not installed falls back to
-/// the viewer's sans-serif rather than its default (often serif) face. The PNGs and the report
-/// (which embeds the font) always use DejaVu Sans.
+/// embeds. plotters writes the name verbatim into the SVG's `font-family`; its first family is
+/// the one each SVG embeds (a subset, `font.rs`) and the report embeds (whole), and the
+/// sans-serif fallback only serves a character outside the subset (a user's own label).
 pub const FONT_FAMILY: &str = "DejaVu Sans, sans-serif";
 
 /// DejaVu Sans (Bitstream Vera licence, `assets/fonts/LICENSE-DejaVu.txt`).

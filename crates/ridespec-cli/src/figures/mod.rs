@@ -2,12 +2,13 @@
 //!
 //! Every figure is a function generic over the plotters backend, so the SVG and the PNG come
 //! from the same drawing code. Text is laid out and rasterised with the DejaVu Sans font the
-//! crate ships (`assets/fonts/`), so the PNGs look the same on any machine; the SVGs name the
-//! same family, and `report.html` embeds it.
+//! crate ships (`assets/fonts/`), so the PNGs look the same on any machine; each SVG embeds a
+//! subset of it (`font.rs`), and `report.html` embeds it whole.
 
 mod bars;
 mod car;
 mod common;
+mod font;
 mod road;
 mod spectra;
 
@@ -18,6 +19,7 @@ use rayon::prelude::*;
 use ridespec::study::{PsdSpeeds, Study, StudyResult};
 
 pub use common::FONT_BYTES;
+pub use font::{font_face, without_font};
 
 /// Which files to write for each figure.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -237,6 +239,8 @@ fn render(kind: Kind, input: &Input, png: bool) -> Result<Rendered, String> {
     // anti-aliases each rectangle's edges; rectangles here are axis-aligned, so draw them crisp.
     if let Some(end) = svg.find('>') {
         svg.insert_str(end + 1, "\n<style>rect{shape-rendering:crispEdges}</style>");
+        // Text renders in the font the crate ships wherever the SVG is opened.
+        svg.insert_str(end + 1, font::svg_defs());
     }
     let png = if png {
         let mut rgb = vec![0u8; size.0 as usize * size.1 as usize * 3];

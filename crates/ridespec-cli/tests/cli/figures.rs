@@ -124,6 +124,148 @@ fn svg_texts(path: &Path) -> (String, Vec<String>) {
     (text, texts)
 }
 
+/// Checks that a standalone SVG carries its font: an `@font-face` in a `<style>` in `<defs>`
+/// for the family every `<text>` asks for first, whose data URL decodes to a WOFF2 or TrueType
+/// font whose cmap covers every character of every `<text>`.
+pub fn assert_svg_embeds_its_font(path: &Path) {
+    let (svg, _) = svg_texts(path);
+    let doc = roxmltree::Document::parse(&svg).expect("well-formed");
+    let style = doc
+        .descendants()
+        .find(|n| {
+            n.has_tag_name("style")
+                && n.parent().is_some_and(|p| p.has_tag_name("defs"))
+                && n.text().is_some_and(|t| t.contains("@font-face"))
+        })
+        .unwrap_or_else(|| panic!("{}: no @font-face in <defs><style>", path.display()));
+    let css = style.text().unwrap();
+    let family = between(css, "font-family:\"", "\"").expect("a quoted family");
+    let data = between(css, ";base64,", ")").expect("a base64 data URL");
+    let font = base64_decode(data);
+    let cmap = match &font[..4] {
+        b"wOF2" => woff2_table(&font, 0),
+        b"\0\x01\0\0" => sfnt_table(&font, b"cmap"),
+        m => panic!("{}: embedded font has magic {m:?}", path.display()),
+    };
+    let cmap = ttf_parser::cmap::Table::parse(&cmap).expect("the font's cmap parses");
+    let covered = |c: char| {
+        cmap.subtables
+            .into_iter()
+            .any(|t| t.is_unicode() && t.glyph_index(c as u32).is_some_and(|g| g.0 != 0))
+    };
+    let mut texts = 0;
+    for t in doc.descendants().filter(|n| n.has_tag_name("text")) {
+        texts += 1;
+        let first = t
+            .attribute("font-family")
+            .and_then(|f| f.split(',').next())
+            .map(|f| f.trim().trim_matches(['"', '\'']));
+        assert_eq!(first, Some(family), "{}: text's font", path.display());
+        // Line breaks and tabs in the markup render as spaces (SVG's default `xml:space`).
+        let s = t.text().unwrap_or("").trim();
+        for c in s.chars().filter(|c| !matches!(c, '\n' | '\r' | '\t')) {
+            assert!(
+                covered(c),
+                "{}: `{c}` (U+{:04X}) in `{s}` is not in the embedded font: add it to \
+                 assets/fonts/make_subset.sh and rerun it",
+                path.display(),
+                c as u32
+            );
+        }
+    }
+    assert!(texts > 0, "{}: no text", path.display());
+}
+
+fn between<'a>(s: &'a str, start: &str, end: &str) -> Option<&'a str> {
+    let s = &s[s.find(start)? + start.len()..];
+    Some(&s[..s.find(end)?])
+}
+
+fn base64_decode(s: &str) -> Vec<u8> {
+    let val = |c: u8| match c {
+        b'A'..=b'Z' => c - b'A',
+        b'a'..=b'z' => c - b'a' + 26,
+        b'0'..=b'9' => c - b'0' + 52,
+        b'+' => 62,
+        b'/' => 63,
+        _ => panic!("not base64: {:?}", c as char),
+    };
+    let s = s.trim_end_matches('=').as_bytes();
+    let mut out = Vec::with_capacity(s.len() * 3 / 4);
+    for chunk in s.chunks(4) {
+        let n = chunk
+            .iter()
+            .enumerate()
+            .fold(0u32, |n, (i, &c)| n | (val(c) as u32) << (18 - 6 * i));
+        out.extend(&n.to_be_bytes()[1..chunk.len()]);
+    }
+    out
+}
+
+fn be(b: &[u8], at: usize, n: usize) -> usize {
+    b[at..at + n].iter().fold(0, |v, &x| v << 8 | x as usize)
+}
+
+/// A table of a TrueType file, by tag.
+fn sfnt_table(font: &[u8], tag: &[u8; 4]) -> Vec<u8> {
+    (0..be(font, 4, 2))
+        .map(|i| 12 + 16 * i)
+        .find(|&r| &font[r..r + 4] == tag)
+        .map(|r| font[be(font, r + 8, 4)..][..be(font, r + 12, 4)].to_vec())
+        .unwrap_or_else(|| panic!("no {tag:?} table"))
+}
+
+/// A table of a WOFF2 file by its known-tag index (0: cmap), out of the Brotli stream that
+/// holds every table in directory order (W3C WOFF2 §5, §4.2); the table must not be one of
+/// the transformed ones (glyf, loca, hmtx).
+fn woff2_table(font: &[u8], known_tag: u8) -> Vec<u8> {
+    assert_eq!(be(font, 8, 4), font.len(), "WOFF2 length field");
+    let base128 = |p: &mut usize| {
+        let mut v = 0usize;
+        loop {
+            let b = font[*p];
+            *p += 1;
+            v = v << 7 | (b & 0x7f) as usize;
+            if b & 0x80 == 0 {
+                return v;
+            }
+        }
+    };
+    let mut p = 48;
+    let (mut at, mut found) = (0, None);
+    for _ in 0..be(font, 12, 2) {
+        let flags = font[p];
+        p += 1;
+        let tag = flags & 0x3f;
+        if tag == 0x3f {
+            p += 4;
+        }
+        let orig = base128(&mut p);
+        let version = flags >> 6;
+        // glyf (10) and loca (11) are transformed unless version 3; the rest unless version 0.
+        let transformed = if tag == 10 || tag == 11 {
+            version != 3
+        } else {
+            version != 0
+        };
+        let len = if transformed { base128(&mut p) } else { orig };
+        if tag == known_tag {
+            assert!(!transformed);
+            found = Some((at, len));
+        }
+        at += len;
+    }
+    let mut data = Vec::new();
+    std::io::Read::read_to_end(
+        &mut brotli_decompressor::Decompressor::new(&font[p..p + be(font, 20, 4)], 4096),
+        &mut data,
+    )
+    .expect("the WOFF2 stream decompresses");
+    assert_eq!(data.len(), at, "the tables fill the stream");
+    let (at, len) = found.expect("the table is present");
+    data[at..at + len].to_vec()
+}
+
 /// The polylines of an SVG: (stroke colour, number of points).
 fn polylines(svg: &str) -> Vec<(String, usize)> {
     let doc = roxmltree::Document::parse(svg).expect("well-formed");
@@ -197,6 +339,7 @@ clitest!(every_figure_is_svg_and_png_with_its_labels, |dir, cmd| {
             );
         }
         assert_png_not_blank(&figs.join(format!("{id}.png")), 1000);
+        assert_svg_embeds_its_font(&figs.join(format!("{id}.svg")));
     }
     // Nothing else, and no temporary files left by the atomic writes.
     let mut want: Vec<String> = FIGURES
@@ -369,6 +512,13 @@ clitest!(report_is_self_contained_and_complete, |dir, cmd| {
         html.contains("url(data:font/ttf;base64,"),
         "the font is embedded"
     );
+    // Once: the report inlines the SVGs without their own copies of the subset.
+    assert_eq!(html.matches("@font-face").count(), 1, "one embedded font");
+    assert!(
+        !html.contains("font/woff2"),
+        "no per-figure font in the report"
+    );
+    assert_svg_embeds_its_font(&dir.join("out/figures/formulations.svg"));
     assert!(html.contains("@media print"));
     assert!(html.contains("consistent") && html.contains("paper-as-printed"));
     let (_, texts) = svg_texts(&dir.join("out/figures/formulations.svg"));
@@ -405,6 +555,7 @@ clitest!(road_figure_on_a_profile_shows_both_tracks, |dir, cmd| {
     let long = polylines(&svg).into_iter().filter(|p| p.1 > 1000).count();
     assert!(long >= 2, "{long} long polylines");
     assert_png_not_blank(&dir.join("out/figures/road.png"), 1000);
+    assert_svg_embeds_its_font(&dir.join("out/figures/road.svg"));
 });
 
 clitest!(a_second_run_leaves_no_stale_figures, |dir, cmd| {
