@@ -227,6 +227,17 @@ where
     }
 }
 
+/// What every figure SVG gets after plotters has drawn it: the embedded font subset, so text
+/// renders in the font the crate ships wherever the file is opened, and crisp rectangles
+/// (adjacent cells of the map and the mode shapes would otherwise show hairline seams where a
+/// viewer anti-aliases each axis-aligned rectangle's edges).
+pub(crate) fn finish_svg(svg: &mut String) {
+    if let Some(end) = svg.find('>') {
+        svg.insert_str(end + 1, "\n<style>rect{shape-rendering:crispEdges}</style>");
+        svg.insert_str(end + 1, font::svg_defs());
+    }
+}
+
 fn render(kind: Kind, input: &Input, png: bool) -> Result<Rendered, String> {
     let size = kind.size(input);
     let fail = |e: Box<dyn std::error::Error>| format!("figure {}: {e}", kind.id());
@@ -236,13 +247,7 @@ fn render(kind: Kind, input: &Input, png: bool) -> Result<Rendered, String> {
         draw(kind, input, &root).map_err(fail)?;
         root.present().map_err(|e| fail(e.into()))?;
     }
-    // Adjacent cells of the map and the mode shapes would show hairline seams where a viewer
-    // anti-aliases each rectangle's edges; rectangles here are axis-aligned, so draw them crisp.
-    if let Some(end) = svg.find('>') {
-        svg.insert_str(end + 1, "\n<style>rect{shape-rendering:crispEdges}</style>");
-        // Text renders in the font the crate ships wherever the SVG is opened.
-        svg.insert_str(end + 1, font::svg_defs());
-    }
+    finish_svg(&mut svg);
     let png = if png {
         let mut rgb = vec![0u8; size.0 as usize * size.1 as usize * 3];
         {

@@ -330,11 +330,12 @@ fn render(
         // plotters draws a dashed line as one element per dash; in the SVG the estimate is one
         // polyline per series instead, dashed by the viewer (and editable as one line).
         // (The histories use that colour for a corner: only the running-RMS figures are dashed.)
-        let svg = if fig == Fig::Histories {
+        let mut svg = if fig == Fig::Histories {
             svg
         } else {
             svg.replace(QS_STROKE, &format!("{QS_STROKE} stroke-dasharray=\"10,6\""))
         };
+        super::finish_svg(&mut svg);
         out.push((format!("{}.svg", fig.id()), svg.into_bytes()));
     }
     if formats != super::Formats::Svg {

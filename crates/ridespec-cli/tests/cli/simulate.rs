@@ -3,7 +3,7 @@
 //! inputs from the profile the test wrote), and every bad input (exit status 2, the file and
 //! line or the flag named, nothing written). Test names start with `simulate_`.
 
-use crate::figures::{assert_png_not_blank, polylines, svg_texts};
+use crate::figures::{assert_png_not_blank, assert_svg_embeds_its_font, polylines, svg_texts};
 use crate::{rel_diff, run_fails, run_ok, Csv, TestDir};
 
 /// The catalogue quantities the full car reports (battery CG and the default seat point).
@@ -335,6 +335,7 @@ fn data_series(svg: &str) -> Vec<(String, bool, usize)> {
 /// Checks an SVG figure is well-formed, holds every text of `want` and returns its data
 /// series.
 fn check_svg(path: &std::path::Path, want: &[&str]) -> Vec<(String, bool, usize)> {
+    assert_svg_embeds_its_font(path);
     let (text, texts) = svg_texts(path);
     let all = texts.join("\n");
     for w in want {
