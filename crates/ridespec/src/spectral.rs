@@ -316,8 +316,6 @@ pub struct SpectralKernel {
     n_outputs: usize,
     /// `[output][k][column]`, one row of `n_freqs·stride` values per output.
     c: Vec<f64>,
-    /// For a row built as [`KernelRow::Scaled`]: the row it scales and its factors.
-    scaled: Vec<Option<(usize, Vec<f64>)>>,
 }
 
 /// One row of a [`SpectralKernel`].
@@ -356,7 +354,6 @@ impl SpectralKernel {
         let row = n_freqs * stride;
         // Rows are appended in order, so nothing is zeroed first.
         let mut c: Vec<f64> = Vec::with_capacity(rows.len() * row);
-        let mut scaled = Vec::with_capacity(rows.len());
         for (r, spec) in rows.iter().enumerate() {
             match *spec {
                 KernelRow::Frf(out) => {
@@ -368,7 +365,6 @@ impl SpectralKernel {
                         });
                     }
                     append_coefficients(layout, out, &mut c);
-                    scaled.push(None);
                 }
                 KernelRow::Scaled { of, factors } => {
                     if of >= r {
@@ -391,7 +387,6 @@ impl SpectralKernel {
                             *d *= a;
                         }
                     }
-                    scaled.push(Some((of, factors.to_vec())));
                 }
             }
         }
@@ -400,7 +395,6 @@ impl SpectralKernel {
             stride,
             n_outputs: rows.len(),
             c,
-            scaled,
         })
     }
 
@@ -437,10 +431,11 @@ impl SpectralKernel {
         }
     }
 
-    /// Response PSDs of the first `n` outputs on the grid, `[output][frequency]`. A scaled row's
-    /// PSD is its factors times its base row's, one multiplication per frequency.
-    pub fn psds(&self, road: &InputSpectra, n: usize) -> Vec<Vec<f64>> {
-        let n = n.min(self.n_outputs);
+    /// Response PSDs of the first `rows.len()` outputs on the grid, `[output][frequency]`,
+    /// given the rows the kernel was built from ([`Self::from_rows`]). A scaled row's PSD is its
+    /// factors times its base row's, one multiplication per frequency.
+    pub fn psds(&self, road: &InputSpectra, rows: &[KernelRow]) -> Vec<Vec<f64>> {
+        let n = rows.len().min(self.n_outputs);
         let (k0, k1) = road.support;
         let s = self.stride.max(1);
         let mut out: Vec<Vec<f64>> = Vec::with_capacity(n);
@@ -448,10 +443,10 @@ impl SpectralKernel {
             // Built in one pass (zeros outside the support), no zeroing first.
             let mut g = Vec::with_capacity(self.n_freqs);
             g.resize(k0, 0.0);
-            match &self.scaled[o] {
-                Some((of, factors)) if *of < o => {
+            match rows[o] {
+                KernelRow::Scaled { of, factors } if of < o && factors.len() >= k1 => {
                     g.extend(
-                        out[*of][k0..k1]
+                        out[of][k0..k1]
                             .iter()
                             .zip(&factors[k0..k1])
                             .map(|(b, a)| b * a),
@@ -459,12 +454,22 @@ impl SpectralKernel {
                 }
                 _ => {
                     let r = k0 * s..k1 * s;
-                    g.extend(
-                        self.row(o)[r.clone()]
-                            .chunks_exact(s)
-                            .zip(road.q[r].chunks_exact(s))
-                            .map(|(c, q)| c.iter().zip(q).map(|(a, b)| a * b).sum::<f64>()),
-                    );
+                    let (c, q) = (&self.row(o)[r.clone()], &road.q[r]);
+                    if s == 6 {
+                        // The layout of a two-track road with equal tracks: a short sum tree
+                        // instead of a chain of six dependent additions.
+                        g.extend(c.chunks_exact(6).zip(q.chunks_exact(6)).map(|(c, q)| {
+                            (c[0] * q[0] + c[1] * q[1])
+                                + (c[2] * q[2] + c[3] * q[3])
+                                + (c[4] * q[4] + c[5] * q[5])
+                        }));
+                    } else {
+                        g.extend(
+                            c.chunks_exact(s)
+                                .zip(q.chunks_exact(s))
+                                .map(|(c, q)| c.iter().zip(q).map(|(a, b)| a * b).sum::<f64>()),
+                        );
+                    }
                 }
             }
             g.resize(self.n_freqs, 0.0);

@@ -101,6 +101,19 @@ fn root_ratio(num: f64, den: f64) -> f64 {
     }
 }
 
+/// The moments `m_0 … m_max` of a PSD on a grid in one pass (the sums of [`spectral_moment`]).
+pub fn spectral_moments(psd: &[f64], freqs_hz: &[f64], quad_weights: &[f64], max: u32) -> Vec<f64> {
+    let mut m = vec![0.0; max as usize + 1];
+    for ((&g, &f), &dq) in psd.iter().zip(freqs_hz).zip(quad_weights) {
+        let mut t = g * dq;
+        for acc in m.iter_mut() {
+            *acc += t;
+            t *= f;
+        }
+    }
+    m
+}
+
 /// Moments, rates and bandwidths of a one-sided PSD on a grid (see the module docs for the
 /// formulas and for what zeros give).
 pub fn spectral_stats(psd: &[f64], freqs_hz: &[f64], quad_weights: &[f64]) -> SpectralStats {
@@ -132,34 +145,41 @@ pub fn spectral_stats(psd: &[f64], freqs_hz: &[f64], quad_weights: &[f64]) -> Sp
         acc[3][0] += a * f * f * f * f;
     }
     let [m0, m1, m2, m4] = acc.map(|a| a[0] + a[1]);
-    let rms = root_ratio(m0, 1.0);
-    let zero_upcrossing_hz = root_ratio(m2, m0);
-    let peak_rate_hz = root_ratio(m4, m2);
-    let irregularity = if m2 == 0.0 || m0 * m4 == 0.0 {
-        0.0
-    } else {
-        m2 / root_ratio(m0 * m4, 1.0)
-    };
-    let vanmarcke_q = if m0 * m2 == 0.0 {
-        0.0
-    } else {
-        let r = 1.0 - m1 * m1 / (m0 * m2);
-        if r < 0.0 {
+    SpectralStats::from_moments(m0, m1, m2, m4)
+}
+
+impl SpectralStats {
+    /// The rates and bandwidths from the moments `m0, m1, m2, m4`.
+    pub fn from_moments(m0: f64, m1: f64, m2: f64, m4: f64) -> SpectralStats {
+        let rms = root_ratio(m0, 1.0);
+        let zero_upcrossing_hz = root_ratio(m2, m0);
+        let peak_rate_hz = root_ratio(m4, m2);
+        let irregularity = if m2 == 0.0 || m0 * m4 == 0.0 {
             0.0
         } else {
-            r.sqrt()
+            m2 / root_ratio(m0 * m4, 1.0)
+        };
+        let vanmarcke_q = if m0 * m2 == 0.0 {
+            0.0
+        } else {
+            let r = 1.0 - m1 * m1 / (m0 * m2);
+            if r < 0.0 {
+                0.0
+            } else {
+                r.sqrt()
+            }
+        };
+        SpectralStats {
+            m0,
+            m1,
+            m2,
+            m4,
+            rms,
+            zero_upcrossing_hz,
+            peak_rate_hz,
+            irregularity,
+            vanmarcke_q,
         }
-    };
-    SpectralStats {
-        m0,
-        m1,
-        m2,
-        m4,
-        rms,
-        zero_upcrossing_hz,
-        peak_rate_hz,
-        irregularity,
-        vanmarcke_q,
     }
 }
 

@@ -507,7 +507,7 @@ impl Study {
                     .iter()
                     .zip(&bases)
                     .map(|(r, b)| match (r, b) {
-                        (PlannedRow::Scaled { of, factors }, _) => {
+                        (PlannedRow::Scaled { of, factors, .. }, _) => {
                             Ok(KernelRow::Scaled { of: *of, factors })
                         }
                         (PlannedRow::Base(_), Some(frf)) => Ok(KernelRow::Frf(frf)),
@@ -556,28 +556,28 @@ impl Study {
                 let psd = psd_speed_idx
                     .iter()
                     .zip(&road_factors)
-                    .map(|(&s, road)| (self.speeds_mps[s], kernel.psds(road, quantities.len())))
+                    .map(|(&s, road)| {
+                        (
+                            self.speeds_mps[s],
+                            kernel.psds(road, &kernel_rows[..quantities.len()]),
+                        )
+                    })
                     .collect::<Vec<_>>();
                 let stats = psd
                     .iter()
                     .zip(&road_factors)
                     .map(|((v, per_q), road)| {
-                        // The PSDs are zero outside the road's support at this speed.
-                        let r = road.support();
-                        let per_q = quantities
-                            .iter()
-                            .zip(per_q)
-                            .map(|(q, g)| {
-                                QuantityStats::new(
-                                    q,
-                                    &g[r.clone()],
-                                    &freqs[r.clone()],
-                                    &weights[r.clone()],
-                                    &static_tyre_loads_n,
-                                )
-                            })
-                            .collect();
-                        (*v, per_q)
+                        (
+                            *v,
+                            plan.stats(
+                                &quantities,
+                                per_q,
+                                road.support(),
+                                freqs,
+                                &weights,
+                                &static_tyre_loads_n,
+                            ),
+                        )
                     })
                     .collect();
                 let n = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
@@ -639,7 +639,12 @@ struct RowPlan {
 
 enum PlannedRow {
     Base(OutputRow),
-    Scaled { of: usize, factors: Vec<f64> },
+    /// `factors` times row `of`; `derivative` is `(s², p)` when the factors are `s²ω^{2p}`.
+    Scaled {
+        of: usize,
+        factors: Vec<f64>,
+        derivative: Option<(f64, u32)>,
+    },
 }
 
 impl RowPlan {
@@ -651,39 +656,129 @@ impl RowPlan {
     ) -> Result<Self> {
         let mut rows: Vec<PlannedRow> = Vec::new();
         let mut base_ids: Vec<usize> = Vec::new();
-        // The row's (base index, factors): an existing base times s²ω^{2p}, or a new base.
-        let mut place = |q: &OutputRow, rows: &mut Vec<PlannedRow>| -> (usize, Option<Vec<f64>>) {
-            for &b in &base_ids {
-                if let PlannedRow::Base(base) = &rows[b] {
-                    if let Some((s, p)) = q.proportional_to(base) {
-                        let f = omega.iter().map(|w| s * s * w.powi(2 * p as i32)).collect();
-                        return (b, Some(f));
+        // The row's (base index, (s², p)): an existing base times s²ω^{2p}, or a new base.
+        let mut place =
+            |q: &OutputRow, rows: &mut Vec<PlannedRow>| -> (usize, Option<(f64, u32)>) {
+                for &b in &base_ids {
+                    if let PlannedRow::Base(base) = &rows[b] {
+                        if let Some((s, p)) = q.proportional_to(base) {
+                            return (b, Some((s * s, p)));
+                        }
                     }
                 }
+                base_ids.push(rows.len());
+                rows.push(PlannedRow::Base(q.clone()));
+                (rows.len() - 1, None)
+            };
+        let factors_of = |(s2, p): (f64, u32)| -> Vec<f64> {
+            match p {
+                0 => vec![s2; omega.len()],
+                1 => omega.iter().map(|w| s2 * w * w).collect(),
+                2 => omega.iter().map(|w| s2 * (w * w) * (w * w)).collect(),
+                _ => omega.iter().map(|w| s2 * w.powi(2 * p as i32)).collect(),
             }
-            base_ids.push(rows.len());
-            rows.push(PlannedRow::Base(q.clone()));
-            (rows.len() - 1, None)
         };
         for q in quantities {
-            if let (of, Some(factors)) = place(q, &mut rows) {
-                rows.push(PlannedRow::Scaled { of, factors });
+            if let (of, Some(d)) = place(q, &mut rows) {
+                rows.push(PlannedRow::Scaled {
+                    of,
+                    factors: factors_of(d),
+                    derivative: Some(d),
+                });
             }
         }
         let mut weighted = Vec::new();
         for (q, w) in comfort_rows.iter().zip(comfort_factors) {
-            let (of, factors) = place(q, &mut rows);
-            let factors = match factors {
-                Some(f) => f.iter().zip(w).map(|(a, b)| a * b).collect(),
+            let (of, d) = place(q, &mut rows);
+            let factors = match d {
+                Some(d) => factors_of(d).iter().zip(w).map(|(a, b)| a * b).collect(),
                 None => w.clone(),
             };
-            weighted.push(PlannedRow::Scaled { of, factors });
+            weighted.push(PlannedRow::Scaled {
+                of,
+                factors,
+                derivative: None,
+            });
         }
         if weighted.len() != COMFORT_COLUMNS.len() {
             return Err(Error::invalid("comfort", "needs three comfort quantities"));
         }
         rows.extend(weighted);
         Ok(RowPlan { rows })
+    }
+}
+
+impl RowPlan {
+    /// The statistics of each quantity at one speed from its PSD `per_q[i]`, zero outside
+    /// `support`. A quantity that is `s²ω^{2p}` times a base takes its moments from the base's:
+    /// `m_n = s²(2π)^{2p}·M_{n+2p}` (one pass over each base instead of one per quantity).
+    fn stats(
+        &self,
+        quantities: &[OutputRow],
+        per_q: &[Vec<f64>],
+        support: std::ops::Range<usize>,
+        freqs: &[f64],
+        weights: &[f64],
+        static_tyre_loads_n: &[f64],
+    ) -> Vec<QuantityStats> {
+        let r = support;
+        // The highest moment each base needs: 4 + 2p over the rows derived from it.
+        let mut order = vec![None::<u32>; quantities.len()];
+        for row in &self.rows[..quantities.len()] {
+            if let PlannedRow::Scaled {
+                of,
+                derivative: Some((_, p)),
+                ..
+            } = row
+            {
+                if *of < order.len() {
+                    order[*of] = Some(order[*of].unwrap_or(4).max(4 + 2 * p));
+                }
+            }
+        }
+        let moments: Vec<Option<Vec<f64>>> = order
+            .iter()
+            .zip(per_q)
+            .map(|(o, g)| {
+                o.map(|o| {
+                    stats::spectral_moments(
+                        &g[r.clone()],
+                        &freqs[r.clone()],
+                        &weights[r.clone()],
+                        o,
+                    )
+                })
+            })
+            .collect();
+        let two_pi = 2.0 * std::f64::consts::PI;
+        quantities
+            .iter()
+            .enumerate()
+            .map(|(i, q)| {
+                let spectral = match (&self.rows[i], &moments[i]) {
+                    (
+                        PlannedRow::Scaled {
+                            of,
+                            derivative: Some((s2, p)),
+                            ..
+                        },
+                        _,
+                    ) if moments.get(*of).is_some_and(Option::is_some) => {
+                        let m = moments[*of].as_deref().unwrap_or(&[]);
+                        let c = s2 * two_pi.powi(2 * *p as i32);
+                        let at = |n: u32| c * m.get((n + 2 * p) as usize).copied().unwrap_or(0.0);
+                        SpectralStats::from_moments(at(0), at(1), at(2), at(4))
+                    }
+                    (_, Some(m)) => SpectralStats::from_moments(m[0], m[1], m[2], m[4]),
+                    _ => stats::spectral_stats(
+                        &per_q[i][r.clone()],
+                        &freqs[r.clone()],
+                        &weights[r.clone()],
+                    ),
+                };
+                QuantityStats::from_spectral(q, spectral, static_tyre_loads_n)
+            })
+            .collect()
     }
 }
 
@@ -770,7 +865,19 @@ impl QuantityStats {
         quad_weights: &[f64],
         static_tyre_loads_n: &[f64],
     ) -> Self {
-        let spectral = stats::spectral_stats(psd, freqs_hz, quad_weights);
+        Self::from_spectral(
+            q,
+            stats::spectral_stats(psd, freqs_hz, quad_weights),
+            static_tyre_loads_n,
+        )
+    }
+
+    /// The statistics of quantity `q` from its spectral statistics.
+    pub fn from_spectral(
+        q: &OutputRow,
+        spectral: SpectralStats,
+        static_tyre_loads_n: &[f64],
+    ) -> Self {
         let expected_peak = stats::expected_largest_peak(
             spectral.rms,
             spectral.zero_upcrossing_hz,

@@ -627,6 +627,22 @@ fn study_with_every_quantity_matches_literal_form() {
                         want[k]
                     );
                 }
+                // The statistics (moments of derived rows come from their base's) against the
+                // moments of this quantity's own PSD.
+                let own = ridespec::stats::spectral_stats(&per_q[i], f, &dq);
+                let got = &c.stats[s].1[i].spectral;
+                for (name, g, w) in [
+                    ("m0", got.m0, own.m0),
+                    ("m1", got.m1, own.m1),
+                    ("m2", got.m2, own.m2),
+                    ("m4", got.m4, own.m4),
+                ] {
+                    assert!(
+                        (g - w).abs() <= 1e-9 * w.abs() + 1e-300,
+                        "{} at {v} m/s: {name} {g} vs {w}",
+                        row.name
+                    );
+                }
                 let rms = c.rms[s][i];
                 assert!(
                     (rms * rms - ms).abs() <= 1e-10 * ms_scale,
