@@ -314,8 +314,11 @@ pub struct SpectralKernel {
     n_freqs: usize,
     stride: usize,
     n_outputs: usize,
-    /// `[output][k][column]`, one row of `n_freqs·stride` values per output.
+    /// `[stored row][k][column]`, one row of `n_freqs·stride` values per stored row.
     c: Vec<f64>,
+    /// Where each output's coefficients are: `(stored row, constant factor)`. A
+    /// [`KernelRow::Multiple`] shares its base's stored row.
+    at: Vec<(usize, f64)>,
 }
 
 /// One row of a [`SpectralKernel`].
@@ -333,6 +336,15 @@ pub enum KernelRow<'a> {
         /// `|a(f_k)|²`, one per frequency.
         factors: &'a [f64],
     },
+    /// An earlier row times a constant `|a|²` (a tyre force from the tyre deflection): it
+    /// stores no coefficients and costs no matrix-product row; its PSD and mean square are the
+    /// earlier row's times `scale`.
+    Multiple {
+        /// Index of the row it multiplies (an earlier row).
+        of: usize,
+        /// `|a|²`.
+        scale: f64,
+    },
 }
 
 impl SpectralKernel {
@@ -349,12 +361,24 @@ impl SpectralKernel {
         let n_freqs = rows.first().map_or(0, |r| match r {
             KernelRow::Frf(o) => o.len(),
             KernelRow::Scaled { factors, .. } => factors.len(),
+            KernelRow::Multiple { .. } => 0,
         });
         let stride = layout.columns();
         let row = n_freqs * stride;
         // Rows are appended in order, so nothing is zeroed first.
         let mut c: Vec<f64> = Vec::with_capacity(rows.len() * row);
+        let mut at: Vec<(usize, f64)> = Vec::with_capacity(rows.len());
+        let earlier = |r: usize, of: usize| -> Result<()> {
+            if of >= r {
+                return Err(Error::invalid(
+                    format!("kernel row {r}"),
+                    format!("scales row {of}, which is not an earlier row"),
+                ));
+            }
+            Ok(())
+        };
         for (r, spec) in rows.iter().enumerate() {
+            let stored = c.len() / row.max(1);
             match *spec {
                 KernelRow::Frf(out) => {
                     if out.n_inputs() != layout.n_inputs || out.len() != n_freqs {
@@ -365,14 +389,15 @@ impl SpectralKernel {
                         });
                     }
                     append_coefficients(layout, out, &mut c);
+                    at.push((stored, 1.0));
+                }
+                KernelRow::Multiple { of, scale } => {
+                    earlier(r, of)?;
+                    let (base, s) = at[of];
+                    at.push((base, s * scale));
                 }
                 KernelRow::Scaled { of, factors } => {
-                    if of >= r {
-                        return Err(Error::invalid(
-                            format!("kernel row {r}"),
-                            format!("scales row {of}, which is not an earlier row"),
-                        ));
-                    }
+                    earlier(r, of)?;
                     if factors.len() != n_freqs {
                         return Err(Error::Length {
                             what: format!("factors of kernel row {r}"),
@@ -380,13 +405,15 @@ impl SpectralKernel {
                             found: factors.len(),
                         });
                     }
+                    let (base, s) = at[of];
                     let start = c.len();
-                    c.extend_from_within(of * row..(of + 1) * row);
+                    c.extend_from_within(base * row..(base + 1) * row);
                     for (dst, &a) in c[start..].chunks_exact_mut(stride.max(1)).zip(factors) {
                         for d in dst {
-                            *d *= a;
+                            *d *= a * s;
                         }
                     }
+                    at.push((stored, 1.0));
                 }
             }
         }
@@ -395,6 +422,7 @@ impl SpectralKernel {
             stride,
             n_outputs: rows.len(),
             c,
+            at,
         })
     }
 
@@ -403,9 +431,11 @@ impl SpectralKernel {
         self.n_outputs
     }
 
-    fn row(&self, o: usize) -> &[f64] {
+    /// The stored coefficients output `o` uses, and the constant they are multiplied by.
+    fn row(&self, o: usize) -> (&[f64], f64) {
         let n = self.n_freqs * self.stride;
-        &self.c[o * n..(o + 1) * n]
+        let (r, s) = self.at[o];
+        (&self.c[r * n..(r + 1) * n], s)
     }
 
     /// Response PSD `G_y(f)` of output `o` on the grid, written into `psd`.
@@ -421,13 +451,13 @@ impl SpectralKernel {
         let (k0, k1) = road.support;
         let s = self.stride.max(1);
         let r = k0 * s..k1 * s;
-        let c = &self.row(o)[r.clone()];
+        let (row, scale) = self.row(o);
         for ((g, c), q) in psd[k0..k1]
             .iter_mut()
-            .zip(c.chunks_exact(s))
+            .zip(row[r.clone()].chunks_exact(s))
             .zip(road.q[r].chunks_exact(s))
         {
-            *g = c.iter().zip(q).map(|(a, b)| a * b).sum();
+            *g = scale * c.iter().zip(q).map(|(a, b)| a * b).sum::<f64>();
         }
     }
 
@@ -452,23 +482,26 @@ impl SpectralKernel {
                             .map(|(b, a)| b * a),
                     );
                 }
+                KernelRow::Multiple { of, scale } if of < o => {
+                    g.extend(out[of][k0..k1].iter().map(|b| b * scale));
+                }
                 _ => {
                     let r = k0 * s..k1 * s;
-                    let (c, q) = (&self.row(o)[r.clone()], &road.q[r]);
+                    let (row, scale) = self.row(o);
+                    let (c, q) = (&row[r.clone()], &road.q[r]);
                     if s == 6 {
                         // The layout of a two-track road with equal tracks: a short sum tree
                         // instead of a chain of six dependent additions.
                         g.extend(c.chunks_exact(6).zip(q.chunks_exact(6)).map(|(c, q)| {
-                            (c[0] * q[0] + c[1] * q[1])
-                                + (c[2] * q[2] + c[3] * q[3])
-                                + (c[4] * q[4] + c[5] * q[5])
+                            scale
+                                * ((c[0] * q[0] + c[1] * q[1])
+                                    + (c[2] * q[2] + c[3] * q[3])
+                                    + (c[4] * q[4] + c[5] * q[5]))
                         }));
                     } else {
-                        g.extend(
-                            c.chunks_exact(s)
-                                .zip(q.chunks_exact(s))
-                                .map(|(c, q)| c.iter().zip(q).map(|(a, b)| a * b).sum::<f64>()),
-                        );
+                        g.extend(c.chunks_exact(s).zip(q.chunks_exact(s)).map(|(c, q)| {
+                            scale * c.iter().zip(q).map(|(a, b)| a * b).sum::<f64>()
+                        }));
                     }
                 }
             }
@@ -483,17 +516,19 @@ impl SpectralKernel {
         debug_assert_eq!(road.stride, self.stride);
         let (k0, k1) = road.support;
         let r = k0 * self.stride..k1 * self.stride;
-        dot(&self.row(o)[r.clone()], &road.q_dq[r])
+        let (row, scale) = self.row(o);
+        scale * dot(&row[r.clone()], &road.q_dq[r])
     }
 
     /// Mean squares of every output at every speed of a sweep, `[speed][output]`, as one
     /// matrix product.
     pub fn mean_squares(&self, sweep: &SpeedSweep) -> Vec<Vec<f64>> {
         let k = self.n_freqs * self.stride;
-        let flat =
-            crate::linalg::mul_transposed(&sweep.q_dq, sweep.n_speeds, &self.c, self.n_outputs, k);
-        flat.chunks_exact(self.n_outputs.max(1))
-            .map(|r| r.to_vec())
+        let stored = self.c.len() / k.max(1);
+        let flat = crate::linalg::mul_transposed(&sweep.q_dq, sweep.n_speeds, &self.c, stored, k);
+        flat.chunks_exact(stored.max(1))
+            .take(sweep.n_speeds)
+            .map(|per| self.at.iter().map(|&(r, s)| s * per[r]).collect())
             .collect()
     }
 }

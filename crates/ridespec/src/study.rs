@@ -507,6 +507,17 @@ impl Study {
                     .iter()
                     .zip(&bases)
                     .map(|(r, b)| match (r, b) {
+                        (
+                            PlannedRow::Scaled {
+                                of,
+                                derivative: Some((s2, 0)),
+                                ..
+                            },
+                            _,
+                        ) => Ok(KernelRow::Multiple {
+                            of: *of,
+                            scale: *s2,
+                        }),
                         (PlannedRow::Scaled { of, factors, .. }, _) => {
                             Ok(KernelRow::Scaled { of: *of, factors })
                         }
@@ -680,9 +691,11 @@ impl RowPlan {
         };
         for q in quantities {
             if let (of, Some(d)) = place(q, &mut rows) {
+                // A constant multiple (p = 0) needs no factors: it becomes KernelRow::Multiple.
+                let factors = if d.1 == 0 { Vec::new() } else { factors_of(d) };
                 rows.push(PlannedRow::Scaled {
                     of,
-                    factors: factors_of(d),
+                    factors,
                     derivative: Some(d),
                 });
             }
