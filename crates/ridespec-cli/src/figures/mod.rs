@@ -148,24 +148,14 @@ impl<'a> Input<'a> {
 
     /// The figures this input supports.
     pub fn kinds(&self) -> Vec<Kind> {
-        let mut k = vec![
-            Kind::Road,
-            Kind::BatteryPositions,
-            Kind::PsdSpeeds,
-            Kind::PsdMap,
-            Kind::Frf,
-            Kind::RmsVsSpeed,
-            Kind::StaticRms,
-            Kind::Index,
-            Kind::ModeShapes,
-        ];
-        if self.map.is_none() {
-            k.retain(|&x| x != Kind::PsdMap);
-        }
-        if self.compare.is_some() {
-            k.push(Kind::Formulations);
-        }
-        k
+        Kind::ALL
+            .into_iter()
+            .filter(|&k| match k {
+                Kind::PsdMap => self.map.is_some(),
+                Kind::Formulations => self.compare.is_some(),
+                _ => true,
+            })
+            .collect()
     }
 }
 

@@ -40,6 +40,30 @@ where
     Ok(())
 }
 
+/// Three stacked drawing areas and the grid indices drawn in them.
+type Panels<DB> = (Vec<DrawingArea<DB, Shift>>, Vec<usize>);
+
+/// The title "`what` of case 1, its name, `how`" over three stacked panels (heave, roll,
+/// pitch), and the grid indices inside [`BAND_HZ`].
+fn case1_panels<DB: DrawingBackend>(
+    input: &Input,
+    root: &DrawingArea<DB, Shift>,
+    what: &str,
+    how: &str,
+) -> Result<Panels<DB>, Box<dyn std::error::Error>>
+where
+    DB::ErrorType: 'static,
+{
+    let r = input.result;
+    let name = r.cases.first().map_or("", |c| c.case.name.as_str());
+    let root = root.titled(&format!("{what} of case 1, {name}, {how}"), title_font())?;
+    let freqs = &r.freqs_hz;
+    let ks = (0..freqs.len())
+        .filter(|&k| freqs[k] >= BAND_HZ.0 && freqs[k] <= BAND_HZ.1)
+        .collect();
+    Ok((root.split_evenly((3, 1)), ks))
+}
+
 /// Response PSD of heave, roll and pitch for case 1 at the report speeds (paper Figs. 5, 7).
 pub fn psd_speeds<DB: DrawingBackend>(input: &Input, root: &DrawingArea<DB, Shift>) -> DrawResult
 where
@@ -47,18 +71,8 @@ where
 {
     let r = input.result;
     let case = &r.cases[0];
-    let root = root.titled(
-        &format!(
-            "Response PSD of case 1, {}, at the report speeds",
-            case.case.name
-        ),
-        title_font(),
-    )?;
-    let panels = root.split_evenly((3, 1));
+    let (panels, ks) = case1_panels(input, root, "Response PSD", "at the report speeds")?;
     let freqs = &r.freqs_hz;
-    let ks: Vec<usize> = (0..freqs.len())
-        .filter(|&k| freqs[k] >= BAND_HZ.0 && freqs[k] <= BAND_HZ.1)
-        .collect();
     for (p, (q, panel)) in BODY.iter().zip(&panels).enumerate() {
         let Some(col) = r.column(q.column) else {
             continue;
@@ -313,18 +327,8 @@ where
 {
     let r = input.result;
     let case = &r.cases[0];
-    let root = root.titled(
-        &format!(
-            "FRF magnitude of case 1, {}, from each road input",
-            case.case.name
-        ),
-        title_font(),
-    )?;
-    let panels = root.split_evenly((3, 1));
+    let (panels, ks) = case1_panels(input, root, "FRF magnitude", "from each road input")?;
     let freqs = &r.freqs_hz;
-    let ks: Vec<usize> = (0..freqs.len())
-        .filter(|&k| freqs[k] >= BAND_HZ.0 && freqs[k] <= BAND_HZ.1)
-        .collect();
     let inputs = [
         "u1 front right",
         "u2 front left",
