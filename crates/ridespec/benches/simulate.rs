@@ -6,7 +6,7 @@
 //! (items = steps) prints it directly.
 
 use ridespec::model::full_car::outputs;
-use ridespec::model::{Formulation, FullCar};
+use ridespec::model::{Formulation, FullCar, LinearModel, OutputRow};
 use ridespec::time::Simulator;
 
 fn main() {
@@ -34,20 +34,7 @@ fn step_all_quantities(bencher: divan::Bencher) {
     let model = car.linear_model(Formulation::Consistent).unwrap();
     let q = ridespec::statics::static_equilibrium(&model).unwrap();
     let rows = outputs::catalogue(&car, &q, &[outputs::default_seat()]);
-    let u = inputs();
-    let mut sim = Simulator::new(&model, 1e-3, &rows).unwrap();
-    let mut y = vec![0.0; rows.len()];
-    bencher
-        .counter(divan::counter::ItemsCount::new(STEPS))
-        .bench_local(|| {
-            sim.set_initial_quasi_static(&u[..4]).unwrap();
-            let mut acc = 0.0;
-            for k in 0..STEPS {
-                sim.step(&u[4 * k..4 * k + 4], &mut y).unwrap();
-                acc += y[0];
-            }
-            divan::black_box(acc)
-        });
+    bench_steps(bencher, &model, &rows);
 }
 
 /// The same with only heave, roll and pitch: the transition `x_{k+1} = T z` dominates.
@@ -56,8 +43,13 @@ fn step_body_displacements(bencher: divan::Bencher) {
     let car = FullCar::paper_ev().with_battery_at(0.3, -0.2);
     let model = car.linear_model(Formulation::Consistent).unwrap();
     let rows = outputs::body_displacements();
+    bench_steps(bencher, &model, &rows);
+}
+
+/// `STEPS` calls of `Simulator::step` from a quasi-static start, h = 1 ms.
+fn bench_steps(bencher: divan::Bencher, model: &LinearModel, rows: &[OutputRow]) {
     let u = inputs();
-    let mut sim = Simulator::new(&model, 1e-3, &rows).unwrap();
+    let mut sim = Simulator::new(model, 1e-3, rows).unwrap();
     let mut y = vec![0.0; rows.len()];
     bencher
         .counter(divan::counter::ItemsCount::new(STEPS))

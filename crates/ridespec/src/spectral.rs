@@ -457,7 +457,7 @@ impl SpectralKernel {
             .zip(row[r.clone()].chunks_exact(s))
             .zip(road.q[r].chunks_exact(s))
         {
-            *g = scale * c.iter().zip(q).map(|(a, b)| a * b).sum::<f64>();
+            *g = scale * slot_dot(c, q);
         }
     }
 
@@ -488,21 +488,12 @@ impl SpectralKernel {
                 _ => {
                     let r = k0 * s..k1 * s;
                     let (row, scale) = self.row(o);
-                    let (c, q) = (&row[r.clone()], &road.q[r]);
-                    if s == 6 {
-                        // The layout of a two-track road with equal tracks: a short sum tree
-                        // instead of a chain of six dependent additions.
-                        g.extend(c.chunks_exact(6).zip(q.chunks_exact(6)).map(|(c, q)| {
-                            scale
-                                * ((c[0] * q[0] + c[1] * q[1])
-                                    + (c[2] * q[2] + c[3] * q[3])
-                                    + (c[4] * q[4] + c[5] * q[5]))
-                        }));
-                    } else {
-                        g.extend(c.chunks_exact(s).zip(q.chunks_exact(s)).map(|(c, q)| {
-                            scale * c.iter().zip(q).map(|(a, b)| a * b).sum::<f64>()
-                        }));
-                    }
+                    g.extend(
+                        row[r.clone()]
+                            .chunks_exact(s)
+                            .zip(road.q[r].chunks_exact(s))
+                            .map(|(c, q)| scale * slot_dot(c, q)),
+                    );
                 }
             }
             g.resize(self.n_freqs, 0.0);
@@ -581,6 +572,18 @@ impl SpeedSweep {
             n_speeds: speeds.len(),
             q_dq,
         }
+    }
+}
+
+/// `G_y(f_k)` from one frequency's kernel and factor slots. Six slots (a two-track road with
+/// equal tracks) get a short sum tree instead of a chain of six dependent additions.
+#[inline]
+fn slot_dot(c: &[f64], q: &[f64]) -> f64 {
+    match (c, q) {
+        ([c0, c1, c2, c3, c4, c5], [q0, q1, q2, q3, q4, q5]) => {
+            (c0 * q0 + c1 * q1) + (c2 * q2 + c3 * q3) + (c4 * q4 + c5 * q5)
+        }
+        _ => c.iter().zip(q).map(|(a, b)| a * b).sum(),
     }
 }
 

@@ -9,16 +9,19 @@ use plotters::prelude::*;
 /// decade either side.
 const BAND_HZ: (f64, f64) = (0.1, 50.0);
 
+/// A chart with log axes in both directions.
+type LogLogChart<'a, DB> = ChartContext<
+    'a,
+    DB,
+    Cartesian2d<
+        plotters::coord::combinators::LogCoord<f64>,
+        plotters::coord::combinators::LogCoord<f64>,
+    >,
+>;
+
 /// Vertical dashed lines at the body-mode frequencies of case 1, labelled.
 fn mode_markers<DB: DrawingBackend>(
-    chart: &mut ChartContext<
-        '_,
-        DB,
-        Cartesian2d<
-            plotters::coord::combinators::LogCoord<f64>,
-            plotters::coord::combinators::LogCoord<f64>,
-        >,
-    >,
+    chart: &mut LogLogChart<'_, DB>,
     input: &Input,
     y: (f64, f64),
 ) -> DrawResult
@@ -38,6 +41,47 @@ where
         ))?;
     }
     Ok(())
+}
+
+/// A log–log chart over [`BAND_HZ`] for panel `p` (heave, roll or pitch `q`) of case 1, its
+/// caption naming the body modes, its mesh drawn with `y_desc` on the vertical axis.
+fn log_log_panel<'a, DB: DrawingBackend>(
+    panel: &'a DrawingArea<DB, Shift>,
+    p: usize,
+    q: &Quantity,
+    case: &ridespec::study::CaseResult,
+    y: (f64, f64),
+    y_desc: String,
+) -> Result<LogLogChart<'a, DB>, Box<dyn std::error::Error>>
+where
+    DB::ErrorType: 'static,
+{
+    let mut chart = ChartBuilder::on(panel)
+        .margin(8)
+        .margin_right(24)
+        .caption(
+            format!(
+                "({}) {}; dashed: body modes {}",
+                (b'a' + p as u8) as char,
+                q.label,
+                mode_list(&case.modal)
+            ),
+            label_font(),
+        )
+        .x_label_area_size(52)
+        .y_label_area_size(100)
+        .build_cartesian_2d((BAND_HZ.0..BAND_HZ.1).log_scale(), (y.0..y.1).log_scale())?;
+    chart
+        .configure_mesh()
+        .x_desc("Frequency (Hz)")
+        .y_desc(y_desc)
+        .label_style(tick_font())
+        .axis_desc_style(label_font())
+        .x_label_formatter(&|v| fmt_log_tick(*v))
+        .y_label_formatter(&|v| fmt_log_tick(*v))
+        .light_line_style(RGBColor(235, 235, 235))
+        .draw()?;
+    Ok(chart)
 }
 
 /// Three stacked drawing areas and the grid indices drawn in them.
@@ -83,31 +127,14 @@ where
                 .flat_map(|(_, s)| ks.iter().map(move |&k| s[col][k])),
             7.0,
         );
-        let mut chart = ChartBuilder::on(panel)
-            .margin(8)
-            .margin_right(24)
-            .caption(
-                format!(
-                    "({}) {}; dashed: body modes {}",
-                    (b'a' + p as u8) as char,
-                    q.label,
-                    mode_list(&case.modal)
-                ),
-                label_font(),
-            )
-            .x_label_area_size(52)
-            .y_label_area_size(100)
-            .build_cartesian_2d((BAND_HZ.0..BAND_HZ.1).log_scale(), (y.0..y.1).log_scale())?;
-        chart
-            .configure_mesh()
-            .x_desc("Frequency (Hz)")
-            .y_desc(format!("{} PSD ({}²/Hz)", q.label, q.si_unit))
-            .label_style(tick_font())
-            .axis_desc_style(label_font())
-            .x_label_formatter(&|v| fmt_log_tick(*v))
-            .y_label_formatter(&|v| fmt_log_tick(*v))
-            .light_line_style(RGBColor(235, 235, 235))
-            .draw()?;
+        let mut chart = log_log_panel(
+            panel,
+            p,
+            q,
+            case,
+            y,
+            format!("{} PSD ({}²/Hz)", q.label, q.si_unit),
+        )?;
         for (i, (v, s)) in case.psd.iter().enumerate() {
             let c = colour(i);
             // Outside the road's band (and in the deepest notches) the PSD is below the axis:
@@ -343,31 +370,14 @@ where
             ks.iter().flat_map(|&k| h.at(k).iter().map(|z| z.norm())),
             6.0,
         );
-        let mut chart = ChartBuilder::on(panel)
-            .margin(8)
-            .margin_right(24)
-            .caption(
-                format!(
-                    "({}) {}; dashed: body modes {}",
-                    (b'a' + p as u8) as char,
-                    q.label,
-                    mode_list(&case.modal)
-                ),
-                label_font(),
-            )
-            .x_label_area_size(52)
-            .y_label_area_size(100)
-            .build_cartesian_2d((BAND_HZ.0..BAND_HZ.1).log_scale(), (y.0..y.1).log_scale())?;
-        chart
-            .configure_mesh()
-            .x_desc("Frequency (Hz)")
-            .y_desc(format!("|H| {} ({}/m)", q.label.to_lowercase(), q.si_unit))
-            .label_style(tick_font())
-            .axis_desc_style(label_font())
-            .x_label_formatter(&|v| fmt_log_tick(*v))
-            .y_label_formatter(&|v| fmt_log_tick(*v))
-            .light_line_style(RGBColor(235, 235, 235))
-            .draw()?;
+        let mut chart = log_log_panel(
+            panel,
+            p,
+            q,
+            case,
+            y,
+            format!("|H| {} ({}/m)", q.label.to_lowercase(), q.si_unit),
+        )?;
         for (j, name) in inputs.iter().enumerate().take(h.n_inputs()) {
             let c = colour(j);
             // Mirror-image inputs coincide on a symmetric car; dash the second of each pair so
