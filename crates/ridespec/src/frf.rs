@@ -122,8 +122,11 @@ pub struct Frf {
     freqs_hz: Vec<f64>,
     n_dofs: usize,
     n_inputs: usize,
-    /// `H` at each frequency, row-major `n_dofs × n_inputs`, frequencies one after another.
-    h: Vec<C64>,
+    /// `Re H[i][j](f_k)` at `(i·n_inputs + j)·n_freqs + k`: each entry's values over the grid
+    /// are contiguous, so that combining entries runs along the frequencies.
+    re: Vec<f64>,
+    /// `Im H[i][j](f_k)`, laid out like `re`.
+    im: Vec<f64>,
 }
 
 impl Frf {
@@ -131,6 +134,7 @@ impl Frf {
     /// frequency with reused scratch.
     pub fn compute(model: &LinearModel, grid: &FrequencyGrid) -> Result<Self> {
         let (n, m) = (model.n_dofs(), model.n_inputs());
+        let nf = grid.len();
         let mut solver = DynamicStiffnessSolver::new(
             &model.mass,
             &model.damping,
@@ -138,15 +142,21 @@ impl Frf {
             &model.input_stiffness,
             &model.input_damping,
         );
-        let mut h = vec![C64::new(0.0, 0.0); grid.len() * n * m];
-        for (f, block) in grid.freqs_hz().iter().zip(h.chunks_exact_mut(n * m)) {
-            solver.solve(2.0 * PI * f, block)?;
+        let mut block = vec![C64::new(0.0, 0.0); n * m];
+        let (mut re, mut im) = (vec![0.0; nf * n * m], vec![0.0; nf * n * m]);
+        for (k, f) in grid.freqs_hz().iter().enumerate() {
+            solver.solve(2.0 * PI * f, &mut block)?;
+            for (e, x) in block.iter().enumerate() {
+                re[e * nf + k] = x.re;
+                im[e * nf + k] = x.im;
+            }
         }
         Ok(Frf {
             freqs_hz: grid.freqs_hz().to_vec(),
             n_dofs: n,
             n_inputs: m,
-            h,
+            re,
+            im,
         })
     }
 
@@ -166,14 +176,38 @@ impl Frf {
     }
 
     /// `H` at grid index `k`, row-major `n_dofs × n_inputs`.
-    pub fn at(&self, k: usize) -> &[C64] {
-        let s = self.n_dofs * self.n_inputs;
-        &self.h[k * s..(k + 1) * s]
+    pub fn at(&self, k: usize) -> Vec<C64> {
+        let nf = self.freqs_hz.len();
+        (0..self.n_dofs * self.n_inputs)
+            .map(|e| C64::new(self.re[e * nf + k], self.im[e * nf + k]))
+            .collect()
     }
 
     /// The FRF of one response quantity: at each frequency, a row of `n_inputs` values
     /// `(Dq + jω Dv − ω² Da) H + Du + jω Du̇`.
     pub fn output(&self, row: &OutputRow) -> Result<OutputFrf> {
+        let comb = self.combination(row)?;
+        let m = self.n_inputs;
+        let nf = self.freqs_hz.len();
+        let mut values = vec![C64::new(0.0, 0.0); nf * m];
+        let (mut re, mut im) = (vec![0.0; nf * m], vec![0.0; nf * m]);
+        self.output_block(&comb, 0, nf, nf, &mut re, &mut im);
+        for (j, (re, im)) in re.chunks_exact(nf).zip(im.chunks_exact(nf)).enumerate() {
+            for (y, (&re, &im)) in values.chunks_exact_mut(m).zip(re.iter().zip(im)) {
+                y[j] = C64::new(re, im);
+            }
+        }
+        Ok(OutputFrf {
+            name: row.name.clone(),
+            unit: row.unit.clone(),
+            n_inputs: m,
+            values,
+        })
+    }
+
+    /// A response quantity prepared for [`Frf::output_block`]: its lengths checked against this
+    /// FRF, and the DoFs it touches listed.
+    pub fn combination(&self, row: &OutputRow) -> Result<OutputCombination> {
         let (n, m) = (self.n_dofs, self.n_inputs);
         for (what, len, want) in [
             ("dq", row.dq.len(), n),
@@ -190,9 +224,8 @@ impl Frf {
                 });
             }
         }
-        let mut values = vec![C64::new(0.0, 0.0); self.freqs_hz.len() * m];
         // Most rows touch one or a few DoFs: visit only those.
-        let used: Vec<(usize, f64, f64, f64)> = (0..n)
+        let used = (0..n)
             .filter(|&i| row.dq[i] != 0.0 || row.dv[i] != 0.0 || row.da[i] != 0.0)
             .map(|i| (i, row.dq[i], row.dv[i], row.da[i]))
             .collect();
@@ -201,32 +234,91 @@ impl Frf {
             .iter()
             .zip(&row.du_dot)
             .any(|(a, b)| *a != 0.0 || *b != 0.0);
-        for ((&f, h), y) in self
-            .freqs_hz
-            .iter()
-            .zip(self.h.chunks_exact(n * m))
-            .zip(values.chunks_exact_mut(m))
-        {
-            let w = 2.0 * PI * f;
-            if direct {
-                for ((y, &a), &b) in y.iter_mut().zip(&row.du).zip(&row.du_dot) {
-                    *y = C64::new(a, w * b);
-                }
-            }
-            for &(i, dq, dv, da) in &used {
-                let d = C64::new(dq - w * w * da, w * dv);
-                for (y, hv) in y.iter_mut().zip(&h[i * m..(i + 1) * m]) {
-                    *y += d * hv;
-                }
-            }
-        }
-        Ok(OutputFrf {
-            name: row.name.clone(),
-            unit: row.unit.clone(),
-            n_inputs: m,
-            values,
+        Ok(OutputCombination {
+            used,
+            direct: direct.then(|| (row.du.clone(), row.du_dot.clone())),
         })
     }
+
+    /// A prepared quantity's FRF row at the `len` grid indices from `k0`, as real and
+    /// imaginary parts laid out `[input][t]` with a leading dimension `ld ≥ len`: input `j` at
+    /// frequency `k0 + t` is `re[j·ld + t] + j·im[j·ld + t]`. A block at a time lets a caller
+    /// combine the entries frequency by frequency without storing the row at every frequency.
+    pub fn output_block(
+        &self,
+        comb: &OutputCombination,
+        k0: usize,
+        len: usize,
+        ld: usize,
+        re: &mut [f64],
+        im: &mut [f64],
+    ) {
+        const CHUNK: usize = 64;
+        let (m, nf) = (self.n_inputs, self.freqs_hz.len());
+        let (mut dr, mut di) = ([0.0; CHUNK], [0.0; CHUNK]);
+        let mut c0 = 0;
+        while c0 < len {
+            let l = CHUNK.min(len - c0);
+            let k = k0 + c0;
+            let freqs = &self.freqs_hz[k..k + l];
+            let mut assign = true;
+            if let Some((du, du_dot)) = &comb.direct {
+                for j in 0..m {
+                    re[j * ld + c0..j * ld + c0 + l].fill(du[j]);
+                    for (y, &f) in im[j * ld + c0..j * ld + c0 + l].iter_mut().zip(freqs) {
+                        *y = 2.0 * PI * f * du_dot[j];
+                    }
+                }
+                assign = false;
+            }
+            for &(i, dq, dv, da) in &comb.used {
+                // The DoF's factor dq − ω²da + jω dv at each frequency of the chunk.
+                for ((r, im), &f) in dr.iter_mut().zip(di.iter_mut()).zip(freqs) {
+                    let w = 2.0 * PI * f;
+                    (*r, *im) = (dq - w * w * da, w * dv);
+                }
+                for j in 0..m {
+                    let e = (i * m + j) * nf + k;
+                    let (xr, xi) = (&self.re[e..e + l], &self.im[e..e + l]);
+                    let yr = &mut re[j * ld + c0..j * ld + c0 + l];
+                    let yi = &mut im[j * ld + c0..j * ld + c0 + l];
+                    let terms = yr
+                        .iter_mut()
+                        .zip(yi.iter_mut())
+                        .zip(dr.iter().zip(&di))
+                        .zip(xr.iter().zip(xi));
+                    if assign {
+                        for (((yr, yi), (&dr, &di)), (&xr, &xi)) in terms {
+                            *yr = dr * xr - di * xi;
+                            *yi = dr * xi + di * xr;
+                        }
+                    } else {
+                        for (((yr, yi), (&dr, &di)), (&xr, &xi)) in terms {
+                            *yr += dr * xr - di * xi;
+                            *yi += dr * xi + di * xr;
+                        }
+                    }
+                }
+                assign = false;
+            }
+            if assign {
+                for j in 0..m {
+                    re[j * ld + c0..j * ld + c0 + l].fill(0.0);
+                    im[j * ld + c0..j * ld + c0 + l].fill(0.0);
+                }
+            }
+            c0 += l;
+        }
+    }
+}
+
+/// An [`OutputRow`] prepared for one [`Frf`] ([`Frf::combination`]).
+#[derive(Debug, Clone)]
+pub struct OutputCombination {
+    /// `(DoF, dq, dv, da)` of each DoF the row touches.
+    used: Vec<(usize, f64, f64, f64)>,
+    /// `(du, du_dot)` when the row has a direct road term.
+    direct: Option<(Vec<f64>, Vec<f64>)>,
 }
 
 /// The FRF of one response quantity to every road input.

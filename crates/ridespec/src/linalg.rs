@@ -723,20 +723,41 @@ fn condensed_fixed<const NC: usize, const M: usize>(
 /// road factors, so all of them together are one matrix product; faer's blocked kernel keeps
 /// both operands in cache where a loop of dot products would stream them from memory.
 pub fn mul_transposed(a: &[f64], m: usize, b: &[f64], n: usize, k: usize) -> Vec<f64> {
+    mul_transposed_blocks(a, m, b, n, k, &[(0..m, 0..k)])
+}
+
+/// `out = Σ_blocks A[rows, cols]·B[:, cols]ᵀ`: [`mul_transposed`] where each row of `A` is zero
+/// outside the column ranges of the blocks that list it (a speed's road factors outside its
+/// band), so the zeros are not multiplied. Ranges past the matrices are clipped.
+pub fn mul_transposed_blocks(
+    a: &[f64],
+    m: usize,
+    b: &[f64],
+    n: usize,
+    k: usize,
+    blocks: &[(std::ops::Range<usize>, std::ops::Range<usize>)],
+) -> Vec<f64> {
     let _settle = SettleSimd;
     assert_eq!(a.len(), m * k, "mul_transposed: A has the wrong size");
     assert_eq!(b.len(), n * k, "mul_transposed: B has the wrong size");
     let lhs = faer::MatRef::from_row_major_slice(a, m, k);
     let rhs = faer::MatRef::from_row_major_slice(b, n, k);
     let mut out = Mat::<f64>::zeros(m, n);
-    faer::linalg::matmul::matmul(
-        out.as_mut(),
-        faer::Accum::Replace,
-        lhs,
-        rhs.transpose(),
-        1.0,
-        Par::Seq,
-    );
+    for (rows, cols) in blocks {
+        let (r0, r1) = (rows.start.min(m), rows.end.min(m));
+        let (c0, c1) = (cols.start.min(k), cols.end.min(k));
+        if r0 >= r1 || c0 >= c1 || n == 0 {
+            continue;
+        }
+        faer::linalg::matmul::matmul(
+            out.as_mut().submatrix_mut(r0, 0, r1 - r0, n),
+            faer::Accum::Add,
+            lhs.submatrix(r0, c0, r1 - r0, c1 - c0),
+            rhs.submatrix(0, c0, n, c1 - c0).transpose(),
+            1.0,
+            Par::Seq,
+        );
+    }
     let mut flat = Vec::with_capacity(m * n);
     for i in 0..m {
         for j in 0..n {

@@ -30,8 +30,9 @@
 
 use crate::conventions::Track;
 use crate::error::{self, Error, Result};
-use crate::frf::OutputFrf;
+use crate::frf::{Frf, OutputFrf};
 use crate::linalg::C64;
+use crate::model::OutputRow;
 use crate::model::{Formulation, RoadInput};
 use crate::road::{RoadSpectrum, TwoTrackSpectra};
 use std::f64::consts::PI;
@@ -326,6 +327,14 @@ pub struct SpectralKernel {
 pub enum KernelRow<'a> {
     /// The coefficients of a quantity's FRF.
     Frf(&'a OutputFrf),
+    /// The coefficients of a response quantity of a system's FRF, evaluated frequency by
+    /// frequency ([`Frf::output_block`]) without storing the quantity's FRF.
+    Response {
+        /// The system's FRF.
+        frf: &'a Frf,
+        /// The quantity.
+        row: &'a OutputRow,
+    },
     /// An earlier row's coefficients times a real factor per frequency: the row of a quantity
     /// whose FRF is `a(f)` times that row's, with `factors[k] = |a(f_k)|²` (a velocity from a
     /// displacement, a frequency-weighted acceleration; see
@@ -360,6 +369,7 @@ impl SpectralKernel {
     pub fn from_rows(layout: &InputMatrix, rows: &[KernelRow]) -> Result<Self> {
         let n_freqs = rows.first().map_or(0, |r| match r {
             KernelRow::Frf(o) => o.len(),
+            KernelRow::Response { frf, .. } => frf.freqs_hz().len(),
             KernelRow::Scaled { factors, .. } => factors.len(),
             KernelRow::Multiple { .. } => 0,
         });
@@ -389,6 +399,18 @@ impl SpectralKernel {
                         });
                     }
                     append_coefficients(layout, out, &mut c);
+                    at.push((stored, 1.0));
+                }
+                KernelRow::Response { frf, row: q } => {
+                    if frf.n_inputs() != layout.n_inputs || frf.freqs_hz().len() != n_freqs {
+                        return Err(Error::Length {
+                            what: format!("FRF of `{}`", q.name),
+                            expected: layout.n_inputs * n_freqs,
+                            found: frf.n_inputs() * frf.freqs_hz().len(),
+                        });
+                    }
+                    let comb = frf.combination(q)?;
+                    append_response_coefficients(layout, frf, &comb, n_freqs, &mut c);
                     at.push((stored, 1.0));
                 }
                 KernelRow::Multiple { of, scale } => {
@@ -516,11 +538,88 @@ impl SpectralKernel {
     pub fn mean_squares(&self, sweep: &SpeedSweep) -> Vec<Vec<f64>> {
         let k = self.n_freqs * self.stride;
         let stored = self.c.len() / k.max(1);
-        let flat = crate::linalg::mul_transposed(&sweep.q_dq, sweep.n_speeds, &self.c, stored, k);
+        let flat = crate::linalg::mul_transposed_blocks(
+            &sweep.q_dq,
+            sweep.n_speeds,
+            &self.c,
+            stored,
+            k,
+            &sweep.blocks(self.stride),
+        );
         flat.chunks_exact(stored.max(1))
             .take(sweep.n_speeds)
             .map(|per| self.at.iter().map(|&(r, s)| s * per[r]).collect())
             .collect()
+    }
+}
+
+/// Frequencies per block of [`append_response_coefficients`].
+const RESPONSE_BLOCK: usize = 64;
+
+/// Appends `[Re C_g, Im C_g, …]` of a prepared response quantity of `frf` at every frequency
+/// to `c`. Its FRF row is evaluated a block of frequencies at a time, input by input, and the
+/// pair products are summed per group over the block before they are written.
+fn append_response_coefficients(
+    layout: &InputMatrix,
+    frf: &Frf,
+    comb: &crate::frf::OutputCombination,
+    n_freqs: usize,
+    c: &mut Vec<f64>,
+) {
+    const B: usize = RESPONSE_BLOCK;
+    let stride = layout.columns().max(1);
+    let m = layout.n_inputs;
+    let start = c.len();
+    c.resize(start + n_freqs * stride, 0.0);
+    let row = &mut c[start..];
+    // `[input][t]` real and imaginary parts of the block, and one group's sums.
+    let mut hr = vec![0.0; m * B];
+    let mut hi = vec![0.0; m * B];
+    let (mut acc_re, mut acc_im) = ([0.0; B], [0.0; B]);
+    let mut k0 = 0;
+    while k0 < n_freqs {
+        let len = B.min(n_freqs - k0);
+        frf.output_block(comb, k0, len, B, &mut hr, &mut hi);
+        let slots = &mut row[k0 * stride..(k0 + len) * stride];
+        let mut col = 0;
+        for t in &layout.terms {
+            for (p, &(i, j, w)) in t.pairs.iter().enumerate() {
+                let (ar, ai) = (&hr[i * B..i * B + len], &hi[i * B..i * B + len]);
+                let (br, bi) = (&hr[j * B..j * B + len], &hi[j * B..j * B + len]);
+                // h_i·conj(h_j) = (ar·br + ai·bi) + j(ai·br − ar·bi); the first pair assigns.
+                let first = p == 0;
+                for ((((sr, si), (&ar, &ai)), &br), &bi) in acc_re[..len]
+                    .iter_mut()
+                    .zip(&mut acc_im[..len])
+                    .zip(ar.iter().zip(ai))
+                    .zip(br)
+                    .zip(bi)
+                {
+                    let (re, im) = (w * (ar * br + ai * bi), w * (ai * br - ar * bi));
+                    if first {
+                        (*sr, *si) = (re, im);
+                    } else {
+                        *sr += re;
+                        *si += im;
+                    }
+                }
+            }
+            if t.pairs.is_empty() {
+                acc_re[..len].fill(0.0);
+                acc_im[..len].fill(0.0);
+            }
+            for (slot, (&re, &im)) in slots
+                .chunks_exact_mut(stride)
+                .zip(acc_re[..len].iter().zip(&acc_im[..len]))
+            {
+                slot[col] = re;
+                if !t.real {
+                    slot[col + 1] = im;
+                }
+            }
+            col += t.width();
+        }
+        k0 += len;
     }
 }
 
@@ -559,6 +658,43 @@ fn append_coefficients(layout: &InputMatrix, out: &OutputFrf, c: &mut Vec<f64>) 
 pub struct SpeedSweep {
     n_speeds: usize,
     q_dq: Vec<f64>,
+    /// Each speed's support `(k0, k1)` (see [`InputSpectra::support`]).
+    supports: Vec<(usize, usize)>,
+}
+
+/// Frequencies per block of the sweep's matrix product ([`SpeedSweep::blocks`]).
+const SWEEP_BLOCK: usize = 256;
+
+impl SpeedSweep {
+    /// The blocks of the mean-square product: for each run of `SWEEP_BLOCK` frequencies, the
+    /// runs of consecutive speeds whose support reaches into it, with the block's columns
+    /// (`stride` per frequency). Factors outside a speed's support are zero, so leaving them
+    /// out changes nothing but the work.
+    fn blocks(&self, stride: usize) -> Vec<(std::ops::Range<usize>, std::ops::Range<usize>)> {
+        let n_freqs = self.q_dq.len() / (self.n_speeds * stride).max(1);
+        let mut out = Vec::new();
+        let mut f0 = 0;
+        while f0 < n_freqs {
+            let f1 = (f0 + SWEEP_BLOCK).min(n_freqs);
+            let mut run: Option<usize> = None;
+            for s in 0..=self.n_speeds {
+                let active = self
+                    .supports
+                    .get(s)
+                    .is_some_and(|&(k0, k1)| k0 < f1 && k1 > f0);
+                match (active, run) {
+                    (true, None) => run = Some(s),
+                    (false, Some(r)) => {
+                        out.push((r..s, f0 * stride..f1 * stride));
+                        run = None;
+                    }
+                    _ => {}
+                }
+            }
+            f0 = f1;
+        }
+        out
+    }
 }
 
 impl SpeedSweep {
@@ -571,6 +707,7 @@ impl SpeedSweep {
         SpeedSweep {
             n_speeds: speeds.len(),
             q_dq,
+            supports: speeds.iter().map(|s| s.support).collect(),
         }
     }
 }
@@ -785,19 +922,22 @@ impl SpeedSweep {
         check_symmetry(layout, road.symmetry())?;
         let k = layout.columns() * freqs_hz.len();
         let mut q_dq = vec![0.0; speeds_mps.len() * k];
-        q_dq.par_chunks_mut(k.max(1))
+        let supports = q_dq
+            .par_chunks_mut(k.max(1))
             .zip(speeds_mps.par_iter())
-            .for_each_init(
+            .map_init(
                 || Vec::with_capacity(freqs_hz.len()),
                 |spectra, (out, &v)| {
                     spectra.clear();
                     spectra.extend(freqs_hz.iter().map(|&f| road.temporal(f, v)));
-                    fill_factors(layout, freqs_hz, spectra, v, Some(quad_weights), out);
+                    fill_factors(layout, freqs_hz, spectra, v, Some(quad_weights), out)
                 },
-            );
+            )
+            .collect();
         Ok(SpeedSweep {
             n_speeds: speeds_mps.len(),
             q_dq,
+            supports,
         })
     }
 }
@@ -827,4 +967,49 @@ pub fn rms(psd: &[f64], weights: &[f64]) -> f64 {
         .sum::<f64>()
         .max(0.0)
         .sqrt()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::frf::FrequencyGrid;
+    use crate::model::full_car::outputs;
+    use crate::model::FullCar;
+
+    /// A kernel row built straight from the system FRF (`KernelRow::Response`, evaluated a
+    /// block at a time) equals the row built from the stored quantity FRF, for every catalogue
+    /// quantity: displacements, rates, accelerations, and rows with a direct road term (tyre
+    /// deflection and force), on a grid that is not a whole number of blocks, with tyre
+    /// damping, in the general layout.
+    #[test]
+    fn response_rows_match_stored_frf_rows() {
+        let mut car = FullCar::paper_ev().with_battery_at(0.3, -0.2);
+        car.tyre_damping_n_s_per_m = [120.0, 150.0, 130.0, 110.0];
+        let model = car.linear_model(Formulation::Consistent).unwrap();
+        let grid =
+            FrequencyGrid::new(0.05, 150.0, 2 * RESPONSE_BLOCK + 37, Default::default()).unwrap();
+        let frf = Frf::compute(&model, &grid).unwrap();
+        let q = crate::statics::static_equilibrium(&model).unwrap();
+        let rows = outputs::catalogue(&car, &q, &[outputs::default_seat()]);
+        let stored: Vec<OutputFrf> = rows.iter().map(|r| frf.output(r).unwrap()).collect();
+        let layout = InputMatrix::new(&model.inputs, Formulation::Consistent).unwrap();
+        let a = SpectralKernel::new(&layout, &stored).unwrap();
+        let direct: Vec<KernelRow> = rows
+            .iter()
+            .map(|row| KernelRow::Response { frf: &frf, row })
+            .collect();
+        let b = SpectralKernel::from_rows(&layout, &direct).unwrap();
+        assert_eq!(a.c.len(), b.c.len());
+        let n = a.n_freqs * a.stride;
+        for (r, (x, y)) in a.c.chunks_exact(n).zip(b.c.chunks_exact(n)).enumerate() {
+            let scale = x.iter().fold(0.0_f64, |s, v| s.max(v.abs()));
+            for (u, v) in x.iter().zip(y) {
+                assert!(
+                    (u - v).abs() <= 1e-13 * scale,
+                    "{}: {u} vs {v}",
+                    rows[r].name
+                );
+            }
+        }
+    }
 }

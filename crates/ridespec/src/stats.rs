@@ -103,7 +103,21 @@ fn root_ratio(num: f64, den: f64) -> f64 {
 
 /// The moments `m_0 … m_max` of a PSD on a grid in one pass (the sums of [`spectral_moment`]).
 pub fn spectral_moments(psd: &[f64], freqs_hz: &[f64], quad_weights: &[f64], max: u32) -> Vec<f64> {
-    let mut m = vec![0.0; max as usize + 1];
+    const FIXED: usize = 9;
+    if max as usize >= FIXED {
+        let mut m = vec![0.0; max as usize + 1];
+        for ((&g, &f), &dq) in psd.iter().zip(freqs_hz).zip(quad_weights) {
+            let mut t = g * dq;
+            for acc in m.iter_mut() {
+                *acc += t;
+                t *= f;
+            }
+        }
+        return m;
+    }
+    // Up to m_8 (the fourth moment of an acceleration from a displacement): the sums stay in
+    // registers; the few moments not asked for cost a multiply-add each.
+    let mut m = [0.0; FIXED];
     for ((&g, &f), &dq) in psd.iter().zip(freqs_hz).zip(quad_weights) {
         let mut t = g * dq;
         for acc in m.iter_mut() {
@@ -111,7 +125,7 @@ pub fn spectral_moments(psd: &[f64], freqs_hz: &[f64], quad_weights: &[f64], max
             t *= f;
         }
     }
-    m
+    m[..=max as usize].to_vec()
 }
 
 /// Moments, rates and bandwidths of a one-sided PSD on a grid (see the module docs for the

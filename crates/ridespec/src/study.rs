@@ -494,57 +494,29 @@ impl Study {
                 let modal = modal_analysis(&model)?;
                 let frf = Frf::compute(&model, &grid)?;
                 let plan = RowPlan::new(&quantities, &comfort_rows, &comfort_factors, &omega)?;
-                let bases: Vec<Option<OutputFrf>> = plan
-                    .rows
-                    .iter()
-                    .map(|r| match r {
-                        PlannedRow::Base(q) => frf.output(q).map(Some),
-                        PlannedRow::Scaled { .. } => Ok(None),
-                    })
-                    .collect::<Result<_>>()?;
                 let kernel_rows: Vec<KernelRow> = plan
                     .rows
                     .iter()
-                    .zip(&bases)
-                    .map(|(r, b)| match (r, b) {
-                        (
-                            PlannedRow::Scaled {
-                                of,
-                                derivative: Some((s2, 0)),
-                                ..
-                            },
-                            _,
-                        ) => Ok(KernelRow::Multiple {
+                    .map(|r| match r {
+                        PlannedRow::Scaled {
+                            of,
+                            derivative: Some((s2, 0)),
+                            ..
+                        } => KernelRow::Multiple {
                             of: *of,
                             scale: *s2,
-                        }),
-                        (PlannedRow::Scaled { of, factors, .. }, _) => {
-                            Ok(KernelRow::Scaled { of: *of, factors })
+                        },
+                        PlannedRow::Scaled { of, factors, .. } => {
+                            KernelRow::Scaled { of: *of, factors }
                         }
-                        (PlannedRow::Base(_), Some(frf)) => Ok(KernelRow::Frf(frf)),
-                        (PlannedRow::Base(q), None) => Err(Error::invalid(
-                            "outputs",
-                            format!("no FRF was computed for `{}`", q.name),
-                        )),
+                        PlannedRow::Base(q) => KernelRow::Response { frf: &frf, row: q },
                     })
-                    .collect::<Result<_>>()?;
+                    .collect();
                 let kernel = SpectralKernel::from_rows(&layout, &kernel_rows)?;
                 // The paper's FRF rows (heave, roll, pitch) for the files and figures.
                 let body_frf: Vec<OutputFrf> = outputs::body_displacements()
                     .iter()
-                    .map(|q| {
-                        match plan
-                            .rows
-                            .iter()
-                            .zip(&bases)
-                            .find_map(|(r, b)| match (r, b) {
-                                (PlannedRow::Base(r), Some(b)) if r.name == q.name => Some(b),
-                                _ => None,
-                            }) {
-                            Some(b) => Ok(b.clone()),
-                            None => frf.output(q),
-                        }
-                    })
+                    .map(|q| frf.output(q))
                     .collect::<Result<_>>()?;
                 let nq = quantities.len();
                 let comfort_at = plan.rows.len() - COMFORT_COLUMNS.len();
