@@ -142,13 +142,28 @@ impl Frf {
             &model.input_stiffness,
             &model.input_damping,
         );
-        let mut block = vec![C64::new(0.0, 0.0); n * m];
-        let (mut re, mut im) = (vec![0.0; nf * n * m], vec![0.0; nf * n * m]);
-        for (k, f) in grid.freqs_hz().iter().enumerate() {
-            solver.solve(2.0 * PI * f, &mut block)?;
-            for (e, x) in block.iter().enumerate() {
-                re[e * nf + k] = x.re;
-                im[e * nf + k] = x.im;
+        // Solved a block of frequencies at a time, then written entry by entry: each entry's
+        // values land contiguously instead of one scattered store per entry and frequency.
+        const BLOCK: usize = 64;
+        let e = n * m;
+        let mut block = vec![C64::new(0.0, 0.0); BLOCK * e];
+        let (mut re, mut im) = (vec![0.0; nf * e], vec![0.0; nf * e]);
+        for (b, freqs) in grid.freqs_hz().chunks(BLOCK).enumerate() {
+            let k0 = b * BLOCK;
+            for (f, x) in freqs.iter().zip(block.chunks_exact_mut(e)) {
+                solver.solve(2.0 * PI * f, x)?;
+            }
+            for i in 0..e {
+                let (r, im) = (&mut re[i * nf + k0..], &mut im[i * nf + k0..]);
+                for ((r, im), x) in r
+                    .iter_mut()
+                    .zip(im.iter_mut())
+                    .zip(block.iter().skip(i).step_by(e))
+                    .take(freqs.len())
+                {
+                    *r = x.re;
+                    *im = x.im;
+                }
             }
         }
         Ok(Frf {
@@ -244,6 +259,7 @@ impl Frf {
     /// imaginary parts laid out `[input][t]` with a leading dimension `ld ≥ len`: input `j` at
     /// frequency `k0 + t` is `re[j·ld + t] + j·im[j·ld + t]`. A block at a time lets a caller
     /// combine the entries frequency by frequency without storing the row at every frequency.
+    #[inline(always)]
     pub fn output_block(
         &self,
         comb: &OutputCombination,

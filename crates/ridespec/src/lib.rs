@@ -28,6 +28,7 @@
 pub mod battery_test;
 pub mod comfort;
 pub mod conventions;
+mod cpu;
 pub mod drive;
 pub mod error;
 pub mod linalg;

@@ -29,6 +29,7 @@
 //! output.
 
 use crate::conventions::Track;
+use crate::cpu::multiversion;
 use crate::error::{self, Error, Result};
 use crate::frf::{Frf, OutputFrf};
 use crate::linalg::C64;
@@ -367,6 +368,17 @@ impl SpectralKernel {
     /// Builds the coefficients row by row; a [`KernelRow::Scaled`] row costs one multiplication
     /// per coefficient instead of the quadratic form of an FRF.
     pub fn from_rows(layout: &InputMatrix, rows: &[KernelRow]) -> Result<Self> {
+        Self::from_rows_in(layout, rows, Vec::new())
+    }
+
+    /// [`Self::from_rows`] storing the coefficients in `buffer`'s allocation (its contents are
+    /// discarded): a sweep over many vehicles reuses one buffer ([`Self::into_buffer`])
+    /// instead of asking the allocator for fresh pages each time.
+    pub fn from_rows_in(
+        layout: &InputMatrix,
+        rows: &[KernelRow],
+        mut buffer: Vec<f64>,
+    ) -> Result<Self> {
         let n_freqs = rows.first().map_or(0, |r| match r {
             KernelRow::Frf(o) => o.len(),
             KernelRow::Response { frf, .. } => frf.freqs_hz().len(),
@@ -376,7 +388,9 @@ impl SpectralKernel {
         let stride = layout.columns();
         let row = n_freqs * stride;
         // Rows are appended in order, so nothing is zeroed first.
-        let mut c: Vec<f64> = Vec::with_capacity(rows.len() * row);
+        buffer.clear();
+        buffer.reserve(rows.len() * row);
+        let mut c = buffer;
         let mut at: Vec<(usize, f64)> = Vec::with_capacity(rows.len());
         let earlier = |r: usize, of: usize| -> Result<()> {
             if of >= r {
@@ -428,13 +442,7 @@ impl SpectralKernel {
                         });
                     }
                     let (base, s) = at[of];
-                    let start = c.len();
-                    c.extend_from_within(base * row..(base + 1) * row);
-                    for (dst, &a) in c[start..].chunks_exact_mut(stride.max(1)).zip(factors) {
-                        for d in dst {
-                            *d *= a * s;
-                        }
-                    }
+                    append_scaled(&mut c, base * row, stride, factors, s);
                     at.push((stored, 1.0));
                 }
             }
@@ -446,6 +454,11 @@ impl SpectralKernel {
             c,
             at,
         })
+    }
+
+    /// The coefficient storage, for reuse by [`Self::from_rows_in`].
+    pub fn into_buffer(self) -> Vec<f64> {
+        self.c
     }
 
     /// Number of outputs.
@@ -556,6 +569,7 @@ impl SpectralKernel {
 /// Frequencies per block of [`append_response_coefficients`].
 const RESPONSE_BLOCK: usize = 64;
 
+multiversion! {
 /// Appends `[Re C_g, Im C_g, …]` of a prepared response quantity of `frf` at every frequency
 /// to `c`. Its FRF row is evaluated a block of frequencies at a time, input by input, and the
 /// pair products are summed per group over the block before they are written.
@@ -569,9 +583,9 @@ fn append_response_coefficients(
     const B: usize = RESPONSE_BLOCK;
     let stride = layout.columns().max(1);
     let m = layout.n_inputs;
-    let start = c.len();
-    c.resize(start + n_freqs * stride, 0.0);
-    let row = &mut c[start..];
+    c.reserve(n_freqs * stride);
+    // The block's slots, appended to `c` when complete (nothing is zeroed first).
+    let mut block = vec![0.0; B * stride];
     // `[input][t]` real and imaginary parts of the block, and one group's sums.
     let mut hr = vec![0.0; m * B];
     let mut hi = vec![0.0; m * B];
@@ -580,7 +594,7 @@ fn append_response_coefficients(
     while k0 < n_freqs {
         let len = B.min(n_freqs - k0);
         frf.output_block(comb, k0, len, B, &mut hr, &mut hi);
-        let slots = &mut row[k0 * stride..(k0 + len) * stride];
+        let slots = &mut block[..len * stride];
         let mut col = 0;
         for t in &layout.terms {
             for (p, &(i, j, w)) in t.pairs.iter().enumerate() {
@@ -619,8 +633,39 @@ fn append_response_coefficients(
             }
             col += t.width();
         }
+        c.extend_from_slice(slots);
         k0 += len;
     }
+}
+}
+
+multiversion! {
+/// Appends a copy of the row of `c` that starts at `from` with `stride` values per frequency,
+/// times `s·factors[k]` at frequency k: a chunk at a time through a small buffer, one read and
+/// one write per value.
+fn append_scaled(c: &mut Vec<f64>, from: usize, stride: usize, factors: &[f64], s: f64) {
+    const CHUNK: usize = 64;
+    let stride = stride.max(1);
+    let mut buf = vec![0.0; CHUNK * stride];
+    let mut k0 = 0;
+    while k0 < factors.len() {
+        let len = CHUNK.min(factors.len() - k0);
+        let n = len * stride;
+        let src = &c[from + k0 * stride..from + k0 * stride + n];
+        for ((dst, src), &a) in buf[..n]
+            .chunks_exact_mut(stride)
+            .zip(src.chunks_exact(stride))
+            .zip(&factors[k0..k0 + len])
+        {
+            let f = a * s;
+            for (d, &x) in dst.iter_mut().zip(src) {
+                *d = x * f;
+            }
+        }
+        c.extend_from_slice(&buf[..n]);
+        k0 += len;
+    }
+}
 }
 
 /// Appends `[Re C_g, Im C_g, …]` of one FRF at every frequency to `c`.
@@ -663,7 +708,7 @@ pub struct SpeedSweep {
 }
 
 /// Frequencies per block of the sweep's matrix product ([`SpeedSweep::blocks`]).
-const SWEEP_BLOCK: usize = 256;
+const SWEEP_BLOCK: usize = 128;
 
 impl SpeedSweep {
     /// The blocks of the mean-square product: for each run of `SWEEP_BLOCK` frequencies, the
@@ -999,6 +1044,18 @@ mod tests {
             .map(|row| KernelRow::Response { frf: &frf, row })
             .collect();
         let b = SpectralKernel::from_rows(&layout, &direct).unwrap();
+        // The baseline copy of the loops gives the same bits as the AVX2 copy.
+        let mut scaled = direct.clone();
+        let factors: Vec<f64> = grid.freqs_hz().iter().map(|f| 1.0 + f * f).collect();
+        scaled.push(KernelRow::Scaled {
+            of: 3,
+            factors: &factors,
+        });
+        let wide = SpectralKernel::from_rows(&layout, &scaled).unwrap();
+        crate::cpu::FORCE_BASELINE.store(true, std::sync::atomic::Ordering::Relaxed);
+        let narrow = SpectralKernel::from_rows(&layout, &scaled);
+        crate::cpu::FORCE_BASELINE.store(false, std::sync::atomic::Ordering::Relaxed);
+        assert_eq!(wide.c, narrow.unwrap().c);
         assert_eq!(a.c.len(), b.c.len());
         let n = a.n_freqs * a.stride;
         for (r, (x, y)) in a.c.chunks_exact(n).zip(b.c.chunks_exact(n)).enumerate() {

@@ -472,7 +472,10 @@ impl Study {
             .cases
             .par_iter()
             .enumerate()
-            .map(|(i, case)| {
+            // One run of cases per worker, so that each keeps its coefficient storage from
+            // case to case (the cases cost the same, so the runs stay balanced).
+            .with_min_len((self.cases.len() / rayon::current_num_threads()).max(1))
+            .map_init(Vec::new, |buffer, (i, case)| {
                 let car = self.vehicle.with_battery_at(case.e_m, case.f_m);
                 let model = car
                     .linear_model(self.formulation)
@@ -512,7 +515,9 @@ impl Study {
                         PlannedRow::Base(q) => KernelRow::Response { frf: &frf, row: q },
                     })
                     .collect();
-                let kernel = SpectralKernel::from_rows(&layout, &kernel_rows)?;
+                // Each worker keeps its coefficient storage from case to case.
+                let kernel =
+                    SpectralKernel::from_rows_in(&layout, &kernel_rows, std::mem::take(buffer))?;
                 // The paper's FRF rows (heave, roll, pitch) for the files and figures.
                 let body_frf: Vec<OutputFrf> = outputs::body_displacements()
                     .iter()
@@ -563,6 +568,7 @@ impl Study {
                         )
                     })
                     .collect();
+                *buffer = kernel.into_buffer();
                 let n = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
                 progress(n);
                 Ok(CaseResult {

@@ -386,7 +386,7 @@ impl Simulator {
             r,
             stacked,
             y_row,
-            wide: has_avx2_fma(),
+            wide: crate::cpu::has_avx2_fma(),
             out_val,
             out_col,
             out_start,
@@ -602,18 +602,6 @@ where
 
     fn size_hint(&self) -> (usize, Option<usize>) {
         self.inputs.size_hint()
-    }
-}
-
-/// Whether the CPU has AVX2 and FMA.
-fn has_avx2_fma() -> bool {
-    #[cfg(target_arch = "x86_64")]
-    {
-        std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
-    }
-    #[cfg(not(target_arch = "x86_64"))]
-    {
-        false
     }
 }
 

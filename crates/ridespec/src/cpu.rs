@@ -1,0 +1,63 @@
+//! What the running CPU can do, for the hot loops that carry a second copy compiled for wider
+//! vectors.
+//!
+//! The crate is built for baseline x86-64 (SSE2). A loop that gains from AVX2 is written once
+//! and compiled twice: as is, and inside an `#[target_feature(enable = "avx2,fma")]` wrapper
+//! called only when [`has_avx2_fma`] is true ([`multiversion!`] writes the pair). Both copies
+//! use plain `a * b + c`, which Rust never contracts into a fused multiply-add, and the same
+//! order of operations, so they give the same bits.
+
+/// Set by a test to run the baseline copies on a CPU that has AVX2, so that both copies are
+/// compared. Tests running meanwhile get one copy or the other, which give the same bits.
+#[cfg(test)]
+pub(crate) static FORCE_BASELINE: std::sync::atomic::AtomicBool =
+    std::sync::atomic::AtomicBool::new(false);
+
+/// Whether the CPU has AVX2 and FMA.
+pub(crate) fn has_avx2_fma() -> bool {
+    #[cfg(test)]
+    if FORCE_BASELINE.load(std::sync::atomic::Ordering::Relaxed) {
+        return false;
+    }
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
+}
+
+/// Defines a free function whose body is compiled twice, for baseline x86-64 and for AVX2,
+/// and runs the AVX2 copy when the CPU has it. Everything the body calls in its hot loop must
+/// be `#[inline(always)]`, so that it is compiled into each copy.
+macro_rules! multiversion {
+    (
+        $(#[$meta:meta])*
+        $vis:vis fn $name:ident($($arg:ident: $ty:ty),* $(,)?) $(-> $ret:ty)? $body:block
+    ) => {
+        $(#[$meta])*
+        $vis fn $name($($arg: $ty),*) $(-> $ret)? {
+            #[inline(always)]
+            fn body($($arg: $ty),*) $(-> $ret)? $body
+            #[cfg(target_arch = "x86_64")]
+            {
+                /// The body compiled for AVX2.
+                ///
+                /// # Safety
+                /// The CPU must support AVX2 and FMA.
+                #[target_feature(enable = "avx2,fma")]
+                unsafe fn wide($($arg: $ty),*) $(-> $ret)? {
+                    body($($arg),*)
+                }
+                if $crate::cpu::has_avx2_fma() {
+                    // SAFETY: the CPU reports AVX2 and FMA, all that `wide` requires.
+                    return unsafe { wide($($arg),*) };
+                }
+            }
+            body($($arg),*)
+        }
+    };
+}
+pub(crate) use multiversion;
