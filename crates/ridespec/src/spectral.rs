@@ -510,25 +510,15 @@ impl SpectralKernel {
             g.resize(k0, 0.0);
             match rows[o] {
                 KernelRow::Scaled { of, factors } if of < o && factors.len() >= k1 => {
-                    g.extend(
-                        out[of][k0..k1]
-                            .iter()
-                            .zip(&factors[k0..k1])
-                            .map(|(b, a)| b * a),
-                    );
+                    extend_products(&mut g, &out[of][k0..k1], &factors[k0..k1]);
                 }
                 KernelRow::Multiple { of, scale } if of < o => {
-                    g.extend(out[of][k0..k1].iter().map(|b| b * scale));
+                    extend_scaled(&mut g, &out[of][k0..k1], scale);
                 }
                 _ => {
                     let r = k0 * s..k1 * s;
                     let (row, scale) = self.row(o);
-                    g.extend(
-                        row[r.clone()]
-                            .chunks_exact(s)
-                            .zip(road.q[r].chunks_exact(s))
-                            .map(|(c, q)| scale * slot_dot(c, q)),
-                    );
+                    extend_slot_dots(&mut g, &row[r.clone()], &road.q[r], s, scale);
                 }
             }
             g.resize(self.n_freqs, 0.0);
@@ -757,9 +747,60 @@ impl SpeedSweep {
     }
 }
 
+/// Values per block of the `extend_*` loops: computed into a stack buffer by a loop the
+/// compiler vectorises, then appended (a `Vec::extend` over an iterator would run in the
+/// allocator's generic code, compiled for baseline x86-64 only).
+const EXTEND_BLOCK: usize = 64;
+
+multiversion! {
+/// Appends `a[k]·b[k]` to `g`.
+fn extend_products(g: &mut Vec<f64>, a: &[f64], b: &[f64]) {
+    let mut buf = [0.0; EXTEND_BLOCK];
+    for (a, b) in a.chunks(EXTEND_BLOCK).zip(b.chunks(EXTEND_BLOCK)) {
+        for ((d, a), b) in buf.iter_mut().zip(a).zip(b) {
+            *d = a * b;
+        }
+        g.extend_from_slice(&buf[..a.len().min(b.len())]);
+    }
+}
+}
+
+multiversion! {
+/// Appends `s·a[k]` to `g`.
+fn extend_scaled(g: &mut Vec<f64>, a: &[f64], s: f64) {
+    let mut buf = [0.0; EXTEND_BLOCK];
+    for a in a.chunks(EXTEND_BLOCK) {
+        for (d, a) in buf.iter_mut().zip(a) {
+            *d = a * s;
+        }
+        g.extend_from_slice(&buf[..a.len()]);
+    }
+}
+}
+
+multiversion! {
+/// Appends `scale·G_y(f_k)` to `g` for the slots of `row` and `q` (`stride` values per
+/// frequency).
+fn extend_slot_dots(g: &mut Vec<f64>, row: &[f64], q: &[f64], stride: usize, scale: f64) {
+    let mut buf = [0.0; EXTEND_BLOCK];
+    let n = EXTEND_BLOCK * stride;
+    for (c, q) in row.chunks(n).zip(q.chunks(n)) {
+        let len = c.len() / stride;
+        for ((d, c), q) in buf
+            .iter_mut()
+            .zip(c.chunks_exact(stride))
+            .zip(q.chunks_exact(stride))
+        {
+            *d = scale * slot_dot(c, q);
+        }
+        g.extend_from_slice(&buf[..len]);
+    }
+}
+}
+
 /// `G_y(f_k)` from one frequency's kernel and factor slots. Six slots (a two-track road with
 /// equal tracks) get a short sum tree instead of a chain of six dependent additions.
-#[inline]
+#[inline(always)]
 fn slot_dot(c: &[f64], q: &[f64]) -> f64 {
     match (c, q) {
         ([c0, c1, c2, c3, c4, c5], [q0, q1, q2, q3, q4, q5]) => {

@@ -115,17 +115,27 @@ pub fn spectral_moments(psd: &[f64], freqs_hz: &[f64], quad_weights: &[f64], max
         }
         return m;
     }
-    // Up to m_8 (the fourth moment of an acceleration from a displacement): the sums stay in
-    // registers; the few moments not asked for cost a multiply-add each.
-    let mut m = [0.0; FIXED];
+    moments_to_8(psd, freqs_hz, quad_weights)[..=max as usize].to_vec()
+}
+
+crate::cpu::multiversion! {
+/// `m_0 … m_8` in one pass: the sums stay in registers, and the powers of f come from f², f⁴
+/// in a short tree rather than a chain of eight multiplications.
+fn moments_to_8(psd: &[f64], freqs_hz: &[f64], quad_weights: &[f64]) -> [f64; 9] {
+    let mut m = [0.0; 9];
     for ((&g, &f), &dq) in psd.iter().zip(freqs_hz).zip(quad_weights) {
-        let mut t = g * dq;
-        for acc in m.iter_mut() {
+        let t0 = g * dq;
+        let (f2, t1) = (f * f, t0 * f);
+        let f4 = f2 * f2;
+        let (t2, t3) = (t0 * f2, t1 * f2);
+        let (t4, t5, t6, t7) = (t0 * f4, t1 * f4, t2 * f4, t3 * f4);
+        let t8 = t4 * f4;
+        for (acc, t) in m.iter_mut().zip([t0, t1, t2, t3, t4, t5, t6, t7, t8]) {
             *acc += t;
-            t *= f;
         }
     }
-    m[..=max as usize].to_vec()
+    m
+}
 }
 
 /// Moments, rates and bandwidths of a one-sided PSD on a grid (see the module docs for the

@@ -472,10 +472,7 @@ impl Study {
             .cases
             .par_iter()
             .enumerate()
-            // One run of cases per worker, so that each keeps its coefficient storage from
-            // case to case (the cases cost the same, so the runs stay balanced).
-            .with_min_len((self.cases.len() / rayon::current_num_threads()).max(1))
-            .map_init(Vec::new, |buffer, (i, case)| {
+            .map(|(i, case)| {
                 let car = self.vehicle.with_battery_at(case.e_m, case.f_m);
                 let model = car
                     .linear_model(self.formulation)
@@ -515,9 +512,13 @@ impl Study {
                         PlannedRow::Base(q) => KernelRow::Response { frf: &frf, row: q },
                     })
                     .collect();
-                // Each worker keeps its coefficient storage from case to case.
-                let kernel =
-                    SpectralKernel::from_rows_in(&layout, &kernel_rows, std::mem::take(buffer))?;
+                // Each worker thread keeps its coefficient storage from case to case and from
+                // study to study (`COEFFICIENTS`).
+                let kernel = SpectralKernel::from_rows_in(
+                    &layout,
+                    &kernel_rows,
+                    COEFFICIENTS.with(|c| c.take()),
+                )?;
                 // The paper's FRF rows (heave, roll, pitch) for the files and figures.
                 let body_frf: Vec<OutputFrf> = outputs::body_displacements()
                     .iter()
@@ -568,7 +569,8 @@ impl Study {
                         )
                     })
                     .collect();
-                *buffer = kernel.into_buffer();
+                let buffer = kernel.into_buffer();
+                COEFFICIENTS.with(|c| c.set(buffer));
                 let n = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
                 progress(n);
                 Ok(CaseResult {
@@ -614,6 +616,13 @@ impl Study {
             aggregation: self.aggregation,
         })
     }
+}
+
+thread_local! {
+    /// The spectral-kernel coefficient storage of the thread's last case (a few MB with every
+    /// quantity), kept so that the next case, or the next study of a design sweep, reuses its
+    /// pages instead of faulting in fresh ones.
+    static COEFFICIENTS: std::cell::Cell<Vec<f64>> = const { std::cell::Cell::new(Vec::new()) };
 }
 
 /// How each kernel row of a case is made. Rows whose FRF is a fixed multiple `s·(jω)^p` of an
