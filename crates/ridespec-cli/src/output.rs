@@ -342,17 +342,17 @@ pub fn psd_csv(result: &StudyResult) -> Vec<String> {
         let rows = c.psd.len() * result.freqs_hz.len();
         let mut s = String::with_capacity(rows * (24 * (2 + result.quantities.len()) + 4));
         let mut prefix = String::new();
-        for (v, per_q) in &c.psd {
+        for p in &c.psd {
             prefix.clear();
             let _ = write!(prefix, "{},", c.number);
-            num(&mut prefix, *v);
+            num(&mut prefix, p.speed_mps);
             prefix.push(',');
             for (k, &f) in result.freqs_hz.iter().enumerate() {
                 s.push_str(&prefix);
                 num(&mut s, f);
-                for g in per_q {
+                for q in 0..p.len() {
                     s.push(',');
-                    num7(&mut s, g[k]);
+                    num7(&mut s, p.value(q, k));
                 }
                 s.push('\n');
             }
@@ -440,8 +440,9 @@ pub fn battery_test_csv(
     }
     let mut s = format!("{BATTERY_TEST_HEADER}\n");
     for c in &result.cases {
-        for (v, per_q) in &c.psd {
-            for b in compare(table, f, &per_q[q], &bands)? {
+        for p in &c.psd {
+            let v = &p.speed_mps;
+            for b in compare(table, f, &p.row(q), &bands)? {
                 let _ = write!(s, "{}", c.number);
                 for x in [
                     *v,

@@ -527,6 +527,18 @@ impl SpectralKernel {
         out
     }
 
+    /// Response PSD of output `o` on the road's band only ([`InputSpectra::support`]); it is
+    /// zero outside.
+    pub fn psd_on_band(&self, road: &InputSpectra, o: usize) -> Vec<f64> {
+        let (k0, k1) = road.support;
+        let s = self.stride.max(1);
+        let r = k0 * s..k1 * s;
+        let (row, scale) = self.row(o);
+        let mut g = Vec::with_capacity(k1 - k0);
+        extend_slot_dots(&mut g, &row[r.clone()], &road.q[r], s, scale);
+        g
+    }
+
     /// Mean square `∫ G_y df` of output `o`, with the quadrature weights `road` was built with.
     pub fn mean_square(&self, road: &InputSpectra, o: usize) -> f64 {
         debug_assert_eq!(road.stride, self.stride);

@@ -542,30 +542,17 @@ impl Study {
                     ));
                     rms.push(root[..nq].to_vec());
                 }
-                let psd = psd_speed_idx
+                let psd: Vec<SpeedPsds> = psd_speed_idx
                     .iter()
                     .zip(&road_factors)
-                    .map(|(&s, road)| {
-                        (
-                            self.speeds_mps[s],
-                            kernel.psds(road, &kernel_rows[..quantities.len()]),
-                        )
-                    })
-                    .collect::<Vec<_>>();
+                    .map(|(&s, road)| plan.psds(&kernel, road, self.speeds_mps[s], nq, freqs.len()))
+                    .collect();
                 let stats = psd
                     .iter()
-                    .zip(&road_factors)
-                    .map(|((v, per_q), road)| {
+                    .map(|p| {
                         (
-                            *v,
-                            plan.stats(
-                                &quantities,
-                                per_q,
-                                road.support(),
-                                freqs,
-                                &weights,
-                                &static_tyre_loads_n,
-                            ),
+                            p.speed_mps,
+                            plan.stats(&quantities, p, freqs, &weights, &static_tyre_loads_n),
                         )
                     })
                     .collect();
@@ -640,7 +627,7 @@ enum PlannedRow {
     /// `factors` times row `of`; `derivative` is `(s², p)` when the factors are `s²ω^{2p}`.
     Scaled {
         of: usize,
-        factors: Vec<f64>,
+        factors: std::sync::Arc<[f64]>,
         derivative: Option<(f64, u32)>,
     },
 }
@@ -679,7 +666,11 @@ impl RowPlan {
         for q in quantities {
             if let (of, Some(d)) = place(q, &mut rows) {
                 // A constant multiple (p = 0) needs no factors: it becomes KernelRow::Multiple.
-                let factors = if d.1 == 0 { Vec::new() } else { factors_of(d) };
+                let factors = if d.1 == 0 {
+                    Vec::new().into()
+                } else {
+                    factors_of(d).into()
+                };
                 rows.push(PlannedRow::Scaled {
                     of,
                     factors,
@@ -690,9 +681,9 @@ impl RowPlan {
         let mut weighted = Vec::new();
         for (q, w) in comfort_rows.iter().zip(comfort_factors) {
             let (of, d) = place(q, &mut rows);
-            let factors = match d {
+            let factors: std::sync::Arc<[f64]> = match d {
                 Some(d) => factors_of(d).iter().zip(w).map(|(a, b)| a * b).collect(),
-                None => w.clone(),
+                None => w.as_slice().into(),
             };
             weighted.push(PlannedRow::Scaled {
                 of,
@@ -715,13 +706,12 @@ impl RowPlan {
     fn stats(
         &self,
         quantities: &[OutputRow],
-        per_q: &[Vec<f64>],
-        support: std::ops::Range<usize>,
+        psds: &SpeedPsds,
         freqs: &[f64],
         weights: &[f64],
         static_tyre_loads_n: &[f64],
     ) -> Vec<QuantityStats> {
-        let r = support;
+        let r = psds.support();
         // The highest moment each base needs: 4 + 2p over the rows derived from it.
         let mut order = vec![None::<u32>; quantities.len()];
         for row in &self.rows[..quantities.len()] {
@@ -738,15 +728,12 @@ impl RowPlan {
         }
         let moments: Vec<Option<Vec<f64>>> = order
             .iter()
-            .zip(per_q)
-            .map(|(o, g)| {
-                o.map(|o| {
-                    stats::spectral_moments(
-                        &g[r.clone()],
-                        &freqs[r.clone()],
-                        &weights[r.clone()],
-                        o,
-                    )
+            .enumerate()
+            .map(|(i, o)| {
+                o.and_then(|o| {
+                    psds.stored_band(i).map(|g| {
+                        stats::spectral_moments(g, &freqs[r.clone()], &weights[r.clone()], o)
+                    })
                 })
             })
             .collect();
@@ -770,15 +757,139 @@ impl RowPlan {
                         SpectralStats::from_moments(at(0), at(1), at(2), at(4))
                     }
                     (_, Some(m)) => SpectralStats::from_moments(m[0], m[1], m[2], m[4]),
-                    _ => stats::spectral_stats(
-                        &per_q[i][r.clone()],
-                        &freqs[r.clone()],
-                        &weights[r.clone()],
-                    ),
+                    _ => match psds.stored_band(i) {
+                        Some(g) => stats::spectral_stats(g, &freqs[r.clone()], &weights[r.clone()]),
+                        None => stats::spectral_stats(
+                            &psds.row(i)[r.clone()],
+                            &freqs[r.clone()],
+                            &weights[r.clone()],
+                        ),
+                    },
                 };
                 QuantityStats::from_spectral(q, spectral, static_tyre_loads_n)
             })
             .collect()
+    }
+}
+
+impl RowPlan {
+    /// The PSDs of the first `nq` rows (the quantities) at one speed: each base row's on the
+    /// road's band, each derived row as its multiple of the base.
+    fn psds(
+        &self,
+        kernel: &SpectralKernel,
+        road: &InputSpectra,
+        speed_mps: f64,
+        nq: usize,
+        n_freqs: usize,
+    ) -> SpeedPsds {
+        let rows = self.rows[..nq]
+            .iter()
+            .enumerate()
+            .map(|(i, r)| match r {
+                PlannedRow::Base(_) => PsdRow::Stored(kernel.psd_on_band(road, i)),
+                PlannedRow::Scaled {
+                    of,
+                    derivative: Some((s2, 0)),
+                    ..
+                } => PsdRow::Derived {
+                    of: *of,
+                    scale: *s2,
+                    factors: None,
+                },
+                PlannedRow::Scaled { of, factors, .. } => PsdRow::Derived {
+                    of: *of,
+                    scale: 1.0,
+                    factors: Some(factors.clone()),
+                },
+            })
+            .collect();
+        let band = road.support();
+        SpeedPsds {
+            speed_mps,
+            n_freqs,
+            support: (band.start, band.end),
+            rows,
+        }
+    }
+}
+
+/// The response PSDs of every quantity of a case at one speed, on the study's grid (one-sided,
+/// unit²/Hz).
+///
+/// Stored compactly: a PSD is zero outside the road's band at this speed, so only the band is
+/// kept; and a quantity whose FRF is a fixed multiple of another's (a velocity or acceleration
+/// of a displacement, a tyre force of a tyre deflection) is kept as that multiple, its values
+/// computed when read. [`SpeedPsds::row`] gives any quantity's PSD on the whole grid.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SpeedPsds {
+    /// The speed, m/s.
+    pub speed_mps: f64,
+    n_freqs: usize,
+    support: (usize, usize),
+    rows: Vec<PsdRow>,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+enum PsdRow {
+    /// The values on the band.
+    Stored(Vec<f64>),
+    /// `scale·factors[k]` times the PSD of the earlier quantity `of`.
+    Derived {
+        of: usize,
+        scale: f64,
+        factors: Option<std::sync::Arc<[f64]>>,
+    },
+}
+
+impl SpeedPsds {
+    /// Number of quantities.
+    pub fn len(&self) -> usize {
+        self.rows.len()
+    }
+
+    /// Whether there are no quantities.
+    pub fn is_empty(&self) -> bool {
+        self.rows.is_empty()
+    }
+
+    /// The grid index range outside which every PSD at this speed is zero.
+    pub fn support(&self) -> std::ops::Range<usize> {
+        self.support.0..self.support.1
+    }
+
+    /// PSD of quantity `q` at grid index `k` (zero past the grid or the quantities).
+    pub fn value(&self, q: usize, k: usize) -> f64 {
+        let (k0, k1) = self.support;
+        if k < k0 || k >= k1 {
+            return 0.0;
+        }
+        match self.rows.get(q) {
+            Some(PsdRow::Stored(v)) => v[k - k0],
+            Some(PsdRow::Derived { of, scale, factors }) if *of < q => {
+                let a = factors.as_ref().map_or(1.0, |f| f[k]);
+                scale * (a * self.value(*of, k))
+            }
+            _ => 0.0,
+        }
+    }
+
+    /// PSD of quantity `q` on the whole grid.
+    pub fn row(&self, q: usize) -> Vec<f64> {
+        (0..self.n_freqs).map(|k| self.value(q, k)).collect()
+    }
+
+    /// Every quantity's PSD on the whole grid, `[quantity][k]`.
+    pub fn rows(&self) -> Vec<Vec<f64>> {
+        (0..self.rows.len()).map(|q| self.row(q)).collect()
+    }
+
+    /// The stored values of quantity `q` on the band, when it is stored rather than derived.
+    fn stored_band(&self, q: usize) -> Option<&[f64]> {
+        match self.rows.get(q) {
+            Some(PsdRow::Stored(v)) => Some(v),
+            _ => None,
+        }
     }
 }
 
@@ -920,8 +1031,8 @@ pub struct CaseResult {
     pub frf: Vec<OutputFrf>,
     /// RMS `[speed][quantity]` about static equilibrium.
     pub rms: Vec<Vec<f64>>,
-    /// Response PSDs kept: `(speed, [quantity][freq])`.
-    pub psd: Vec<(f64, Vec<Vec<f64>>)>,
+    /// Response PSDs kept, one set per speed.
+    pub psd: Vec<SpeedPsds>,
     /// The ISO 2631-1 seat comfort evaluation at every speed of the sweep.
     pub comfort: Vec<ComfortRow>,
     /// Spectral statistics at the speeds whose PSDs are kept: `(speed, [quantity])`.

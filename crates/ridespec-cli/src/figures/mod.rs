@@ -187,10 +187,10 @@ fn psd_map(study: &Study, result: &StudyResult) -> Option<PsdMap> {
     let c = r.cases.first()?;
     let psd = cols
         .iter()
-        .map(|&q| c.psd.iter().map(|(_, p)| p[q].clone()).collect())
+        .map(|&q| c.psd.iter().map(|p| p.row(q)).collect())
         .collect();
     Some(PsdMap {
-        speeds_mps: c.psd.iter().map(|(v, _)| *v).collect(),
+        speeds_mps: c.psd.iter().map(|p| p.speed_mps).collect(),
         freqs_hz: r.freqs_hz.clone(),
         psd,
     })

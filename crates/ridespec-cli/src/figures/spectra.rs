@@ -124,7 +124,7 @@ where
         let y = log_range(
             case.psd
                 .iter()
-                .flat_map(|(_, s)| ks.iter().map(move |&k| s[col][k])),
+                .flat_map(|s| ks.iter().map(move |&k| s.value(col, k))),
             7.0,
         );
         let mut chart = log_log_panel(
@@ -135,13 +135,14 @@ where
             y,
             format!("{} PSD ({}²/Hz)", q.label, q.si_unit),
         )?;
-        for (i, (v, s)) in case.psd.iter().enumerate() {
+        for (i, s) in case.psd.iter().enumerate() {
+            let v = &s.speed_mps;
             let c = colour(i);
             // Outside the road's band (and in the deepest notches) the PSD is below the axis:
             // the line breaks there rather than running along the axis.
             let mut runs: Vec<Vec<(f64, f64)>> = vec![Vec::new()];
             for &k in &ks {
-                let g = s[col][k];
+                let g = s.value(col, k);
                 if g >= y.0 {
                     if let Some(r) = runs.last_mut() {
                         r.push((freqs[k], g.min(y.1)));

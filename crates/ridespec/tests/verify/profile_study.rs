@@ -51,7 +51,8 @@ fn study_on_synthesised_profile_matches_the_formula_study() {
     let w = ridespec::spectral::trapezoid_weights(f, None);
     let mut worst: f64 = 0.0;
     for (ca, cb) in a.cases.iter().zip(&b.cases) {
-        for (s, (v, psd_a)) in ca.psd.iter().enumerate() {
+        for (s, p) in ca.psd.iter().enumerate() {
+            let (v, psd_a) = (&p.speed_mps, p.rows());
             for (q, g) in psd_a.iter().enumerate() {
                 let mut bins: std::collections::BTreeMap<i64, f64> = Default::default();
                 for k in 0..f.len() {

@@ -59,7 +59,8 @@ fn weighted_seat_rms_equals_weighted_psd_integral() {
     let mut worst: f64 = 0.0;
     for c in &r.cases {
         assert_eq!(c.comfort.len(), r.speeds_mps.len());
-        for (v, per_q) in &c.psd {
+        for p in &c.psd {
+            let (v, per_q) = (&p.speed_mps, p.rows());
             let row = c.comfort.iter().find(|x| x.speed_mps == *v).unwrap();
             let want = [
                 weighted(&per_q[cols[0]], Weighting::Wk),
@@ -109,7 +110,8 @@ fn stats_match_closed_form_moments() {
     };
     for c in &r.cases {
         assert_eq!(c.stats.len(), c.psd.len());
-        for ((v, per_q), (v2, stats)) in c.psd.iter().zip(&c.stats) {
+        for (p, (v2, stats)) in c.psd.iter().zip(&c.stats) {
+            let (v, per_q) = (&p.speed_mps, p.rows());
             assert_eq!(v, v2);
             for (q, name) in r.quantities.iter().enumerate() {
                 let (g, s) = (&per_q[q], &stats[q]);
@@ -598,7 +600,8 @@ fn study_with_every_quantity_matches_literal_form() {
         assert_eq!(rows.len(), r.quantities.len());
         let grid = study.grid.build().unwrap();
         let frf = Frf::compute(&model, &grid).unwrap();
-        for (s, (v, per_q)) in c.psd.iter().enumerate() {
+        for (s, p) in c.psd.iter().enumerate() {
+            let (v, per_q) = (&p.speed_mps, p.rows());
             let spectra: Vec<_> = f.iter().map(|&x| study.road.temporal(x, *v)).collect();
             let literal = |row: &OutputRow| -> (Vec<f64>, Vec<f64>) {
                 let h = frf.output(row).unwrap();

@@ -38,7 +38,8 @@ fn paper_study_shape() {
         assert!(c.rms.iter().all(|row| row[0] > 0.0 && row[2] > 0.0));
         // Report speeds 3, 10, 18, 27, 40 m/s, three quantities each, on the whole grid.
         assert_eq!(c.psd.len(), 5);
-        for (v, per_q) in &c.psd {
+        for p in &c.psd {
+            let (v, per_q) = (&p.speed_mps, p.rows());
             assert!([3.0, 10.0, 18.0, 27.0, 40.0].contains(v));
             assert_eq!(per_q.len(), r.quantities.len());
             assert!(per_q.iter().all(|g| g.len() == 2048));
@@ -233,7 +234,7 @@ fn study_rms_recomputed_by_hand() {
                 (got - want).abs() <= 1e-9 * want,
                 "speed {v}, quantity {q}: study {got} vs by hand {want}"
             );
-            if let Some((_, per_q)) = case.psd.iter().find(|(sv, _)| *sv == v) {
+            if let Some(per_q) = case.psd.iter().find(|p| p.speed_mps == v).map(|p| p.rows()) {
                 for k in 0..f.len() {
                     assert!((per_q[q][k] - g[k]).abs() <= 1e-9 * g[k].abs() + 1e-30);
                 }
@@ -346,7 +347,8 @@ fn integration_band_and_weighted_mean() {
         .filter(|&k| (0.5..=8.0).contains(&f[k]))
         .collect();
     for case in &r.cases {
-        for (s, (v, per_q)) in case.psd.iter().enumerate() {
+        for (s, p) in case.psd.iter().enumerate() {
+            let (v, per_q) = (&p.speed_mps, p.rows());
             assert_eq!(*v, study.speeds_mps[s]);
             assert_eq!(per_q.len(), r.quantities.len());
             for (q, g) in per_q.iter().enumerate() {
