@@ -152,6 +152,11 @@ impl Drop for AtomicStream {
 /// the formatting time of the study and the files' size; frequencies, RMS and everything else keep
 /// full double precision.
 fn num7(buf: &mut String, x: f64) {
+    // PSDs are exactly zero outside the road's band: skip the float formatter for them.
+    if x == 0.0 && x.is_sign_positive() {
+        buf.push_str("0.0");
+        return;
+    }
     let y = x as f32;
     if y.is_finite() {
         let mut b = ryu::Buffer::new();
@@ -347,12 +352,13 @@ pub fn psd_csv(result: &StudyResult) -> Vec<String> {
             let _ = write!(prefix, "{},", c.number);
             num(&mut prefix, p.speed_mps);
             prefix.push(',');
+            let rows = p.rows();
             for (k, &f) in result.freqs_hz.iter().enumerate() {
                 s.push_str(&prefix);
                 num(&mut s, f);
-                for q in 0..p.len() {
+                for g in &rows {
                     s.push(',');
-                    num7(&mut s, p.value(q, k));
+                    num7(&mut s, g[k]);
                 }
                 s.push('\n');
             }

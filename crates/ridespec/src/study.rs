@@ -876,7 +876,34 @@ impl SpeedPsds {
 
     /// PSD of quantity `q` on the whole grid.
     pub fn row(&self, q: usize) -> Vec<f64> {
-        (0..self.n_freqs).map(|k| self.value(q, k)).collect()
+        let mut out = vec![0.0; self.n_freqs];
+        let (k0, k1) = self.support;
+        self.fill_band(q, &mut out[k0..k1]);
+        out
+    }
+
+    /// Writes quantity `q`'s values on the band into `out` (the same arithmetic as
+    /// [`SpeedPsds::value`]).
+    fn fill_band(&self, q: usize, out: &mut [f64]) {
+        match self.rows.get(q) {
+            Some(PsdRow::Stored(v)) => out.copy_from_slice(v),
+            Some(PsdRow::Derived { of, scale, factors }) if *of < q => {
+                self.fill_band(*of, out);
+                match factors {
+                    Some(f) => {
+                        for (o, &a) in out.iter_mut().zip(&f[self.support.0..]) {
+                            *o = scale * (a * *o);
+                        }
+                    }
+                    None => {
+                        for o in out.iter_mut() {
+                            *o = scale * (1.0 * *o);
+                        }
+                    }
+                }
+            }
+            _ => out.fill(0.0),
+        }
     }
 
     /// Every quantity's PSD on the whole grid, `[quantity][k]`.
