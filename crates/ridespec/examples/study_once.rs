@@ -1,5 +1,5 @@
 //! Runs the paper study once, with the paper's quantities or (`all`) with every quantity, `n`
-//! times: a fixed workload for instruction counts (`bench/study_ratio.sh`).
+//! times: a fixed workload for instruction counts and CPU time (`bench/study_ratio.sh`).
 use ridespec::study::{PsdSpeeds, Study};
 
 fn main() {

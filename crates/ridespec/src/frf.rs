@@ -133,6 +133,17 @@ impl Frf {
     /// Computes `H(f) = (K − ω²M + jωC)⁻¹ (F_k + jω F_c)` on the grid, one complex LU per
     /// frequency with reused scratch.
     pub fn compute(model: &LinearModel, grid: &FrequencyGrid) -> Result<Self> {
+        Self::compute_in(model, grid, (Vec::new(), Vec::new()))
+    }
+
+    /// [`Frf::compute`] into the allocations of `buffers` (their contents are discarded): a
+    /// sweep over many vehicles reuses them ([`Frf::into_buffers`]) instead of faulting in
+    /// fresh pages for every vehicle.
+    pub fn compute_in(
+        model: &LinearModel,
+        grid: &FrequencyGrid,
+        buffers: (Vec<f64>, Vec<f64>),
+    ) -> Result<Self> {
         let (n, m) = (model.n_dofs(), model.n_inputs());
         let nf = grid.len();
         let mut solver = DynamicStiffnessSolver::new(
@@ -147,22 +158,24 @@ impl Frf {
         const BLOCK: usize = 64;
         let e = n * m;
         let mut block = vec![C64::new(0.0, 0.0); BLOCK * e];
-        let (mut re, mut im) = (vec![0.0; nf * e], vec![0.0; nf * e]);
+        let (mut re, mut im) = buffers;
+        for v in [&mut re, &mut im] {
+            v.clear();
+            v.resize(nf * e, 0.0);
+        }
         for (b, freqs) in grid.freqs_hz().chunks(BLOCK).enumerate() {
             let k0 = b * BLOCK;
             for (f, x) in freqs.iter().zip(block.chunks_exact_mut(e)) {
                 solver.solve(2.0 * PI * f, x)?;
             }
+            let len = freqs.len();
             for i in 0..e {
-                let (r, im) = (&mut re[i * nf + k0..], &mut im[i * nf + k0..]);
-                for ((r, im), x) in r
-                    .iter_mut()
-                    .zip(im.iter_mut())
-                    .zip(block.iter().skip(i).step_by(e))
-                    .take(freqs.len())
-                {
-                    *r = x.re;
-                    *im = x.im;
+                let r = &mut re[i * nf + k0..i * nf + k0 + len];
+                let im = &mut im[i * nf + k0..i * nf + k0 + len];
+                for t in 0..len {
+                    let x = block[t * e + i];
+                    r[t] = x.re;
+                    im[t] = x.im;
                 }
             }
         }
@@ -173,6 +186,11 @@ impl Frf {
             re,
             im,
         })
+    }
+
+    /// The storage of `H`, for reuse by [`Frf::compute_in`].
+    pub fn into_buffers(self) -> (Vec<f64>, Vec<f64>) {
+        (self.re, self.im)
     }
 
     /// The grid frequencies, Hz.

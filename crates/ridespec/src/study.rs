@@ -492,7 +492,7 @@ impl Study {
                 }
                 let quantities = self.quantities(&car, &static_q)?;
                 let modal = modal_analysis(&model)?;
-                let frf = Frf::compute(&model, &grid)?;
+                let frf = Frf::compute_in(&model, &grid, FRF_BUFFERS.with(|b| b.take()))?;
                 let plan = RowPlan::new(&quantities, &comfort_rows, &comfort_factors, &omega)?;
                 let kernel_rows: Vec<KernelRow> = plan
                     .rows
@@ -558,6 +558,8 @@ impl Study {
                     .collect();
                 let buffer = kernel.into_buffer();
                 COEFFICIENTS.with(|c| c.set(buffer));
+                let frf_buffers = frf.into_buffers();
+                FRF_BUFFERS.with(|b| b.set(frf_buffers));
                 let n = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
                 progress(n);
                 Ok(CaseResult {
@@ -610,6 +612,9 @@ thread_local! {
     /// quantity), kept so that the next case, or the next study of a design sweep, reuses its
     /// pages instead of faulting in fresh ones.
     static COEFFICIENTS: std::cell::Cell<Vec<f64>> = const { std::cell::Cell::new(Vec::new()) };
+    /// The storage of the thread's last case's FRF (about 0.9 MB), kept for the same reason.
+    static FRF_BUFFERS: std::cell::Cell<(Vec<f64>, Vec<f64>)> =
+        const { std::cell::Cell::new((Vec::new(), Vec::new())) };
 }
 
 /// How each kernel row of a case is made. Rows whose FRF is a fixed multiple `s·(jω)^p` of an
@@ -1204,5 +1209,58 @@ impl StudyResult {
     /// The column of a quantity in the RMS and PSD tables.
     pub fn column(&self, quantity: &str) -> Option<usize> {
         self.quantities.iter().position(|q| q == quantity)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A compact PSD set reads back the same values by `value` and by `row`: stored values on
+    /// the band, zeros outside, and derived rows as their multiple of the base.
+    #[test]
+    fn compact_psds_read_back_consistently() {
+        let n = 10;
+        let factors: std::sync::Arc<[f64]> = (0..n).map(|k| 1.0 + k as f64).collect();
+        let psds = SpeedPsds {
+            speed_mps: 10.0,
+            n_freqs: n,
+            support: (2, 7),
+            rows: vec![
+                PsdRow::Stored(vec![1.0, 2.0, 3.0, 4.0, 5.0]),
+                PsdRow::Derived {
+                    of: 0,
+                    scale: 1.0,
+                    factors: Some(factors.clone()),
+                },
+                PsdRow::Derived {
+                    of: 1,
+                    scale: 0.5,
+                    factors: None,
+                },
+            ],
+        };
+        assert_eq!(psds.len(), 3);
+        assert_eq!(psds.support(), 2..7);
+        for q in 0..3 {
+            let row = psds.row(q);
+            assert_eq!(row.len(), n);
+            for (k, &x) in row.iter().enumerate() {
+                assert_eq!(x.to_bits(), psds.value(q, k).to_bits(), "q {q} k {k}");
+                let base = if (2..7).contains(&k) {
+                    (k - 1) as f64
+                } else {
+                    0.0
+                };
+                let want = match q {
+                    0 => base,
+                    1 => factors[k] * base,
+                    _ => 0.5 * factors[k] * base,
+                };
+                assert_eq!(x, want, "q {q} k {k}");
+            }
+        }
+        assert_eq!(psds.value(3, 4), 0.0);
+        assert_eq!(psds.rows().len(), 3);
     }
 }
