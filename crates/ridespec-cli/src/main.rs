@@ -222,7 +222,7 @@ Examples:
 
 #[derive(clap::Args)]
 struct VehicleArgs {
-    /// A vehicle preset (`paper-ev`) or a TOML file with a [vehicle] table.
+    /// A vehicle preset (`paper-ev`) or a TOML file with a `[vehicle]` table.
     #[arg(long, default_value = "paper-ev")]
     vehicle: String,
     /// Battery position E,F in m (forward, left of the body CG).

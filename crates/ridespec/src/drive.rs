@@ -38,7 +38,7 @@
 //!
 //! # Initial state
 //!
-//! [`Drive::start`] puts the model at static equilibrium plus the quasi-static response
+//! [`Drive::run`] puts the model at static equilibrium plus the quasi-static response
 //! `K⁻¹ F_k u(0)` to the first input sample, at rest ([`Simulator::set_initial_quasi_static`]):
 //! a car placed gently on the road where it starts, so the first seconds carry no transient from
 //! dropping it onto the road.

@@ -240,7 +240,7 @@ impl Frf {
 
     /// A response quantity prepared for [`Frf::output_block`]: its lengths checked against this
     /// FRF, and the DoFs it touches listed.
-    pub fn combination(&self, row: &OutputRow) -> Result<OutputCombination> {
+    pub(crate) fn combination(&self, row: &OutputRow) -> Result<OutputCombination> {
         let (n, m) = (self.n_dofs, self.n_inputs);
         for (what, len, want) in [
             ("dq", row.dq.len(), n),
@@ -278,7 +278,7 @@ impl Frf {
     /// frequency `k0 + t` is `re[j·ld + t] + j·im[j·ld + t]`. A block at a time lets a caller
     /// combine the entries frequency by frequency without storing the row at every frequency.
     #[inline(always)]
-    pub fn output_block(
+    pub(crate) fn output_block(
         &self,
         comb: &OutputCombination,
         k0: usize,
@@ -348,7 +348,7 @@ impl Frf {
 
 /// An [`OutputRow`] prepared for one [`Frf`] ([`Frf::combination`]).
 #[derive(Debug, Clone)]
-pub struct OutputCombination {
+pub(crate) struct OutputCombination {
     /// `(DoF, dq, dv, da)` of each DoF the row touches.
     used: Vec<(usize, f64, f64, f64)>,
     /// `(du, du_dot)` when the row has a direct road term.

@@ -328,8 +328,9 @@ pub struct SpectralKernel {
 pub enum KernelRow<'a> {
     /// The coefficients of a quantity's FRF.
     Frf(&'a OutputFrf),
-    /// The coefficients of a response quantity of a system's FRF, evaluated frequency by
-    /// frequency ([`Frf::output_block`]) without storing the quantity's FRF.
+    /// The coefficients of a response quantity of a system's FRF, its FRF row evaluated a
+    /// block of frequencies at a time and never stored whole (cheaper than [`Frf::output`]
+    /// followed by [`KernelRow::Frf`], with the same values).
     Response {
         /// The system's FRF.
         frf: &'a Frf,

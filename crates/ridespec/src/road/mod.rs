@@ -1,7 +1,7 @@
 //! Road input (SPEC §5): track spectra, the spatial band, left/right coherence.
 //!
 //! A road is two parallel tracks, right and left. [`RoadSpectrum`] gives, at spatial frequency
-//! n [cycles/m], the one-sided spatial auto-spectra `Gd_RR(n)`, `Gd_LL(n)` [m³] and the complex
+//! n [cycles/m], the one-sided spatial auto-spectra `Gd_RR(n)`, `Gd_LL(n)` \[m³\] and the complex
 //! cross-spectrum `Gd_LR(n) = ρ(n)·√(Gd_LL·Gd_RR)`, with `Gd_LR ∝ E[L·R*]` (SPEC §1). At speed v
 //! the temporal spectra are `G(f) = Gd(f/v)/v`.
 
@@ -138,7 +138,7 @@ impl RoadSpectrum {
         }
     }
 
-    /// Temporal spectra [m²/Hz] at frequency f [Hz] and speed v [m/s]: `G(f) = Gd(f/v)/v`.
+    /// Temporal spectra \[m²/Hz\] at frequency f \[Hz\] and speed v \[m/s\]: `G(f) = Gd(f/v)/v`.
     pub fn temporal(&self, f_hz: f64, speed_mps: f64) -> TwoTrackSpectra {
         self.spatial(f_hz / speed_mps).scaled(1.0 / speed_mps)
     }

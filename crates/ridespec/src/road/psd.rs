@@ -1,6 +1,6 @@
 //! Track spatial PSDs: ISO 8608 classes, power laws, tables.
 //!
-//! All in the cycles/m form `Gd(n)` [m³], one-sided. The angular form `Φ(Ω) = Gd(n)/2π`,
+//! All in the cycles/m form `Gd(n)` \[m³\], one-sided. The angular form `Φ(Ω) = Gd(n)/2π`,
 //! Ω = 2πn rad/m, is accepted by [`TrackPsd::power_law_angular`].
 
 use crate::error::{self, Error, Result};
