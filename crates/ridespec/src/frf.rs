@@ -122,28 +122,24 @@ pub struct Frf {
     freqs_hz: Vec<f64>,
     n_dofs: usize,
     n_inputs: usize,
-    /// `Re H[i][j](f_k)` at `(i·n_inputs + j)·n_freqs + k`: each entry's values over the grid
-    /// are contiguous, so that combining entries runs along the frequencies.
-    re: Vec<f64>,
-    /// `Im H[i][j](f_k)`, laid out like `re`.
-    im: Vec<f64>,
+    /// `Re H[i][j](f_k)` at `(i·n_inputs + j)·n_freqs + k`, then `Im H[i][j](f_k)` at the same
+    /// place in the second half: each entry's values over the grid are contiguous, so that
+    /// combining entries runs along the frequencies. One allocation, reused as a whole
+    /// ([`Frf::into_buffer`]).
+    h: Vec<f64>,
 }
 
 impl Frf {
     /// Computes `H(f) = (K − ω²M + jωC)⁻¹ (F_k + jω F_c)` on the grid, one complex LU per
     /// frequency with reused scratch.
     pub fn compute(model: &LinearModel, grid: &FrequencyGrid) -> Result<Self> {
-        Self::compute_in(model, grid, (Vec::new(), Vec::new()))
+        Self::compute_in(model, grid, Vec::new())
     }
 
-    /// [`Frf::compute`] into the allocations of `buffers` (their contents are discarded): a
-    /// sweep over many vehicles reuses them ([`Frf::into_buffers`]) instead of faulting in
-    /// fresh pages for every vehicle.
-    pub fn compute_in(
-        model: &LinearModel,
-        grid: &FrequencyGrid,
-        buffers: (Vec<f64>, Vec<f64>),
-    ) -> Result<Self> {
+    /// [`Frf::compute`] into the allocation of `buffer` (its contents are discarded): a sweep
+    /// over many vehicles reuses it ([`Frf::into_buffer`]) instead of faulting in fresh pages
+    /// for every vehicle.
+    pub fn compute_in(model: &LinearModel, grid: &FrequencyGrid, buffer: Vec<f64>) -> Result<Self> {
         let (n, m) = (model.n_dofs(), model.n_inputs());
         let nf = grid.len();
         let mut solver = DynamicStiffnessSolver::new(
@@ -158,11 +154,10 @@ impl Frf {
         const BLOCK: usize = 64;
         let e = n * m;
         let mut block = vec![C64::new(0.0, 0.0); BLOCK * e];
-        let (mut re, mut im) = buffers;
-        for v in [&mut re, &mut im] {
-            v.clear();
-            v.resize(nf * e, 0.0);
-        }
+        let mut h = buffer;
+        h.clear();
+        h.resize(2 * nf * e, 0.0);
+        let (re, im) = h.split_at_mut(nf * e);
         for (b, freqs) in grid.freqs_hz().chunks(BLOCK).enumerate() {
             let k0 = b * BLOCK;
             for (f, x) in freqs.iter().zip(block.chunks_exact_mut(e)) {
@@ -183,14 +178,18 @@ impl Frf {
             freqs_hz: grid.freqs_hz().to_vec(),
             n_dofs: n,
             n_inputs: m,
-            re,
-            im,
+            h,
         })
     }
 
     /// The storage of `H`, for reuse by [`Frf::compute_in`].
-    pub fn into_buffers(self) -> (Vec<f64>, Vec<f64>) {
-        (self.re, self.im)
+    pub fn into_buffer(self) -> Vec<f64> {
+        self.h
+    }
+
+    /// `Re H` and `Im H`, each `[entry][k]`.
+    fn parts(&self) -> (&[f64], &[f64]) {
+        self.h.split_at(self.h.len() / 2)
     }
 
     /// The grid frequencies, Hz.
@@ -211,8 +210,9 @@ impl Frf {
     /// `H` at grid index `k`, row-major `n_dofs × n_inputs`.
     pub fn at(&self, k: usize) -> Vec<C64> {
         let nf = self.freqs_hz.len();
+        let (re, im) = self.parts();
         (0..self.n_dofs * self.n_inputs)
-            .map(|e| C64::new(self.re[e * nf + k], self.im[e * nf + k]))
+            .map(|e| C64::new(re[e * nf + k], im[e * nf + k]))
             .collect()
     }
 
@@ -313,7 +313,8 @@ impl Frf {
                 }
                 for j in 0..m {
                     let e = (i * m + j) * nf + k;
-                    let (xr, xi) = (&self.re[e..e + l], &self.im[e..e + l]);
+                    let (hr, hi) = self.parts();
+                    let (xr, xi) = (&hr[e..e + l], &hi[e..e + l]);
                     let yr = &mut re[j * ld + c0..j * ld + c0 + l];
                     let yi = &mut im[j * ld + c0..j * ld + c0 + l];
                     let terms = yr

@@ -492,7 +492,7 @@ impl Study {
                 }
                 let quantities = self.quantities(&car, &static_q)?;
                 let modal = modal_analysis(&model)?;
-                let frf = Frf::compute_in(&model, &grid, FRF_BUFFERS.with(|b| b.take()))?;
+                let frf = Frf::compute_in(&model, &grid, FRF_BUFFER.with(|b| b.take()))?;
                 let plan = RowPlan::new(&quantities, &comfort_rows, &comfort_factors, &omega)?;
                 let kernel_rows: Vec<KernelRow> = plan
                     .rows
@@ -558,8 +558,8 @@ impl Study {
                     .collect();
                 let buffer = kernel.into_buffer();
                 COEFFICIENTS.with(|c| c.set(buffer));
-                let frf_buffers = frf.into_buffers();
-                FRF_BUFFERS.with(|b| b.set(frf_buffers));
+                let frf_buffer = frf.into_buffer();
+                FRF_BUFFER.with(|b| b.set(frf_buffer));
                 let n = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
                 progress(n);
                 Ok(CaseResult {
@@ -613,8 +613,7 @@ thread_local! {
     /// pages instead of faulting in fresh ones.
     static COEFFICIENTS: std::cell::Cell<Vec<f64>> = const { std::cell::Cell::new(Vec::new()) };
     /// The storage of the thread's last case's FRF (about 0.9 MB), kept for the same reason.
-    static FRF_BUFFERS: std::cell::Cell<(Vec<f64>, Vec<f64>)> =
-        const { std::cell::Cell::new((Vec::new(), Vec::new())) };
+    static FRF_BUFFER: std::cell::Cell<Vec<f64>> = const { std::cell::Cell::new(Vec::new()) };
 }
 
 /// How each kernel row of a case is made. Rows whose FRF is a fixed multiple `s·(jω)^p` of an
