@@ -3,7 +3,11 @@
 //!
 //! Per case the vehicle is built, its static equilibrium and modes found, and its FRF computed
 //! once on the grid. The road's speed-dependent input factors are computed once per speed and
-//! shared by every case. Each (case, speed) then costs one pass over the grid per quantity.
+//! shared by every case. A quantity whose FRF is a fixed multiple of another's (a velocity or
+//! an acceleration of a displacement, a tyre force of a tyre deflection) reuses that row's
+//! quadratic form; the mean squares of every quantity at every speed are then one blocked
+//! matrix product per case. The PSDs kept at the report speeds are stored compactly
+//! ([`SpeedPsds`]).
 
 use crate::comfort::{self, Axis, ComfortCategory, Location};
 use crate::conventions::{Corner, GRAVITY};
@@ -704,8 +708,8 @@ impl RowPlan {
 }
 
 impl RowPlan {
-    /// The statistics of each quantity at one speed from its PSD `per_q[i]`, zero outside
-    /// `support`. A quantity that is `s²ω^{2p}` times a base takes its moments from the base's:
+    /// The statistics of each quantity at one speed from its PSD in `psds` (zero outside the
+    /// road's band). A quantity that is `s²ω^{2p}` times a base takes its moments from the base's:
     /// `m_n = s²(2π)^{2p}·M_{n+2p}` (one pass over each base instead of one per quantity).
     fn stats(
         &self,
