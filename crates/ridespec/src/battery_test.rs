@@ -86,10 +86,8 @@ impl TestProfile {
                 ));
             }
             let value = |s: &str, what: &str| -> Result<f64> {
-                let v: f64 = s
-                    .parse()
-                    .map_err(|_| Error::parse(n, format!("{what}: `{s}` is not a number")))?;
-                if v.is_finite() && v > 0.0 {
+                let v = crate::error::parse_number(s, n, what)?;
+                if v > 0.0 {
                     Ok(v)
                 } else {
                     Err(Error::parse(n, format!("{what} must be positive, got {s}")))

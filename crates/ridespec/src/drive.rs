@@ -120,21 +120,8 @@ impl SpeedProfile {
                     ),
                 ));
             }
-            let num = |s: &str, what: &str| -> Result<f64> {
-                let v: f64 = s
-                    .parse()
-                    .map_err(|_| Error::parse(ln, format!("{what} `{s}` is not a number")))?;
-                if v.is_finite() {
-                    Ok(v)
-                } else {
-                    Err(Error::parse(
-                        ln,
-                        format!("{what} must be finite, got `{s}`"),
-                    ))
-                }
-            };
-            let x = num(fields[0], axis)?;
-            let v = num(fields[1], "speed_mps")?;
+            let x = error::parse_number(fields[0], ln, axis)?;
+            let v = error::parse_number(fields[1], ln, "speed_mps")?;
             if v < 0.0 {
                 return Err(Error::parse(
                     ln,

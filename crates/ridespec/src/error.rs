@@ -75,6 +75,31 @@ impl Error {
     }
 }
 
+/// At most 40 characters of `s`, for messages about arbitrary input.
+pub(crate) fn shorten(s: &str) -> String {
+    let mut out: String = s.chars().take(40).collect();
+    if s.chars().nth(40).is_some() {
+        out.push('…');
+    }
+    out
+}
+
+/// A finite number read from text, or a parse error at `line` naming `what` (a column, a
+/// keyword) and quoting the token: the one number reader of every text format.
+pub(crate) fn parse_number(tok: &str, line: usize, what: &str) -> Result<f64> {
+    match tok.parse::<f64>() {
+        Ok(v) if v.is_finite() => Ok(v),
+        Ok(_) => Err(Error::parse(
+            line,
+            format!("`{}` in {what} is not a finite number", shorten(tok)),
+        )),
+        Err(_) => Err(Error::parse(
+            line,
+            format!("`{}` in {what} is not a number", shorten(tok)),
+        )),
+    }
+}
+
 /// Checks that `value` is finite.
 pub fn finite(key: &str, value: f64) -> Result<f64> {
     if value.is_finite() {

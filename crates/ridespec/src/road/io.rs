@@ -65,7 +65,7 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use crate::error::{Error, Result};
+use crate::error::{parse_number, shorten, Error, Result};
 use crate::road::profile::Profile;
 
 /// Tolerance on CSV distances, relative to dx: row i must be within `1e-6·dx` of `d₀ + i·dx`.
@@ -960,30 +960,6 @@ impl<'a> Iterator for Tokens<'a> {
 
 fn strip_bom(text: &str) -> &str {
     text.strip_prefix('\u{feff}').unwrap_or(text)
-}
-
-/// At most 40 characters of `s`, for messages about arbitrary input.
-fn shorten(s: &str) -> String {
-    let mut out: String = s.chars().take(40).collect();
-    if s.chars().nth(40).is_some() {
-        out.push('…');
-    }
-    out
-}
-
-/// A finite number, or a parse error naming `what`.
-fn parse_number(tok: &str, line: usize, what: &str) -> Result<f64> {
-    match tok.parse::<f64>() {
-        Ok(v) if v.is_finite() => Ok(v),
-        Ok(_) => Err(Error::parse(
-            line,
-            format!("`{}` in {what} is not a finite number", shorten(tok)),
-        )),
-        Err(_) => Err(Error::parse(
-            line,
-            format!("`{}` in {what} is not a number", shorten(tok)),
-        )),
-    }
 }
 
 /// A finite number in ERD data column `col` (1-based).
