@@ -502,11 +502,7 @@ impl Study {
                     .rows
                     .iter()
                     .map(|r| match r {
-                        PlannedRow::Scaled {
-                            of,
-                            derivative: Some((s2, 0)),
-                            ..
-                        } => KernelRow::Multiple {
+                        PlannedRow::Multiple { of, s2 } => KernelRow::Multiple {
                             of: *of,
                             scale: *s2,
                         },
@@ -632,12 +628,34 @@ struct RowPlan {
 
 enum PlannedRow {
     Base(OutputRow),
-    /// `factors` times row `of`; `derivative` is `(s², p)` when the factors are `s²ω^{2p}`.
+    /// `s²` times row `of` at every frequency (p = 0: a tyre force or load ratio of the tyre
+    /// deflection): it needs no factors.
+    Multiple {
+        of: usize,
+        s2: f64,
+    },
+    /// `factors` times row `of`; `derivative` is `(s², p)` when the factors are `s²ω^{2p}`
+    /// (p ≥ 1), `None` for a frequency weighting.
     Scaled {
         of: usize,
         factors: std::sync::Arc<[f64]>,
         derivative: Option<(f64, u32)>,
     },
+}
+
+impl PlannedRow {
+    /// `(of, s², p)` when this row's FRF is `s·(jω)^p` times row `of`'s.
+    fn derivative(&self) -> Option<(usize, f64, u32)> {
+        match *self {
+            PlannedRow::Multiple { of, s2 } => Some((of, s2, 0)),
+            PlannedRow::Scaled {
+                of,
+                derivative: Some((s2, p)),
+                ..
+            } => Some((of, s2, p)),
+            _ => None,
+        }
+    }
 }
 
 impl RowPlan {
@@ -672,18 +690,14 @@ impl RowPlan {
             }
         };
         for q in quantities {
-            if let (of, Some(d)) = place(q, &mut rows) {
-                // A constant multiple (p = 0) needs no factors: it becomes KernelRow::Multiple.
-                let factors = if d.1 == 0 {
-                    Vec::new().into()
-                } else {
-                    factors_of(d).into()
-                };
-                rows.push(PlannedRow::Scaled {
+            match place(q, &mut rows) {
+                (of, Some((s2, 0))) => rows.push(PlannedRow::Multiple { of, s2 }),
+                (of, Some(d)) => rows.push(PlannedRow::Scaled {
                     of,
-                    factors,
+                    factors: factors_of(d).into(),
                     derivative: Some(d),
-                });
+                }),
+                (_, None) => {}
             }
         }
         let mut weighted = Vec::new();
@@ -723,14 +737,9 @@ impl RowPlan {
         // The highest moment each base needs: 4 + 2p over the rows derived from it.
         let mut order = vec![None::<u32>; quantities.len()];
         for row in &self.rows[..quantities.len()] {
-            if let PlannedRow::Scaled {
-                of,
-                derivative: Some((_, p)),
-                ..
-            } = row
-            {
-                if *of < order.len() {
-                    order[*of] = Some(order[*of].unwrap_or(4).max(4 + 2 * p));
+            if let Some((of, _, p)) = row.derivative() {
+                if of < order.len() {
+                    order[of] = Some(order[of].unwrap_or(4).max(4 + 2 * p));
                 }
             }
         }
@@ -750,17 +759,10 @@ impl RowPlan {
             .iter()
             .enumerate()
             .map(|(i, q)| {
-                let spectral = match (&self.rows[i], &moments[i]) {
-                    (
-                        PlannedRow::Scaled {
-                            of,
-                            derivative: Some((s2, p)),
-                            ..
-                        },
-                        _,
-                    ) if moments.get(*of).is_some_and(Option::is_some) => {
-                        let m = moments[*of].as_deref().unwrap_or(&[]);
-                        let c = s2 * two_pi.powi(2 * *p as i32);
+                let spectral = match (self.rows[i].derivative(), &moments[i]) {
+                    (Some((of, s2, p)), _) if moments.get(of).is_some_and(Option::is_some) => {
+                        let m = moments[of].as_deref().unwrap_or(&[]);
+                        let c = s2 * two_pi.powi(2 * p as i32);
                         let at = |n: u32| c * m.get((n + 2 * p) as usize).copied().unwrap_or(0.0);
                         SpectralStats::from_moments(at(0), at(1), at(2), at(4))
                     }
@@ -796,11 +798,7 @@ impl RowPlan {
             .enumerate()
             .map(|(i, r)| match r {
                 PlannedRow::Base(_) => PsdRow::Stored(kernel.psd_on_band(road, i)),
-                PlannedRow::Scaled {
-                    of,
-                    derivative: Some((s2, 0)),
-                    ..
-                } => PsdRow::Derived {
+                PlannedRow::Multiple { of, s2 } => PsdRow::Derived {
                     of: *of,
                     scale: *s2,
                     factors: None,
