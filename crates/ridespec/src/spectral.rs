@@ -479,53 +479,8 @@ impl SpectralKernel {
         debug_assert_eq!(psd.len(), self.n_freqs);
         debug_assert_eq!(road.stride, self.stride);
         psd.fill(0.0);
-        self.psd_on_support(road, o, psd);
-    }
-
-    /// [`Self::psd`] on the road's support only (the rest of `psd` is left as it is).
-    fn psd_on_support(&self, road: &InputSpectra, o: usize, psd: &mut [f64]) {
         let (k0, k1) = road.support;
-        let s = self.stride.max(1);
-        let r = k0 * s..k1 * s;
-        let (row, scale) = self.row(o);
-        for ((g, c), q) in psd[k0..k1]
-            .iter_mut()
-            .zip(row[r.clone()].chunks_exact(s))
-            .zip(road.q[r].chunks_exact(s))
-        {
-            *g = scale * slot_dot(c, q);
-        }
-    }
-
-    /// Response PSDs of the first `rows.len()` outputs on the grid, `[output][frequency]`,
-    /// given the rows the kernel was built from ([`Self::from_rows`]). A scaled row's PSD is its
-    /// factors times its base row's, one multiplication per frequency.
-    pub fn psds(&self, road: &InputSpectra, rows: &[KernelRow]) -> Vec<Vec<f64>> {
-        let n = rows.len().min(self.n_outputs);
-        let (k0, k1) = road.support;
-        let s = self.stride.max(1);
-        let mut out: Vec<Vec<f64>> = Vec::with_capacity(n);
-        for o in 0..n {
-            // Built in one pass (zeros outside the support), no zeroing first.
-            let mut g = Vec::with_capacity(self.n_freqs);
-            g.resize(k0, 0.0);
-            match rows[o] {
-                KernelRow::Scaled { of, factors } if of < o && factors.len() >= k1 => {
-                    extend_products(&mut g, &out[of][k0..k1], &factors[k0..k1]);
-                }
-                KernelRow::Multiple { of, scale } if of < o => {
-                    extend_scaled(&mut g, &out[of][k0..k1], scale);
-                }
-                _ => {
-                    let r = k0 * s..k1 * s;
-                    let (row, scale) = self.row(o);
-                    extend_slot_dots(&mut g, &row[r.clone()], &road.q[r], s, scale);
-                }
-            }
-            g.resize(self.n_freqs, 0.0);
-            out.push(g);
-        }
-        out
+        psd[k0..k1].copy_from_slice(&self.psd_on_band(road, o));
     }
 
     /// Response PSD of output `o` on the road's band only ([`InputSpectra::support`]); it is
@@ -760,36 +715,10 @@ impl SpeedSweep {
     }
 }
 
-/// Values per block of the `extend_*` loops: computed into a stack buffer by a loop the
+/// Values per block of `extend_slot_dots`: computed into a stack buffer by a loop the
 /// compiler vectorises, then appended (a `Vec::extend` over an iterator would run in the
 /// allocator's generic code, compiled for baseline x86-64 only).
 const EXTEND_BLOCK: usize = 64;
-
-multiversion! {
-/// Appends `a[k]·b[k]` to `g`.
-fn extend_products(g: &mut Vec<f64>, a: &[f64], b: &[f64]) {
-    let mut buf = [0.0; EXTEND_BLOCK];
-    for (a, b) in a.chunks(EXTEND_BLOCK).zip(b.chunks(EXTEND_BLOCK)) {
-        for ((d, a), b) in buf.iter_mut().zip(a).zip(b) {
-            *d = a * b;
-        }
-        g.extend_from_slice(&buf[..a.len().min(b.len())]);
-    }
-}
-}
-
-multiversion! {
-/// Appends `s·a[k]` to `g`.
-fn extend_scaled(g: &mut Vec<f64>, a: &[f64], s: f64) {
-    let mut buf = [0.0; EXTEND_BLOCK];
-    for a in a.chunks(EXTEND_BLOCK) {
-        for (d, a) in buf.iter_mut().zip(a) {
-            *d = a * s;
-        }
-        g.extend_from_slice(&buf[..a.len()]);
-    }
-}
-}
 
 multiversion! {
 /// Appends `scale·G_y(f_k)` to `g` for the slots of `row` and `q` (`stride` values per
