@@ -29,6 +29,7 @@ pub mod battery_test;
 pub mod comfort;
 pub mod conventions;
 mod cpu;
+#[path = "sim/drive.rs"]
 pub mod drive;
 pub mod error;
 pub mod linalg;
