@@ -13,12 +13,12 @@ use crate::figures::simulate as sim_figs;
 use crate::output::{self, num, AtomicStream, OutDir};
 use crate::road_cmd::{self, Channels};
 use crate::table::Table;
-use ridespec::drive::{
-    Drive, QuasiStationary, RoadSampler, RunningRms, SpeedProfile, Stop, TimeStats,
-};
 use ridespec::model::full_car::outputs;
 use ridespec::road::synth::{self, SynthesisOptions};
 use ridespec::road::{Coherence, IsoClass, Profile, RoadSpectrum, TrackPsd, DEFAULT_BAND_CPM};
+use ridespec::sim::{
+    Drive, QuasiStationary, RoadSampler, RunningRms, SpeedProfile, Stop, TimeStats,
+};
 use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::time::Instant;
@@ -264,7 +264,7 @@ pub(crate) fn run(a: &SimulateArgs) -> Result<(), UserError> {
     let (v_lo, v_hi) = speed.speed_range();
     let h = match a.step_s {
         Some(h) => positive("--step-s", h)?,
-        None => ridespec::time::default_step(&model, profile.dx_m, v_hi)?,
+        None => ridespec::sim::default_step(&model, profile.dx_m, v_hi)?,
     };
     let steps = (duration / h).ceil();
     if steps > 1e11 {
@@ -288,7 +288,7 @@ pub(crate) fn run(a: &SimulateArgs) -> Result<(), UserError> {
     // Spectral estimates: at the constant speed, or tabulated over the profile's speeds.
     let spectral: Option<Vec<f64>> = match (&speed, &road_spectrum) {
         (SpeedProfile::Constant(v), Some(road)) if *v >= QS_MIN_SPEED => Some(
-            ridespec::drive::spectral_rms(&car, a.vehicle.formulation, road, &points, &[*v])?
+            ridespec::sim::spectral_rms(&car, a.vehicle.formulation, road, &points, &[*v])?
                 .swap_remove(0),
         ),
         _ => None,
@@ -676,7 +676,7 @@ fn split_unit(name: &str, unit: &str) -> (String, String) {
 #[allow(clippy::too_many_arguments)]
 fn summary(
     rows: &[ridespec::model::OutputRow],
-    st: &[ridespec::drive::QuantityTimeStats],
+    st: &[ridespec::sim::QuantityTimeStats],
     spectral: Option<&[f64]>,
     speed: &SpeedProfile,
     h: f64,

@@ -7,7 +7,7 @@
 
 use ridespec::model::full_car::outputs;
 use ridespec::model::{Formulation, FullCar, LinearModel, OutputRow};
-use ridespec::time::Simulator;
+use ridespec::sim::Simulator;
 
 fn main() {
     divan::main();

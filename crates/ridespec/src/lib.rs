@@ -29,13 +29,11 @@ pub mod battery_test;
 pub mod comfort;
 pub mod conventions;
 mod cpu;
-#[path = "sim/drive.rs"]
-pub mod drive;
 pub mod error;
 pub mod linalg;
 pub mod model;
+pub mod sim;
 pub mod statics;
-pub mod time;
 
 pub use error::{Error, Result};
 pub use linalg::{Matrix, C64};

@@ -1,5 +1,5 @@
 //! Driving the model over a two-track profile at a constant or changing speed (the time-domain
-//! capability of issue 6), built on the exact simulator of [`crate::time`].
+//! capability of issue 6), built on the exact simulator of [`super::Simulator`].
 //!
 //! # Kinematics
 //!
@@ -29,7 +29,7 @@
 //!
 //! # Accuracy of the first-order hold
 //!
-//! At a constant speed with a step that divides `dx/v` ([`crate::time::default_step`]) every
+//! At a constant speed with a step that divides `dx/v` ([`super::default_step`]) every
 //! road sample falls on a step and the linearly interpolated road is exactly piecewise linear
 //! in time: the simulation is exact. At a changing speed with a constant step, the road between
 //! two steps is no longer linear in time (its samples are passed at uneven times); the hold
@@ -43,11 +43,11 @@
 //! a car placed gently on the road where it starts, so the first seconds carry no transient from
 //! dropping it onto the road.
 
+use super::Simulator;
 use crate::conventions::Track;
 use crate::error::{self, Error, Result};
 use crate::model::{LinearModel, OutputRow};
 use crate::road::Profile;
-use crate::time::Simulator;
 
 /// The vehicle's speed over a run.
 #[derive(Debug, Clone, PartialEq)]

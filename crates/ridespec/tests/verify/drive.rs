@@ -6,12 +6,12 @@
 //!
 //! Test names start with `time_` (`cargo test -p ridespec --test verify time_`).
 
-use ridespec::drive::{Drive, QuasiStationary, RoadSampler, RunningRms, SpeedProfile, Stop};
 use ridespec::model::full_car::outputs;
 use ridespec::model::{Formulation, FullCar, LinearModel, OutputRow};
 use ridespec::road::synth::{self, Realisation, SynthesisOptions};
 use ridespec::road::{Profile, RoadSpectrum};
-use ridespec::time::{default_step, Simulator};
+use ridespec::sim::{default_step, Simulator};
+use ridespec::sim::{Drive, QuasiStationary, RoadSampler, RunningRms, SpeedProfile, Stop};
 use std::f64::consts::PI;
 
 fn catalogue(car: &FullCar, model: &LinearModel) -> Vec<OutputRow> {
@@ -290,7 +290,7 @@ fn time_constant_speed_run_reproduces_spectral_rms_within_2_percent() {
             true
         })
         .unwrap();
-    let spectral = ridespec::drive::spectral_rms(
+    let spectral = ridespec::sim::spectral_rms(
         &car,
         Formulation::Consistent,
         &road,

@@ -10,9 +10,9 @@ use ridespec::frf::{FrequencyGrid, Frf};
 use ridespec::linalg::C64;
 use ridespec::model::full_car::outputs;
 use ridespec::model::{Formulation, FullCar, OutputRow};
+use ridespec::sim::Simulator;
 use ridespec::statics::static_equilibrium;
 use ridespec::study::{PsdSpeeds, Study, StudyResult};
-use ridespec::time::Simulator;
 use std::f64::consts::PI;
 
 /// Trapezoidal weights over the whole grid, written out here.

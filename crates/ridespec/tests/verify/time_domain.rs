@@ -6,7 +6,7 @@ use crate::multisine;
 use ridespec::frf::{FrequencyGrid, Frf};
 use ridespec::linalg::C64;
 use ridespec::model::{Formulation, FullCar, OutputRow};
-use ridespec::time::Simulator;
+use ridespec::sim::Simulator;
 use std::f64::consts::PI;
 
 /// Outputs compared: heave, roll, pitch and the four wheel hops.

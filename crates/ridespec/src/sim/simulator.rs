@@ -1,63 +1,7 @@
-//! Exact time-domain simulation of the linear model (SPEC §8: the time-domain checks of the FRF
-//! and of the spectral RMS run on this).
+//! The stepping simulator: the discretised model and the output rows folded into one matrix
+//! product per step.
 //!
-//! # Equations
-//!
-//! The model is `M q̈ + C q̇ + K q = F_k u + F_c u̇ + W`. Everything here works in **deviation
-//! coordinates** `p = q − δ_st` measured from the static equilibrium `δ_st = K⁻¹ W`
-//! ([`crate::statics::static_equilibrium`]). Because `K δ_st = W`, the gravity load drops out:
-//!
-//! ```text
-//! M p̈ + C ṗ + K p = F_k u + F_c u̇
-//! ```
-//!
-//! so every displacement the simulator reports is a deviation from static equilibrium, exactly
-//! like the RMS values of the spectral engine (SPEC §6). Add `Dq·δ_st` (see [`static_outputs`])
-//! for values from the unloaded-spring configuration.
-//!
-//! ## Tyre damping without `u̇`
-//!
-//! The input-rate term `F_c u̇` would make the state equation depend on `u̇`. We absorb it into
-//! the velocity state, with `G = M⁻¹ F_c`:
-//!
-//! ```text
-//! x = [p; v],   v = ṗ − G u
-//! ṗ = v + G u
-//! v̇ = −M⁻¹K p − M⁻¹C v + M⁻¹(F_k − C G) u
-//! ```
-//!
-//! which is `ẋ = A x + B u` with
-//!
-//! ```text
-//! A = [[0, I], [−M⁻¹K, −M⁻¹C]],   B = [[G], [M⁻¹(F_k − C G)]].
-//! ```
-//!
-//! `A` is the usual first-order form (SPEC §3); only `B` changes. Without tyre damping `G = 0`,
-//! `v = ṗ` and `B = [0; M⁻¹F_k]`.
-//!
-//! ## Exact discretisation with a first-order hold
-//!
-//! Over a step `[t_k, t_k + h]` the input is taken linear between the samples `u_k`, `u_{k+1}`.
-//! For such an input the solution is exact:
-//!
-//! ```text
-//! x_{k+1} = Φ x_k + Γ0 u_k + Γ1 u_{k+1},   Φ = e^{A h}.
-//! ```
-//!
-//! All three blocks come out of one matrix exponential (Van Loan's block construction):
-//!
-//! ```text
-//!     ⎡ A h  B h  0 ⎤     ⎡ Φ  E12  E13 ⎤
-//! exp ⎢  0    0   I ⎥  =  ⎢ 0   I    I  ⎥ ,   Γ1 = E13,  Γ0 = E12 − E13,
-//!     ⎣  0    0   0 ⎦     ⎣ 0   0    I  ⎦
-//! ```
-//!
-//! because the augmented system `ẋ = A x + B u`, `u̇ = w/h`, `ẇ = 0` started from
-//! `(x_k, u_k, u_{k+1} − u_k)` carries exactly the linear input. A road profile sampled at `dx`
-//! and interpolated linearly *is* piecewise linear, so a step that divides `dx/v` (see
-//! [`default_step`]) simulates the sampled road with no discretisation error at all.
-//!
-//! ## Outputs
+//! # Outputs
 //!
 //! An [`OutputRow`] is `y = Dq q + Dv q̇ + Da q̈ + Du u + Du̇ u̇` with `q̇ = v + G u` and `q̈` from the
 //! equation of motion, `q̈ = −M⁻¹K p − M⁻¹C v + M⁻¹(F_k − C G) u + G u̇`. At sample `k` the input
@@ -71,7 +15,7 @@
 //!
 //! (`A21`, `A22`, `B2` the lower blocks of `A` and `B`).
 //!
-//! ## One product per step
+//! # One product per step
 //!
 //! With `O = [O_x | O_u]` the output matrix above (rows acting on `[x_{k+1}; u_k; u_{k+1}]`)
 //! and `x_{k+1} = T z'`, `z' = [x_k; u_k; u_{k+1}]`, the outputs at `k+1` are
@@ -81,156 +25,19 @@
 //! accumulators stay in two SIMD registers across the columns (and the padding is at most 7
 //! rows); on x86-64 CPUs with AVX2 and FMA (detected at run time) the same loop runs compiled
 //! for them. For the 7-DoF car with all 39 catalogue quantities that is 22 columns × 56 rows per
-//! step: 6–8 million steps per second on one core of the development machine, depending on its
-//! load (`cargo bench -p ridespec --bench simulate`).
+//! step.
 //!
-//! ## Driving it
+//! # Driving it
 //!
 //! [`Simulator::step`] takes one input sample, [`Simulator::step_many`] a slice of samples
 //! (row-major, for array front ends), [`Simulator::run`] any iterator of samples and yields the
-//! outputs; [`simulate`] collects whole series. [`crate::drive`] drives the model over a road
+//! outputs; [`simulate`] collects whole series. [`super::Drive`] drives the model over a road
 //! profile at a constant or changing speed.
 
+use super::StateSpace;
 use crate::error::{self, Error, Result};
-use crate::linalg::{self, Matrix};
+use crate::linalg::Matrix;
 use crate::model::{LinearModel, OutputRow};
-
-/// The continuous state-space form `ẋ = A x + B u` of a [`LinearModel`], in deviation coordinates
-/// with the tyre-damping state `x = [q − δ_st; q̇ − G u]`, `G = M⁻¹F_c` (see the module docs).
-#[derive(Debug, Clone, PartialEq)]
-pub struct StateSpace {
-    /// `A = [[0, I], [−M⁻¹K, −M⁻¹C]]`, `2n × 2n`.
-    pub a: Matrix,
-    /// `B = [[G], [M⁻¹(F_k − C G)]]`, `2n × m`.
-    pub b: Matrix,
-    /// `G = M⁻¹ F_c`, `n × m`: the velocity state is `v = q̇ − G u`, so `q̇ = v + G u`.
-    pub g: Matrix,
-}
-
-impl StateSpace {
-    /// Builds `A`, `B` and `G` from the model. Fails if the model is malformed or `M` singular.
-    pub fn new(model: &LinearModel) -> Result<StateSpace> {
-        model.check()?;
-        let n = model.n_dofs();
-        let m = model.n_inputs();
-        let m_inv = model.mass.inverse(
-            "the mass matrix M",
-            "every DoF needs a positive mass or inertia",
-        )?;
-        let mk = m_inv.matmul(&model.stiffness);
-        let mc = m_inv.matmul(&model.damping);
-        let g = m_inv.matmul(&model.input_damping);
-        // B2 = M⁻¹F_k − (M⁻¹C) G: the damper force C·G·u that the shifted velocity state leaves out.
-        let mfk = m_inv.matmul(&model.input_stiffness);
-        let mcg = mc.matmul(&g);
-        let a = Matrix::from_fn(2 * n, 2 * n, |i, j| match (i < n, j < n) {
-            (true, true) => 0.0,
-            (true, false) => f64::from(u8::from(j - n == i)),
-            (false, true) => -mk[(i - n, j)],
-            (false, false) => -mc[(i - n, j - n)],
-        });
-        let b = Matrix::from_fn(2 * n, m, |i, j| {
-            if i < n {
-                g[(i, j)]
-            } else {
-                mfk[(i - n, j)] - mcg[(i - n, j)]
-            }
-        });
-        Ok(StateSpace { a, b, g })
-    }
-
-    /// Number of DoFs n (the state has 2n entries).
-    pub fn n_dofs(&self) -> usize {
-        self.g.rows()
-    }
-
-    /// Number of inputs m.
-    pub fn n_inputs(&self) -> usize {
-        self.g.cols()
-    }
-
-    /// The exact first-order-hold discretisation for step `h` (s) (see the module docs).
-    pub fn discretise(&self, h: f64) -> Result<FohDiscretisation> {
-        let h = error::positive("time_step_s", h)?;
-        let n2 = self.a.rows();
-        let m = self.n_inputs();
-        let w = n2 + 2 * m;
-        // The augmented matrix [[A h, B h, 0], [0, 0, I], [0, 0, 0]].
-        let mut aug = vec![0.0; w * w];
-        for i in 0..n2 {
-            for j in 0..n2 {
-                aug[i * w + j] = self.a[(i, j)] * h;
-            }
-            for j in 0..m {
-                aug[i * w + n2 + j] = self.b[(i, j)] * h;
-            }
-        }
-        for j in 0..m {
-            aug[(n2 + j) * w + n2 + m + j] = 1.0;
-        }
-        let e = expm(&aug, w)?;
-        if e.iter().any(|v| !v.is_finite()) {
-            return Err(Error::invalid(
-                "time_step_s",
-                format!(
-                    "the step h = {h} s is too large for the discretisation to be representable"
-                ),
-            ));
-        }
-        let phi = Matrix::from_fn(n2, n2, |i, j| e[i * w + j]);
-        let gamma1 = Matrix::from_fn(n2, m, |i, j| e[i * w + n2 + m + j]);
-        let gamma0 = Matrix::from_fn(n2, m, |i, j| e[i * w + n2 + j] - e[i * w + n2 + m + j]);
-        Ok(FohDiscretisation {
-            h,
-            phi,
-            gamma0,
-            gamma1,
-        })
-    }
-}
-
-/// `x_{k+1} = Φ x_k + Γ0 u_k + Γ1 u_{k+1}`: exact for an input linear over each step.
-#[derive(Debug, Clone, PartialEq)]
-pub struct FohDiscretisation {
-    /// Step h, s.
-    pub h: f64,
-    /// `Φ = e^{A h}`, `2n × 2n`.
-    pub phi: Matrix,
-    /// Weight of the input at the start of the step, `2n × m`.
-    pub gamma0: Matrix,
-    /// Weight of the input at the end of the step, `2n × m`.
-    pub gamma1: Matrix,
-}
-
-/// A step size for simulating `model` on a road sampled every `dx_m` metres at `speed_m_s`.
-///
-/// Two limits, and the smaller wins:
-/// - dynamics: at least 20 steps per period of the fastest mode, `h ≤ 1/(20·f_max)` with
-///   `f_max = max|λ(A)|/2π` — the discretisation is exact for any h, but outputs sampled more
-///   coarsely would alias the wheel hop and make the input's piecewise-linear approximation coarse;
-/// - road: `h ≤ dx/v`, and `h = (dx/v)/N` for a whole number N, so the road samples fall exactly
-///   on steps. Interpolating the road linearly at the N − 1 intermediate steps then reproduces the
-///   piecewise-linear road exactly and the simulation has no discretisation error.
-pub fn default_step(model: &LinearModel, dx_m: f64, speed_m_s: f64) -> Result<f64> {
-    let dx = error::positive("dx_m", dx_m)?;
-    let v = error::positive("speed_m_s", speed_m_s)?;
-    let ss = StateSpace::new(model)?;
-    let (lambda, _) = linalg::eigen(&ss.a)?;
-    let omega_max = lambda.iter().fold(0.0_f64, |acc, l| acc.max(l.norm()));
-    let road = dx / v;
-    if !road.is_finite() || road <= 0.0 {
-        return Err(Error::invalid(
-            "dx_m",
-            format!("the sample interval dx/v = {dx}/{v} is not a usable time step"),
-        ));
-    }
-    if omega_max == 0.0 || !omega_max.is_finite() {
-        return Ok(road);
-    }
-    let dynamics = 2.0 * std::f64::consts::PI / (20.0 * omega_max);
-    let per_sample = (road / dynamics).ceil().max(1.0);
-    Ok(road / per_sample)
-}
 
 /// The output values `Dq·δ_st` that the static equilibrium adds to each row (`u = 0`).
 ///
@@ -737,233 +544,11 @@ fn check_row(row: &OutputRow, n: usize, m: usize) -> Result<()> {
     Ok(())
 }
 
-// ---------------------------------------------------------------------------------------------
-// Matrix exponential: scaling and squaring with Padé approximants (Higham 2005,
-// "The scaling and squaring method for the matrix exponential revisited", Algorithm 2.3).
-// ---------------------------------------------------------------------------------------------
-
-/// Padé coefficients b_0..b_m of degree 3, 5, 7, 9 and 13 (Higham 2005, §2).
-const PADE3: [f64; 4] = [120.0, 60.0, 12.0, 1.0];
-const PADE5: [f64; 6] = [30240.0, 15120.0, 3360.0, 420.0, 30.0, 1.0];
-const PADE7: [f64; 8] = [
-    17297280.0, 8648640.0, 1995840.0, 277200.0, 25200.0, 1512.0, 56.0, 1.0,
-];
-const PADE9: [f64; 10] = [
-    17643225600.0,
-    8821612800.0,
-    2075673600.0,
-    302702400.0,
-    30270240.0,
-    2162160.0,
-    110880.0,
-    3960.0,
-    90.0,
-    1.0,
-];
-const PADE13: [f64; 14] = [
-    64764752532480000.0,
-    32382376266240000.0,
-    7771770303897600.0,
-    1187353796428800.0,
-    129060195264000.0,
-    10559470521600.0,
-    670442572800.0,
-    33522128640.0,
-    1323241920.0,
-    40840800.0,
-    960960.0,
-    16380.0,
-    182.0,
-    1.0,
-];
-
-/// θ_m: the largest ‖A‖₁ for which the degree-m approximant has backward error ≤ 2⁻⁵³
-/// (Higham 2005, Table 2.3).
-const THETA: [(usize, f64); 4] = [
-    (3, 1.495585217958292e-2),
-    (5, 2.53939833006323e-1),
-    (7, 9.504178996162932e-1),
-    (9, 2.097847961257068e0),
-];
-const THETA13: f64 = 5.371920351148152e0;
-
-/// `e^A` for a square row-major `n × n` matrix.
-fn expm(a: &[f64], n: usize) -> Result<Vec<f64>> {
-    debug_assert_eq!(a.len(), n * n);
-    if a.iter().any(|v| !v.is_finite()) {
-        return Err(Error::invalid(
-            "matrix exponential",
-            "the matrix has a non-finite entry",
-        ));
-    }
-    let norm = norm1(a, n);
-    let ident = identity(n);
-    if n == 0 || norm == 0.0 {
-        return Ok(ident);
-    }
-    let a2 = matmul(a, a, n);
-    // Low degrees need no scaling; each is cheaper than the next (Higham's Algorithm 2.3).
-    for &(deg, theta) in &THETA {
-        if norm <= theta {
-            let coeffs: &[f64] = match deg {
-                3 => &PADE3,
-                5 => &PADE5,
-                7 => &PADE7,
-                _ => &PADE9,
-            };
-            // Even powers I, A², A⁴, ... up to A^{deg−1}.
-            let mut powers = vec![ident.clone(), a2.clone()];
-            while powers.len() < deg.div_ceil(2) {
-                let next = matmul(powers.last().expect("non-empty"), &a2, n);
-                powers.push(next);
-            }
-            let mut u_inner = vec![0.0; n * n];
-            let mut v = vec![0.0; n * n];
-            for (k, p) in powers.iter().enumerate() {
-                axpy(&mut u_inner, coeffs[2 * k + 1], p);
-                axpy(&mut v, coeffs[2 * k], p);
-            }
-            let u = matmul(a, &u_inner, n);
-            return pade_quotient(&u, &v, n);
-        }
-    }
-    // Degree 13 with scaling A ← A/2^s so that ‖A/2^s‖₁ ≤ θ13, then squaring s times.
-    let s = (norm / THETA13).log2().ceil().max(0.0);
-    if s > 1000.0 {
-        return Err(Error::invalid(
-            "matrix exponential",
-            format!("the matrix norm {norm:e} is too large"),
-        ));
-    }
-    let s = s as i32;
-    let scale = 2f64.powi(-s);
-    // Scaling by a power of two is exact, so A², A⁴, A⁶ scale exactly too.
-    let a1: Vec<f64> = a.iter().map(|v| v * scale).collect();
-    let a2: Vec<f64> = a2.iter().map(|v| v * scale * scale).collect();
-    let a4 = matmul(&a2, &a2, n);
-    let a6 = matmul(&a4, &a2, n);
-    let b = &PADE13;
-    // U = A [A6 (b13 A6 + b11 A4 + b9 A2) + b7 A6 + b5 A4 + b3 A2 + b1 I]
-    let mut t = vec![0.0; n * n];
-    axpy(&mut t, b[13], &a6);
-    axpy(&mut t, b[11], &a4);
-    axpy(&mut t, b[9], &a2);
-    let mut u_inner = matmul(&a6, &t, n);
-    axpy(&mut u_inner, b[7], &a6);
-    axpy(&mut u_inner, b[5], &a4);
-    axpy(&mut u_inner, b[3], &a2);
-    axpy(&mut u_inner, b[1], &ident);
-    let u = matmul(&a1, &u_inner, n);
-    // V = A6 (b12 A6 + b10 A4 + b8 A2) + b6 A6 + b4 A4 + b2 A2 + b0 I
-    let mut t = vec![0.0; n * n];
-    axpy(&mut t, b[12], &a6);
-    axpy(&mut t, b[10], &a4);
-    axpy(&mut t, b[8], &a2);
-    let mut v = matmul(&a6, &t, n);
-    axpy(&mut v, b[6], &a6);
-    axpy(&mut v, b[4], &a4);
-    axpy(&mut v, b[2], &a2);
-    axpy(&mut v, b[0], &ident);
-    let mut r = pade_quotient(&u, &v, n)?;
-    for _ in 0..s {
-        r = matmul(&r, &r, n);
-    }
-    Ok(r)
-}
-
-/// `r_m(A) = (V − U)⁻¹ (V + U)`.
-fn pade_quotient(u: &[f64], v: &[f64], n: usize) -> Result<Vec<f64>> {
-    let p: Vec<f64> = v.iter().zip(u).map(|(v, u)| v - u).collect();
-    let q: Vec<f64> = v.iter().zip(u).map(|(v, u)| v + u).collect();
-    solve_multi(p, q, n)
-}
-
-/// Solves `P X = Q` (`n × n`, row-major) by Gaussian elimination with partial pivoting.
-fn solve_multi(mut p: Vec<f64>, mut q: Vec<f64>, n: usize) -> Result<Vec<f64>> {
-    for col in 0..n {
-        let pivot = (col..n)
-            .max_by(|&i, &j| p[i * n + col].abs().total_cmp(&p[j * n + col].abs()))
-            .unwrap_or(col);
-        let pv = p[pivot * n + col];
-        if pv == 0.0 || !pv.is_finite() {
-            return Err(Error::Singular {
-                what: "the Padé denominator of the matrix exponential".into(),
-                hint: "the matrix is too large or not finite; try a smaller time step".into(),
-            });
-        }
-        if pivot != col {
-            for j in 0..n {
-                p.swap(pivot * n + j, col * n + j);
-                q.swap(pivot * n + j, col * n + j);
-            }
-        }
-        for i in col + 1..n {
-            let f = p[i * n + col] / pv;
-            if f == 0.0 {
-                continue;
-            }
-            for j in col..n {
-                p[i * n + j] -= f * p[col * n + j];
-            }
-            for j in 0..n {
-                q[i * n + j] -= f * q[col * n + j];
-            }
-        }
-    }
-    for col in (0..n).rev() {
-        let pv = p[col * n + col];
-        for j in 0..n {
-            let mut s = q[col * n + j];
-            for k in col + 1..n {
-                s -= p[col * n + k] * q[k * n + j];
-            }
-            q[col * n + j] = s / pv;
-        }
-    }
-    Ok(q)
-}
-
-fn identity(n: usize) -> Vec<f64> {
-    let mut m = vec![0.0; n * n];
-    for i in 0..n {
-        m[i * n + i] = 1.0;
-    }
-    m
-}
-
-fn norm1(a: &[f64], n: usize) -> f64 {
-    (0..n)
-        .map(|j| (0..n).map(|i| a[i * n + j].abs()).sum::<f64>())
-        .fold(0.0, f64::max)
-}
-
-fn matmul(a: &[f64], b: &[f64], n: usize) -> Vec<f64> {
-    let mut c = vec![0.0; n * n];
-    for i in 0..n {
-        for k in 0..n {
-            let aik = a[i * n + k];
-            if aik == 0.0 {
-                continue;
-            }
-            let (bk, ci) = (&b[k * n..(k + 1) * n], &mut c[i * n..(i + 1) * n]);
-            for (c, &b) in ci.iter_mut().zip(bk) {
-                *c += aik * b;
-            }
-        }
-    }
-    c
-}
-
-fn axpy(y: &mut [f64], alpha: f64, x: &[f64]) {
-    for (y, &x) in y.iter_mut().zip(x) {
-        *y += alpha * x;
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::model::{Formulation, FullCar, QuarterCar};
+    use crate::sim::default_step;
     use crate::C64;
     use std::f64::consts::PI;
 
@@ -1089,83 +674,6 @@ mod tests {
                 assert!(eq < 1e-10 && ev < 1e-10, "q {eq:e}, q̇ {ev:e}");
             }
         }
-    }
-
-    fn expm_of(m: &Matrix) -> Matrix {
-        let n = m.rows();
-        let e = expm(m.as_slice(), n).unwrap();
-        Matrix::from_fn(n, n, |i, j| e[i * n + j])
-    }
-
-    /// `exp([[0, w], [−w, 0]]) = [[cos w, sin w], [−sin w, cos w]]`, across every Padé degree
-    /// and many squarings. Tolerance 1e-15·max(1, w) absolute (rounding grows with the number of
-    /// squarings, about log2 w).
-    #[test]
-    fn expm_rotation_generator() {
-        for w in [1e-3, 0.1, 0.5, 1.5, 3.0, 10.0, 100.0] {
-            let a = Matrix::from_fn(2, 2, |i, j| [[0.0, w], [-w, 0.0]][i][j]);
-            let e = expm_of(&a);
-            let (s, c) = f64::sin_cos(w);
-            let exact = [c, s, -s, c];
-            let err = max_diff(e.as_slice(), &exact);
-            eprintln!("rotation w = {w}: error {err:.2e}");
-            assert!(err < 1e-15 * w.max(1.0) * 20.0, "w = {w}: {err:e}");
-        }
-    }
-
-    /// A diagonal matrix exponentiates entry by entry; relative tolerance 1e-13 per entry. The
-    /// tightest entry is e^{−30} ≈ 9e-14: three squarings amplify the Padé rounding of
-    /// e^{−3.75} (measured 3.5e-14 relative, i.e. 3e-27 absolute against ‖e^A‖ ≈ 55).
-    #[test]
-    fn expm_diagonal() {
-        let d = [-30.0, -2.5, -0.01, 0.0, 0.7, 4.0];
-        let a = Matrix::from_fn(6, 6, |i, j| if i == j { d[i] } else { 0.0 });
-        let e = expm_of(&a);
-        for i in 0..6 {
-            for j in 0..6 {
-                let exact = if i == j { d[i].exp() } else { 0.0 };
-                let err = (e[(i, j)] - exact).abs();
-                assert!(err <= 1e-13 * exact.abs().max(1e-300), "({i},{j}): {err:e}");
-            }
-        }
-    }
-
-    /// For nilpotent N (N³ = 0) the series stops: `e^N = I + N + N²/2`. Tested at small and large
-    /// norm (the latter needs scaling and squaring); relative tolerance 1e-13.
-    #[test]
-    fn expm_nilpotent() {
-        for scale in [1e-2, 1.0, 50.0] {
-            let n = Matrix::from_fn(3, 3, |i, j| match (i, j) {
-                (0, 1) => 2.0 * scale,
-                (0, 2) => -scale,
-                (1, 2) => 3.0 * scale,
-                _ => 0.0,
-            });
-            let n2 = n.matmul(&n);
-            let exact = Matrix::from_fn(3, 3, |i, j| {
-                f64::from(u8::from(i == j)) + n[(i, j)] + n2[(i, j)] / 2.0
-            });
-            let e = expm_of(&n);
-            let err = max_diff(e.as_slice(), exact.as_slice()) / exact.max_abs();
-            eprintln!("nilpotent scale {scale}: rel. error {err:.2e}");
-            assert!(err < 1e-13, "scale {scale}: {err:e}");
-        }
-    }
-
-    /// `e^A e^{−A} = I` for a random dense 14×14 of norm ~ 10 (Padé 13 with squaring).
-    /// Tolerance 1e-12·‖e^A‖·‖e^{−A}‖ (the conditioning of the product).
-    #[test]
-    fn expm_inverse_pair() {
-        let mut rng = Rng(42);
-        let entries: Vec<f64> = (0..14 * 14).map(|_| rng.sym()).collect();
-        let a = Matrix::from_fn(14, 14, |i, j| entries[i * 14 + j]);
-        let neg = Matrix::from_fn(14, 14, |i, j| -a[(i, j)]);
-        let (e, f) = (expm_of(&a), expm_of(&neg));
-        let prod = e.matmul(&f);
-        let err = max_diff(prod.as_slice(), Matrix::identity(14).as_slice());
-        let cond = e.max_abs() * f.max_abs() * 14.0;
-        eprintln!("e^A e^-A − I: {err:.2e} (scale {cond:.2e})");
-        assert!(err < 1e-12 * cond, "{err:e}");
     }
 
     /// Amplitude and phase of `y ≈ a sin ωt + b cos ωt` from samples spanning a whole number of
@@ -1405,21 +913,5 @@ mod tests {
         let empty: Vec<Vec<f64>> = Vec::new();
         let y = simulate(&model, 1e-3, &empty, &rows).unwrap();
         assert!(y.iter().all(|s| s.is_empty()));
-    }
-
-    /// `default_step` respects both limits and divides the road interval evenly.
-    #[test]
-    fn default_step_limits() {
-        let model = eccentric_car(0.0);
-        let ss = StateSpace::new(&model).unwrap();
-        let (lambda, _) = linalg::eigen(&ss.a).unwrap();
-        let f_max = lambda.iter().map(|l| l.norm()).fold(0.0, f64::max) / (2.0 * PI);
-        for (dx, v) in [(0.05, 1.0), (0.05, 30.0), (0.25, 10.0)] {
-            let h = default_step(&model, dx, v).unwrap();
-            assert!(h <= 1.0 / (20.0 * f_max) * (1.0 + 1e-12));
-            assert!(h <= dx / v * (1.0 + 1e-12));
-            let ratio = dx / v / h;
-            assert!((ratio - ratio.round()).abs() < 1e-9, "{ratio}");
-        }
     }
 }

@@ -1,0 +1,37 @@
+//! Exact time-domain simulation of the linear model, and driving it over a road profile.
+//!
+//! The model is `M q̈ + C q̇ + K q = F_k u + F_c u̇ + W`. Everything here works in deviation
+//! coordinates from the static equilibrium, so the outputs are comparable with the RMS values of
+//! the spectral engine. The pieces, each in its own file:
+//!
+//! ```text
+//! LinearModel ──► StateSpace  ẋ = A x + B u            (state_space.rs)
+//!                     │
+//!                     ▼
+//!              FohDiscretisation  Φ, Γ0, Γ1 = exp(…)   (discretise.rs, default_step)
+//!                     │
+//!                     ▼
+//!               Simulator: one product per step        (simulator.rs, simulate)
+//!                     │
+//! SpeedProfile ──► Kinematics ─┐                      (speed.rs)
+//! Profile ──► RoadSampler ─────┴─► Drive, DriveStep   (sampler.rs, drive.rs)
+//!                                        │
+//!                              TimeStats, RunningRms  (time_stats.rs)
+//! ```
+//!
+//! [`Simulator::step`] takes one input sample, [`Simulator::step_many`] a slice of samples,
+//! [`Simulator::run`] any iterator of samples; [`simulate`] collects whole series; [`Drive`]
+//! drives the model over a two-track profile at a constant or changing speed.
+
+mod discretise;
+mod drive;
+mod simulator;
+mod state_space;
+
+pub use discretise::{default_step, FohDiscretisation};
+pub use drive::{
+    spectral_rms, Drive, DriveStep, Kinematics, QuantityTimeStats, QuasiStationary, RoadSampler,
+    RunningRms, SpeedProfile, Stop, TimeStats,
+};
+pub use simulator::{simulate, static_outputs, Outputs, Simulator};
+pub use state_space::StateSpace;
