@@ -25,13 +25,16 @@
 
 mod discretise;
 mod drive;
+mod sampler;
 mod simulator;
+mod speed;
 mod state_space;
+mod time_stats;
 
 pub use discretise::{default_step, FohDiscretisation};
-pub use drive::{
-    spectral_rms, Drive, DriveStep, Kinematics, QuantityTimeStats, QuasiStationary, RoadSampler,
-    RunningRms, SpeedProfile, Stop, TimeStats,
-};
+pub use drive::{spectral_rms, Drive, DriveStep, QuasiStationary, Stop};
+pub use sampler::RoadSampler;
 pub use simulator::{simulate, static_outputs, Outputs, Simulator};
+pub use speed::{Kinematics, SpeedProfile};
 pub use state_space::StateSpace;
+pub use time_stats::{QuantityTimeStats, RunningRms, TimeStats};
