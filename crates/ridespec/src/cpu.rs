@@ -61,3 +61,32 @@ macro_rules! multiversion {
     };
 }
 pub(crate) use multiversion;
+
+/// Clears the upper halves of the vector registers when dropped (`vzeroupper`).
+///
+/// faer dispatches at run time to AVX2/AVX-512 kernels; after some of them the core is left in
+/// the "dirty upper" state, and then every legacy-SSE instruction, which is all of this crate's
+/// own code and libm as compiled for baseline x86-64, pays a merge penalty on the same thread.
+/// Every function of [`crate::linalg`] that calls faer holds one of these, so the state is clean
+/// again when it returns. Elsewhere it does nothing.
+pub(crate) struct SettleSimd;
+
+impl Drop for SettleSimd {
+    #[inline]
+    fn drop(&mut self) {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx") {
+            // SAFETY: the instruction exists on every CPU with AVX, checked just above. It zeroes
+            // bits 128 and up of ymm0–15 and nothing else; `clobber_abi("C")` tells the compiler
+            // that every caller-saved register (all vector registers on x86-64) may change, so no
+            // live value is kept in them across it.
+            unsafe {
+                std::arch::asm!(
+                    "vzeroupper",
+                    clobber_abi("C"),
+                    options(nomem, nostack, preserves_flags)
+                );
+            }
+        }
+    }
+}

@@ -30,7 +30,7 @@ pub mod comfort;
 pub mod conventions;
 mod cpu;
 pub mod error;
-pub mod linalg;
+pub(crate) mod linalg;
 pub mod model;
 pub mod sim;
 pub mod statics;

@@ -4,11 +4,11 @@
 
 use crate::SplitMix;
 use ridespec::frf::{FrequencyGrid, Frf};
-use ridespec::linalg::C64;
 use ridespec::model::{Formulation, LinearModel, OutputRow};
 use ridespec::road::{Coherence, TrackPsd, TwoTrackSpectra};
 use ridespec::sim::Simulator;
 use ridespec::spectral::{InputMatrix, InputSpectra, SpectralKernel};
+use ridespec::C64;
 use std::f64::consts::PI;
 
 /// A two-track multi-sine road: harmonics at f_k = k·Δf (temporal, at speed v), amplitudes from

@@ -7,12 +7,12 @@ use crate::multisine;
 use ridespec::comfort::Weighting;
 use ridespec::conventions::Corner;
 use ridespec::frf::{FrequencyGrid, Frf};
-use ridespec::linalg::C64;
 use ridespec::model::full_car::outputs;
 use ridespec::model::{Formulation, FullCar, OutputRow};
 use ridespec::sim::Simulator;
 use ridespec::statics::static_equilibrium;
 use ridespec::study::{PsdSpeeds, Study, StudyResult};
+use ridespec::C64;
 use std::f64::consts::PI;
 
 /// Trapezoidal weights over the whole grid, written out here.

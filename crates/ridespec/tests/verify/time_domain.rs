@@ -4,9 +4,9 @@
 
 use crate::multisine;
 use ridespec::frf::{FrequencyGrid, Frf};
-use ridespec::linalg::C64;
 use ridespec::model::{Formulation, FullCar, OutputRow};
 use ridespec::sim::Simulator;
+use ridespec::C64;
 use std::f64::consts::PI;
 
 /// Outputs compared: heave, roll, pitch and the four wheel hops.
