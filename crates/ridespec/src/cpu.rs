@@ -29,10 +29,59 @@ pub(crate) fn has_avx2_fma() -> bool {
     }
 }
 
+/// Proof that the running CPU has AVX2 and FMA: only [`Avx2Fma::detect`] makes one, so code
+/// holding one may run the AVX2 copy of a [`multiversion!`] function. A caller that steps
+/// millions of times checks once and keeps the answer.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct Avx2Fma(());
+
+impl Avx2Fma {
+    /// `Some` when the CPU has AVX2 and FMA.
+    pub(crate) fn detect() -> Option<Avx2Fma> {
+        has_avx2_fma().then_some(Avx2Fma(()))
+    }
+}
+
 /// Defines a free function whose body is compiled twice, for baseline x86-64 and for AVX2,
 /// and runs the AVX2 copy when the CPU has it. Everything the body calls in its hot loop must
 /// be `#[inline(always)]`, so that it is compiled into each copy.
+///
+/// Written `fn name(args) { … }`, the function checks the CPU at each call. Written
+/// `fn name[simd](args) { … }`, it takes a first argument `simd: Option<Avx2Fma>` (the caller's
+/// [`Avx2Fma::detect`], kept) and runs the AVX2 copy when it is `Some`.
 macro_rules! multiversion {
+    (
+        $(#[$meta:meta])*
+        $vis:vis fn $name:ident[$simd:ident]($($arg:ident: $ty:ty),* $(,)?) $(-> $ret:ty)? $body:block
+    ) => {
+        $(#[$meta])*
+        $vis fn $name(
+            $simd: Option<$crate::cpu::Avx2Fma>,
+            $($arg: $ty),*
+        ) $(-> $ret)? {
+            #[inline(always)]
+            fn body($($arg: $ty),*) $(-> $ret)? $body
+            #[cfg(target_arch = "x86_64")]
+            {
+                /// The body compiled for AVX2.
+                ///
+                /// # Safety
+                /// The CPU must support AVX2 and FMA.
+                #[target_feature(enable = "avx2,fma")]
+                unsafe fn wide($($arg: $ty),*) $(-> $ret)? {
+                    body($($arg),*)
+                }
+                if $simd.is_some() {
+                    // SAFETY: an `Avx2Fma` exists only when the CPU reports AVX2 and FMA, all
+                    // that `wide` requires.
+                    return unsafe { wide($($arg),*) };
+                }
+            }
+            #[cfg(not(target_arch = "x86_64"))]
+            let _ = $simd;
+            body($($arg),*)
+        }
+    };
     (
         $(#[$meta:meta])*
         $vis:vis fn $name:ident($($arg:ident: $ty:ty),* $(,)?) $(-> $ret:ty)? $body:block

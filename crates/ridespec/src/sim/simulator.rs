@@ -35,6 +35,7 @@
 //! profile at a constant or changing speed.
 
 use super::StateSpace;
+use crate::cpu::{multiversion, Avx2Fma};
 use crate::error::{self, Error, Result};
 use crate::linalg::Matrix;
 use crate::model::{LinearModel, OutputRow};
@@ -76,9 +77,9 @@ pub struct Simulator {
     stacked: Vec<f64>,
     /// First row of the output block in `stacked`: `2n` rounded up to a multiple of 4.
     y_row: usize,
-    /// Whether the CPU has AVX2 and FMA (checked once; the step then runs a copy of the same
-    /// code compiled for them).
-    wide: bool,
+    /// Present when the CPU has AVX2 and FMA (checked once; the step then runs a copy of the
+    /// same code compiled for them).
+    simd: Option<Avx2Fma>,
     /// Output matrix `r × (2n + 2m)` acting on `z = [x_k; u_{k−1}; u_k]`, stored sparse by
     /// rows (compressed sparse rows): most catalogue quantities read one to four entries of `z`
     /// (a displacement, a body point, a suspension travel), so the sparse product does a fifth
@@ -193,7 +194,7 @@ impl Simulator {
             r,
             stacked,
             y_row,
-            wide: crate::cpu::has_avx2_fma(),
+            simd: Avx2Fma::detect(),
             out_val,
             out_col,
             out_start,
@@ -334,15 +335,7 @@ impl Simulator {
             n2,
             y_row: self.y_row,
         };
-        #[cfg(target_arch = "x86_64")]
-        if self.wide {
-            // SAFETY: `wide` is true only when the running CPU reports AVX2 and FMA
-            // (`has_avx2_fma`), which is all `run_avx2_fma` requires.
-            unsafe { kernel.run_avx2_fma(&mut self.z, &mut self.acc, y_out) };
-            self.steps += 1;
-            return Ok(());
-        }
-        kernel.run(&mut self.z, &mut self.acc, y_out);
+        step_kernel(self.simd, &kernel, &mut self.z, &mut self.acc, y_out);
         self.steps += 1;
         Ok(())
     }
@@ -446,15 +439,18 @@ impl StepKernel<'_> {
         let r = y_out.len();
         y_out.copy_from_slice(&acc[self.y_row..self.y_row + r]);
     }
+}
 
-    /// [`StepKernel::run`] compiled for AVX2 and FMA.
-    ///
-    /// # Safety
-    /// The CPU must support AVX2 and FMA.
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2,fma")]
-    unsafe fn run_avx2_fma(&self, z: &mut [f64], acc: &mut [f64], y_out: &mut [f64]) {
-        self.run(z, acc, y_out);
+multiversion! {
+    /// [`StepKernel::run`], compiled for baseline x86-64 and for AVX2/FMA; the second copy runs
+    /// when `simd` holds the proof that the CPU has them.
+    fn step_kernel[simd](
+        kernel: &StepKernel<'_>,
+        z: &mut [f64],
+        acc: &mut [f64],
+        y_out: &mut [f64],
+    ) {
+        kernel.run(z, acc, y_out);
     }
 }
 
@@ -860,7 +856,7 @@ mod tests {
             .concat();
         assert_eq!(by_step, by_iter);
         let mut d = Simulator::new(&model, 1e-3, &rows).unwrap();
-        d.wide = false;
+        d.simd = None;
         let mut portable = vec![0.0; k * r];
         d.step_many(&u, &mut portable).unwrap();
         for i in 0..r {
