@@ -44,20 +44,16 @@ pub struct ModalAnalysis {
     pub charpoly: Vec<f64>,
 }
 
-/// The state matrix `A = [[0, I], [−M⁻¹K, −M⁻¹C]]`.
+/// The state matrix `A = [[0, I], [−M⁻¹K, −M⁻¹C]]`, the same matrix the simulator steps
+/// ([`crate::sim::StateSpace`]).
+///
+/// # Errors
+/// [`crate::Error::Singular`] when `M` is singular.
 pub fn state_matrix(model: &LinearModel) -> Result<Matrix> {
-    let n = model.n_dofs();
     let minv = model
         .mass
         .inverse("the mass matrix M", "check masses and inertias")?;
-    let mk = minv.matmul(&model.stiffness);
-    let mc = minv.matmul(&model.damping);
-    Ok(Matrix::from_fn(2 * n, 2 * n, |i, j| match (i < n, j < n) {
-        (true, true) => 0.0,
-        (true, false) => f64::from(u8::from(j - n == i)),
-        (false, true) => -mk[(i - n, j)],
-        (false, false) => -mc[(i - n, j - n)],
-    }))
+    Ok(crate::sim::state_matrix_from_inverse(model, &minv))
 }
 
 /// Eigen-analysis of the model.

@@ -36,5 +36,6 @@ pub use drive::{spectral_rms, Drive, DriveStep, QuasiStationary, Stop};
 pub use sampler::RoadSampler;
 pub use simulator::{simulate, static_outputs, Outputs, Simulator};
 pub use speed::{Kinematics, SpeedProfile};
+pub(crate) use state_space::state_matrix_from_inverse;
 pub use state_space::StateSpace;
 pub use time_stats::{QuantityTimeStats, RunningRms, TimeStats};

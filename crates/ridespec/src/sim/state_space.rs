@@ -52,7 +52,10 @@ pub struct StateSpace {
 }
 
 impl StateSpace {
-    /// Builds `A`, `B` and `G` from the model. Fails if the model is malformed or `M` singular.
+    /// Builds `A`, `B` and `G` from the model.
+    ///
+    /// # Errors
+    /// When the model is malformed ([`LinearModel::check`]) or `M` is singular.
     pub fn new(model: &LinearModel) -> Result<StateSpace> {
         model.check()?;
         let n = model.n_dofs();
@@ -61,18 +64,12 @@ impl StateSpace {
             "the mass matrix M",
             "every DoF needs a positive mass or inertia",
         )?;
-        let mk = m_inv.matmul(&model.stiffness);
+        let a = state_matrix_from_inverse(model, &m_inv);
         let mc = m_inv.matmul(&model.damping);
         let g = m_inv.matmul(&model.input_damping);
         // B2 = M⁻¹F_k − (M⁻¹C) G: the damper force C·G·u that the shifted velocity state leaves out.
         let mfk = m_inv.matmul(&model.input_stiffness);
         let mcg = mc.matmul(&g);
-        let a = Matrix::from_fn(2 * n, 2 * n, |i, j| match (i < n, j < n) {
-            (true, true) => 0.0,
-            (true, false) => f64::from(u8::from(j - n == i)),
-            (false, true) => -mk[(i - n, j)],
-            (false, false) => -mc[(i - n, j - n)],
-        });
         let b = Matrix::from_fn(2 * n, m, |i, j| {
             if i < n {
                 g[(i, j)]
@@ -91,5 +88,61 @@ impl StateSpace {
     /// Number of inputs m.
     pub fn n_inputs(&self) -> usize {
         self.g.cols()
+    }
+}
+
+/// The first-order state matrix `A = [[0, I], [−M⁻¹K, −M⁻¹C]]` of `model`, given `M⁻¹`.
+///
+/// The one builder of `A`: the simulator ([`StateSpace::new`]) and modal analysis
+/// ([`crate::modal::state_matrix`]) both call it, so their eigenvalues and steps see the same
+/// matrix to the last bit. Each caller inverts `M` itself, with its own error message.
+pub(crate) fn state_matrix_from_inverse(model: &LinearModel, m_inv: &Matrix) -> Matrix {
+    let n = model.n_dofs();
+    let mk = m_inv.matmul(&model.stiffness);
+    let mc = m_inv.matmul(&model.damping);
+    Matrix::from_fn(2 * n, 2 * n, |i, j| match (i < n, j < n) {
+        (true, true) => 0.0,
+        (true, false) => f64::from(u8::from(j - n == i)),
+        (false, true) => -mk[(i - n, j)],
+        (false, false) => -mc[(i - n, j - n)],
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::{Formulation, FullCar, QuarterCar};
+
+    /// Modal analysis and the simulator build `A` with the same code: the matrices are equal bit
+    /// for bit, for the full car (eccentric battery, tyre damping, both formulations) and the
+    /// quarter car.
+    #[test]
+    fn modal_and_simulator_share_the_state_matrix() {
+        let mut car = FullCar::paper_ev().with_battery_at(0.3, -0.2);
+        car.tyre_damping_n_s_per_m = [250.0; 4];
+        let quarter = QuarterCar {
+            sprung_mass_kg: 400.0,
+            unsprung_mass_kg: 45.0,
+            spring_n_per_m: 25000.0,
+            damper_n_s_per_m: 1800.0,
+            tyre_stiffness_n_per_m: 180000.0,
+            tyre_damping_n_s_per_m: 300.0,
+        };
+        let models = [
+            car.linear_model(Formulation::Consistent).unwrap(),
+            car.linear_model(Formulation::PaperAsPrinted).unwrap(),
+            quarter.linear_model().unwrap(),
+        ];
+        for model in &models {
+            let modal = crate::modal::state_matrix(model).unwrap();
+            let sim = StateSpace::new(model).unwrap().a;
+            assert_eq!(modal.rows(), 2 * model.n_dofs());
+            let same = modal
+                .as_slice()
+                .iter()
+                .zip(sim.as_slice())
+                .all(|(x, y)| x.to_bits() == y.to_bits());
+            assert!(same && modal.rows() == sim.rows() && modal.cols() == sim.cols());
+        }
     }
 }
