@@ -6,6 +6,9 @@
 //! called only when [`has_avx2_fma`] is true ([`multiversion!`] writes the pair). Both copies
 //! use plain `a * b + c`, which Rust never contracts into a fused multiply-add, and the same
 //! order of operations, so they give the same bits.
+//!
+//! It also holds [`SettleSimd`], the guard that leaves the vector registers clean after faer's
+//! own wide kernels. It is the crate's one place with `unsafe` code.
 
 /// Set by a test to run the baseline copies on a CPU that has AVX2, so that both copies are
 /// compared. Tests running meanwhile get one copy or the other, which give the same bits.

@@ -57,6 +57,9 @@ pub fn state_matrix(model: &LinearModel) -> Result<Matrix> {
 }
 
 /// Eigen-analysis of the model.
+///
+/// # Errors
+/// When `M` is singular or the eigenvalue decomposition does not converge.
 pub fn modal_analysis(model: &LinearModel) -> Result<ModalAnalysis> {
     let n = model.n_dofs();
     let a = state_matrix(model)?;

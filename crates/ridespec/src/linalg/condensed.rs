@@ -158,6 +158,9 @@ impl DynamicStiffnessSolver {
     }
 
     /// Solves at angular frequency `omega` [rad/s] and writes `X` row-major (`n × m`) to `out`.
+    ///
+    /// # Errors
+    /// [`Error::Singular`] when the dynamic stiffness is singular at `omega`.
     pub fn solve(&mut self, omega: f64, out: &mut [C64]) -> Result<()> {
         if self.solve_condensed(omega, out) {
             return Ok(());

@@ -72,6 +72,9 @@ impl Matrix {
     }
 
     /// `self · other`.
+    ///
+    /// # Panics
+    /// When the inner dimensions differ.
     pub fn matmul(&self, other: &Matrix) -> Matrix {
         assert_eq!(self.cols, other.rows, "matmul: inner dimensions differ");
         let mut out = Matrix::zeros(self.rows, other.cols);
@@ -90,6 +93,9 @@ impl Matrix {
     }
 
     /// `self · x`.
+    ///
+    /// # Panics
+    /// When `x` does not have one entry per column.
     pub fn matvec(&self, x: &[f64]) -> Vec<f64> {
         assert_eq!(self.cols, x.len(), "matvec: dimensions differ");
         (0..self.rows)
@@ -122,6 +128,12 @@ impl Matrix {
     }
 
     /// Solves `A x = b` for square `A`, reporting a singular `A` as [`Error::Singular`].
+    ///
+    /// # Errors
+    /// [`Error::Singular`] (with `what` and `hint`) when `A` is numerically singular.
+    ///
+    /// # Panics
+    /// When `A` is not square or `b` has the wrong length.
     pub fn solve(&self, b: &[f64], what: &str, hint: &str) -> Result<Vec<f64>> {
         let _settle = SettleSimd;
         let n = self.rows;
@@ -146,6 +158,12 @@ impl Matrix {
     }
 
     /// Inverse of a square matrix (for small, well-conditioned matrices such as M).
+    ///
+    /// # Errors
+    /// [`Error::Singular`] (with `what` and `hint`) when the matrix is numerically singular.
+    ///
+    /// # Panics
+    /// When the matrix is not square.
     pub fn inverse(&self, what: &str, hint: &str) -> Result<Matrix> {
         let n = self.rows;
         let mut inv = Matrix::zeros(n, n);
@@ -190,6 +208,9 @@ pub(super) fn to_faer(m: &Matrix) -> Mat<f64> {
 /// Eigenvalues and right eigenvectors of a real square matrix: `A v = λ v`.
 ///
 /// Returns `(λ, V)` where column `k` of `V` (as `V[k]`, a vector of length n) belongs to `λ[k]`.
+///
+/// # Errors
+/// [`Error::NoConvergence`] when the decomposition does not converge.
 pub(crate) fn eigen(a: &Matrix) -> Result<(Vec<C64>, Vec<Vec<C64>>)> {
     let _settle = SettleSimd;
     let n = a.rows;
@@ -209,6 +230,9 @@ pub(crate) fn eigen(a: &Matrix) -> Result<(Vec<C64>, Vec<Vec<C64>>)> {
 // exponential).
 
 /// Solves `P X = Q` (`n × n`, row-major) by Gaussian elimination with partial pivoting.
+///
+/// # Errors
+/// [`Error::Singular`] on a zero or non-finite pivot.
 pub(crate) fn solve_multi(mut p: Vec<f64>, mut q: Vec<f64>, n: usize) -> Result<Vec<f64>> {
     for col in 0..n {
         let pivot = (col..n)

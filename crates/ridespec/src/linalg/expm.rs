@@ -51,6 +51,10 @@ const THETA: [(usize, f64); 4] = [
 const THETA13: f64 = 5.371920351148152e0;
 
 /// `e^A` for a square row-major `n × n` matrix.
+///
+/// # Errors
+/// [`Error::InvalidParameter`] for a non-finite entry or a norm too large to scale;
+/// [`Error::Singular`] when the Padé denominator is singular.
 pub(crate) fn expm(a: &[f64], n: usize) -> Result<Vec<f64>> {
     debug_assert_eq!(a.len(), n * n);
     if a.iter().any(|v| !v.is_finite()) {
@@ -188,6 +192,40 @@ mod tests {
             let err = max_diff(e.as_slice(), &exact);
             eprintln!("rotation w = {w}: error {err:.2e}");
             assert!(err < 1e-15 * w.max(1.0) * 20.0, "w = {w}: {err:e}");
+        }
+    }
+
+    /// The damped oscillator `ẍ + 2ζω₀ẋ + ω₀²x = 0` in first-order form, `A = [[0, 1], [−ω₀²,
+    /// −2ζω₀]]`: `e^{At}` in closed form, with `σ = ζω₀`, `ω_d = ω₀√(1 − ζ²)`,
+    ///
+    /// ```text
+    /// e^{At} = e^{−σt} [[cos ω_d t + σ/ω_d sin ω_d t,  sin ω_d t / ω_d],
+    ///                   [−ω₀²/ω_d sin ω_d t,           cos ω_d t − σ/ω_d sin ω_d t]]
+    /// ```
+    ///
+    /// from one Padé step without scaling (small t) to several squarings (‖At‖₁ ≈ 200).
+    /// Tolerance 1e-12 of the largest exact entry (the squarings carry the rounding of the
+    /// non-normal matrix, whose entries differ by ω₀² in scale).
+    #[test]
+    fn expm_damped_oscillator() {
+        let (w0, zeta) = (2.0 * std::f64::consts::PI * 1.3, 0.2);
+        let sigma = zeta * w0;
+        let wd = w0 * (1.0 - zeta * zeta).sqrt();
+        for t in [1e-4, 0.01, 0.1, 0.5, 3.0] {
+            let a = [0.0, t, -w0 * w0 * t, -2.0 * sigma * t];
+            let e = expm(&a, 2).unwrap();
+            let (s, c) = f64::sin_cos(wd * t);
+            let d = (-sigma * t).exp();
+            let exact = [
+                d * (c + sigma / wd * s),
+                d * s / wd,
+                -d * w0 * w0 / wd * s,
+                d * (c - sigma / wd * s),
+            ];
+            let scale = exact.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+            let err = max_diff(&e, &exact) / scale;
+            eprintln!("damped oscillator t = {t}: rel. error {err:.2e}");
+            assert!(err < 1e-12, "t = {t}: {err:e}");
         }
     }
 

@@ -30,6 +30,10 @@ use crate::model::LinearModel;
 
 impl StateSpace {
     /// The exact first-order-hold discretisation for step `h` (s) (see the module docs).
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] when `h` is not positive and finite or so large that `Φ` overflows;
+    /// [`Error::Singular`] when the exponential's Padé denominator is singular.
     pub fn discretise(&self, h: f64) -> Result<FohDiscretisation> {
         let h = error::positive("time_step_s", h)?;
         let n2 = self.a.rows();
@@ -91,6 +95,10 @@ pub struct FohDiscretisation {
 /// - road: `h ≤ dx/v`, and `h = (dx/v)/N` for a whole number N, so the road samples fall exactly
 ///   on steps. Interpolating the road linearly at the N − 1 intermediate steps then reproduces the
 ///   piecewise-linear road exactly and the simulation has no discretisation error.
+///
+/// # Errors
+/// When `dx_m` or `speed_m_s` is not positive, the model is malformed or its eigenvalues do
+/// not converge.
 pub fn default_step(model: &LinearModel, dx_m: f64, speed_m_s: f64) -> Result<f64> {
     let dx = error::positive("dx_m", dx_m)?;
     let v = error::positive("speed_m_s", speed_m_s)?;

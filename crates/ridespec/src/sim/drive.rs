@@ -63,6 +63,11 @@ pub struct Drive<'a> {
 impl<'a> Drive<'a> {
     /// Prepares a run with step `h_s`; `stop` is checked against the road and the speed profile
     /// (the profile must cover the distance, the speed profile must get there).
+    ///
+    /// # Errors
+    /// When the speed profile is invalid or never covers the distance, `h_s` or the stop is not
+    /// positive, the run would outgrow the road, or the model cannot be discretised
+    /// ([`Simulator::new`]).
     pub fn new(
         model: &LinearModel,
         outputs: &[OutputRow],
@@ -125,6 +130,9 @@ impl<'a> Drive<'a> {
     /// Runs from the initial state (quasi-static on the first input) to the end, calling `each`
     /// at every sample, the initial one included. `each` returns `false` to stop early. Each
     /// call starts the run afresh.
+    ///
+    /// # Errors
+    /// When the stiffness matrix is singular (no quasi-static initial state exists).
     pub fn run<F>(&mut self, mut each: F) -> Result<()>
     where
         F: FnMut(&DriveStep<'_>) -> bool,

@@ -24,6 +24,9 @@ pub struct RoadSampler<'a> {
 impl<'a> RoadSampler<'a> {
     /// A sampler for `model`'s inputs on `profile`; `periodic` wraps positions around the
     /// profile's period `N·dx` (for synthesised profiles).
+    ///
+    /// # Errors
+    /// When the profile is invalid or the model has no road inputs.
     pub fn new(model: &LinearModel, profile: &'a Profile, periodic: bool) -> Result<Self> {
         profile.validate()?;
         if model.inputs.is_empty() {

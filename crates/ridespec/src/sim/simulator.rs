@@ -44,6 +44,10 @@ use crate::model::{LinearModel, OutputRow};
 ///
 /// The simulator reports deviations from static equilibrium; add these for values measured from
 /// the unloaded-spring configuration.
+///
+/// # Errors
+/// When the static equilibrium does not exist (singular `K`) or a row has the wrong length
+/// or a non-finite coefficient.
 pub fn static_outputs(model: &LinearModel, outputs: &[OutputRow]) -> Result<Vec<f64>> {
     let delta = crate::statics::static_equilibrium(model)?;
     outputs
@@ -106,6 +110,11 @@ impl Simulator {
     ///
     /// The initial state is static equilibrium on a flat road (`x = 0`, `u = 0`); use
     /// [`Simulator::set_initial_quasi_static`] or [`Simulator::set_initial_state`] to change it.
+    ///
+    /// # Errors
+    /// When `h` is not positive, the model is malformed or `M` singular, the discretisation
+    /// fails ([`StateSpace::discretise`]), or an output row has the wrong length or a
+    /// non-finite coefficient.
     pub fn new(model: &LinearModel, h: f64, outputs: &[OutputRow]) -> Result<Simulator> {
         let h = error::positive("time_step_s", h)?;
         let ss = StateSpace::new(model)?;
@@ -253,6 +262,10 @@ impl Simulator {
     ///
     /// A road that starts at `u0` and stays there leaves the vehicle exactly at rest; starting a
     /// random road this way avoids the transient of dropping the car onto it.
+    ///
+    /// # Errors
+    /// [`Error::Length`] when `u0` is not one value per input; [`Error::Singular`] when `K` is
+    /// singular.
     pub fn set_initial_quasi_static(&mut self, u0: &[f64]) -> Result<()> {
         check_len("initial input u0", self.m, u0.len())?;
         let (n, m) = (self.n, self.m);
@@ -274,6 +287,10 @@ impl Simulator {
 
     /// Sets the state from displacements `q − δ_st` (about static equilibrium), velocities `q̇`
     /// and the input `u0` at the initial time (held at rest: the first input rate is `(u_1 − u0)/h`).
+    ///
+    /// # Errors
+    /// [`Error::Length`] for a slice of the wrong length; [`Error::InvalidParameter`] for a
+    /// non-finite value.
     pub fn set_initial_state(&mut self, q: &[f64], q_dot: &[f64], u0: &[f64]) -> Result<()> {
         check_len("initial displacements q", self.n, q.len())?;
         check_len("initial velocities q_dot", self.n, q_dot.len())?;
@@ -299,6 +316,9 @@ impl Simulator {
     }
 
     /// Writes every output row's value at the current time into `y_out`.
+    ///
+    /// # Errors
+    /// [`Error::Length`] when `y_out` is not one value per output row.
     pub fn outputs(&self, y_out: &mut [f64]) -> Result<()> {
         check_len("output buffer", self.r, y_out.len())?;
         self.eval_outputs(y_out);
@@ -322,6 +342,9 @@ impl Simulator {
     ///
     /// Allocation-free. Inputs are not checked for NaN (that would cost more than the step);
     /// a NaN input propagates into the state.
+    ///
+    /// # Errors
+    /// [`Error::Length`] when `u_next` or `y_out` has the wrong length.
     pub fn step(&mut self, u_next: &[f64], y_out: &mut [f64]) -> Result<()> {
         check_len("input sample", self.m, u_next.len())?;
         check_len("output buffer", self.r, y_out.len())?;
@@ -343,6 +366,10 @@ impl Simulator {
     /// Advances through many samples at once: `inputs` holds `k` samples of `m` values
     /// (row-major, sample after sample) and `outputs` receives `k` rows of `r` values, the
     /// outputs after each step. The slice form suits array front ends (NumPy and the like).
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] when `inputs` is not whole samples; [`Error::Length`] when
+    /// `outputs` is not `k × r`.
     pub fn step_many(&mut self, inputs: &[f64], outputs: &mut [f64]) -> Result<()> {
         let (m, r) = (self.m, self.r);
         if m == 0 || inputs.len() / m * m != inputs.len() {
@@ -474,6 +501,9 @@ fn sparse_rows(val: &[f64], col: &[u32], start: &[u32], z: &[f64], y_out: &mut [
 ///
 /// Returns one time series per output row: `result[i][k]` is output `i` at `t_k`, about static
 /// equilibrium. No samples give empty series.
+///
+/// # Errors
+/// As [`Simulator::new`], [`Simulator::set_initial_quasi_static`] and [`Simulator::step`].
 pub fn simulate<I, S>(
     model: &LinearModel,
     h: f64,

@@ -42,8 +42,11 @@ pub enum SpeedProfile {
 
 impl SpeedProfile {
     /// Reads a CSV speed profile with the header `time_s,speed_mps` or `distance_m,speed_mps`
-    /// (then one row per point; blank lines and lines starting with `#` are skipped). Errors are
-    /// [`Error::Parse`] with the 1-based line.
+    /// (then one row per point; blank lines and lines starting with `#` are skipped).
+    ///
+    /// # Errors
+    /// [`Error::Parse`] with the 1-based line for a malformed file or an invalid value;
+    /// [`Error::InvalidParameter`] when the profile as a whole fails [`SpeedProfile::validate`].
     pub fn parse_csv(text: &str) -> Result<SpeedProfile> {
         let text = text.strip_prefix('\u{feff}').unwrap_or(text);
         let mut lines = text
@@ -129,6 +132,11 @@ impl SpeedProfile {
     }
 
     /// Checks values and ordering.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] for a non-positive constant speed, fewer than 2 rows, a
+    /// non-finite or negative value, an abscissa that does not increase or a speed zero
+    /// everywhere.
     pub fn validate(&self) -> Result<()> {
         match self {
             SpeedProfile::Constant(v) => {

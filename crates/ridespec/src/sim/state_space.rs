@@ -12,8 +12,8 @@
 //! ```
 //!
 //! so every displacement the simulator reports is a deviation from static equilibrium, exactly
-//! like the RMS values of the spectral engine (SPEC §6). Add `Dq·δ_st` (see [`super::static_outputs`])
-//! for values from the unloaded-spring configuration.
+//! like the RMS values of the spectral engine (SPEC §6). Add `Dq·δ_st` (see
+//! [`super::static_outputs`]) for values from the unloaded-spring configuration.
 //!
 //! ## Tyre damping without `u̇`
 //!

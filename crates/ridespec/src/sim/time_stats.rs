@@ -100,6 +100,9 @@ pub struct RunningRms {
 
 impl RunningRms {
     /// A window of `blocks × block_len` samples of `r` outputs.
+    ///
+    /// # Errors
+    /// When `block_len` or `blocks` is zero.
     pub fn new(r: usize, block_len: usize, blocks: usize) -> Result<Self> {
         if block_len == 0 || blocks == 0 {
             return Err(Error::invalid(
