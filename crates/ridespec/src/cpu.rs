@@ -55,7 +55,8 @@ impl Avx2Fma {
 macro_rules! multiversion {
     (
         $(#[$meta:meta])*
-        $vis:vis fn $name:ident[$simd:ident]($($arg:ident: $ty:ty),* $(,)?) $(-> $ret:ty)? $body:block
+        $vis:vis fn $name:ident[$simd:ident]($($arg:ident: $ty:ty),* $(,)?)
+        $(-> $ret:ty)? $body:block
     ) => {
         $(#[$meta])*
         $vis fn $name(

@@ -32,8 +32,8 @@ impl StateSpace {
     /// The exact first-order-hold discretisation for step `h` (s) (see the module docs).
     ///
     /// # Errors
-    /// [`Error::InvalidParameter`] when `h` is not positive and finite or so large that `Φ` overflows;
-    /// [`Error::Singular`] when the exponential's Padé denominator is singular.
+    /// [`Error::InvalidParameter`] when `h` is not positive and finite or so large that `Φ`
+    /// overflows; [`Error::Singular`] when the exponential's Padé denominator is singular.
     pub fn discretise(&self, h: f64) -> Result<FohDiscretisation> {
         let h = error::positive("time_step_s", h)?;
         let n2 = self.a.rows();

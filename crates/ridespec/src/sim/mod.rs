@@ -5,18 +5,11 @@
 //! the spectral engine. The pieces, each in its own file:
 //!
 //! ```text
-//! LinearModel ──► StateSpace  ẋ = A x + B u            (state_space.rs)
-//!                     │
-//!                     ▼
-//!              FohDiscretisation  Φ, Γ0, Γ1 = exp(…)   (discretise.rs, default_step)
-//!                     │
-//!                     ▼
-//!               Simulator: one product per step        (simulator.rs, simulate)
-//!                     │
-//! SpeedProfile ──► Kinematics ─┐                      (speed.rs)
-//! Profile ──► RoadSampler ─────┴─► Drive, DriveStep   (sampler.rs, drive.rs)
+//! LinearModel ─► StateSpace ─► FohDiscretisation ─► Simulator   state_space, discretise, simulator
+//! SpeedProfile ─► Kinematics ─┐                         │        speed
+//! Profile ─► RoadSampler ─────┴──────► Drive ◄──────────┘        sampler, drive
 //!                                        │
-//!                              TimeStats, RunningRms  (time_stats.rs)
+//!                           TimeStats, RunningRms                time_stats
 //! ```
 //!
 //! [`Simulator::step`] takes one input sample, [`Simulator::step_many`] a slice of samples,

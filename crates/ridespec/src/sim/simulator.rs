@@ -72,9 +72,9 @@ pub struct Simulator {
     r: usize,
     /// The stacked step matrix `S = [T; O_x·T + [0 | O_u]]`, `stride` rows (zero-padded) and one
     /// column per entry of `z' = [x_k; u_k; u_{k+1}]`, stored in blocks of [`BLOCK`] rows, each
-    /// block column by column (so a block's accumulators stay in registers over the columns). Its first `2n` rows
-    /// are the transition `T = [Φ | Γ0 | Γ1]`, so they give `x_{k+1}`; rows from `y_row` on give
-    /// the outputs at `k+1` directly (the output matrix `O = [O_x | O_u]` acts on
+    /// block column by column (so a block's accumulators stay in registers over the columns).
+    /// Its first `2n` rows are the transition `T = [Φ | Γ0 | Γ1]`, so they give `x_{k+1}`; rows
+    /// from `y_row` on give the outputs at `k+1` directly (the output matrix `O = [O_x | O_u]` acts on
     /// `[x_{k+1}; u_k; u_{k+1}]`, and `x_{k+1} = T z'`). Both blocks start on a multiple of 4
     /// and are zero-padded, so a step is one sequence of axpys over contiguous, 4-aligned
     /// columns: no reductions, whole SIMD registers, no sparse bookkeeping.

@@ -12,7 +12,7 @@
 //! ```
 //!
 //! so every displacement the simulator reports is a deviation from static equilibrium, exactly
-//! like the RMS values of the spectral engine (SPEC §6). Add `Dq·δ_st` (see
+//! like the RMS values of the spectral engine. Add `Dq·δ_st` (see
 //! [`super::static_outputs`]) for values from the unloaded-spring configuration.
 //!
 //! ## Tyre damping without `u̇`
@@ -32,8 +32,8 @@
 //! A = [[0, I], [−M⁻¹K, −M⁻¹C]],   B = [[G], [M⁻¹(F_k − C G)]].
 //! ```
 //!
-//! `A` is the usual first-order form (SPEC §3); only `B` changes. Without tyre damping `G = 0`,
-//! `v = ṗ` and `B = [0; M⁻¹F_k]`.
+//! `A` is the usual first-order form, the one [`crate::modal`] analyses; only `B` changes.
+//! Without tyre damping `G = 0`, `v = ṗ` and `B = [0; M⁻¹F_k]`.
 
 use crate::error::Result;
 use crate::linalg::Matrix;
