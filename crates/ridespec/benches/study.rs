@@ -6,9 +6,7 @@
 use ridespec::frf::Frf;
 use ridespec::model::full_car::outputs;
 use ridespec::model::{Formulation, FullCar};
-use ridespec::spectral::{
-    trapezoid_weights, InputMatrix, InputSpectra, SpectralKernel, SpeedSweep,
-};
+use ridespec::spectral::{trapezoid_weights, InputMatrix, InputSpectra, RoadSweep, SpectralKernel};
 use ridespec::study::{PsdSpeeds, Study};
 
 fn main() {
@@ -62,8 +60,8 @@ fn spectral_sweep_one_case(bencher: divan::Bencher) {
     });
 }
 
-/// The road's stacked input factors at all 46 speeds (shared by every case of a study), as the
-/// study computes them (in parallel over speeds).
+/// The road side of a study at all 46 speeds (shared by every case), as the study computes it:
+/// the input layout and the stacked input factors (in parallel over speeds).
 #[divan::bench]
 fn road_factors_all_speeds(bencher: divan::Bencher) {
     let study = Study::paper();
@@ -71,11 +69,16 @@ fn road_factors_all_speeds(bencher: divan::Bencher) {
         .linear_model(Formulation::Consistent)
         .unwrap();
     let grid = study.grid.build().unwrap();
-    let layout =
-        InputMatrix::for_road(&model.inputs, Formulation::Consistent, &study.road).unwrap();
-    let w = trapezoid_weights(grid.freqs_hz(), None);
     bencher.bench(|| {
-        SpeedSweep::from_road(&layout, &study.road, grid.freqs_hz(), &study.speeds_mps, &w).unwrap()
+        RoadSweep::new(
+            &model.inputs,
+            Formulation::Consistent,
+            &study.road,
+            &grid,
+            &study.speeds_mps,
+            None,
+        )
+        .unwrap()
     });
 }
 

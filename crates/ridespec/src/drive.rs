@@ -47,6 +47,7 @@ use crate::conventions::Track;
 use crate::error::{self, Error, Result};
 use crate::model::{LinearModel, OutputRow};
 use crate::road::Profile;
+use crate::spectral::ResponseSweep;
 use crate::time::Simulator;
 
 /// The vehicle's speed over a run.
@@ -860,9 +861,9 @@ impl RunningRms {
     }
 }
 
-/// Spectral RMS of `rows`-named catalogue quantities at several speeds, through the study
-/// engine (the same code path as `ridespec study`): `result[speed][quantity]`, quantities in
-/// catalogue order of `crate::model::full_car::outputs::catalogue` with `points`.
+/// Spectral RMS of every catalogue quantity (`crate::model::full_car::outputs::catalogue` with
+/// `points`, in its order) at several speeds, `result[speed][quantity]`, on the default study
+/// grid through [`crate::spectral::ResponseSweep`] (the same arithmetic as `ridespec study`).
 pub fn spectral_rms(
     car: &crate::model::FullCar,
     formulation: crate::model::Formulation,
@@ -870,29 +871,20 @@ pub fn spectral_rms(
     points: &[crate::model::full_car::outputs::BodyPoint],
     speeds_mps: &[f64],
 ) -> Result<Vec<Vec<f64>>> {
-    use crate::study::{paper_index, Case, PsdSpeeds, Study};
-    let mut study = Study::paper();
-    study.name = "simulate".into();
-    study.vehicle = car.clone();
-    study.cases = vec![Case {
-        name: "simulated".into(),
-        e_m: car.battery.e_m,
-        f_m: car.battery.f_m,
-    }];
-    study.speeds_mps = speeds_mps.to_vec();
-    study.report_speeds_mps = Vec::new();
-    study.road = road.clone();
-    study.formulation = formulation;
-    study.outputs = None;
-    study.points = points.to_vec();
-    study.index_sets = vec![paper_index()];
-    let result = study.run(PsdSpeeds::Report, &|_| {})?;
-    Ok(result
-        .cases
-        .into_iter()
-        .next()
-        .map(|c| c.rms)
-        .unwrap_or_default())
+    let model = car.linear_model(formulation)?;
+    let static_q = crate::statics::static_equilibrium(&model)?;
+    let quantities = crate::model::full_car::outputs::catalogue(car, &static_q, points);
+    let grid = crate::frf::GridSpec::default().build()?;
+    let sweep = ResponseSweep::new(
+        &model,
+        formulation,
+        road,
+        &grid,
+        speeds_mps,
+        &quantities,
+        None,
+    )?;
+    Ok(sweep.rms())
 }
 
 /// Mean squares tabulated against speed, interpolated linearly (the quasi-stationary estimate

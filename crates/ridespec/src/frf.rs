@@ -116,6 +116,41 @@ impl FrequencyGrid {
     }
 }
 
+/// The description of a [`FrequencyGrid`] (a study file's `grid`); the default is the
+/// paper's study grid.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GridSpec {
+    /// Lowest frequency, Hz.
+    pub f_min_hz: f64,
+    /// Highest frequency, Hz.
+    pub f_max_hz: f64,
+    /// Number of points.
+    pub points: usize,
+    /// Log or linear spacing.
+    #[serde(default)]
+    pub spacing: Spacing,
+}
+
+impl Default for GridSpec {
+    /// SPEC §6: 2048 points, log-spaced, 0.01–200 Hz.
+    fn default() -> Self {
+        GridSpec {
+            f_min_hz: 0.01,
+            f_max_hz: 200.0,
+            points: 2048,
+            spacing: Spacing::Log,
+        }
+    }
+}
+
+impl GridSpec {
+    /// The grid.
+    pub fn build(&self) -> Result<FrequencyGrid> {
+        FrequencyGrid::new(self.f_min_hz, self.f_max_hz, self.points, self.spacing)
+    }
+}
+
 /// The receptance FRF `H(f)` of every DoF to every road input, on one grid.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Frf {

@@ -17,7 +17,7 @@ use crate::config::ProfileInfo;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use rayon::prelude::*;
-use ridespec::study::{PsdSpeeds, Study, StudyResult};
+use ridespec::study::{Study, StudyResult};
 
 pub use common::FONT_BYTES;
 pub use font::{font_face, without_font};
@@ -164,34 +164,42 @@ fn psd_map(study: &Study, result: &StudyResult) -> Option<PsdMap> {
     if study.speeds_mps.len() < 2 {
         return None;
     }
-    let case = result.cases.first()?;
-    let mut one = study.clone();
-    one.cases = vec![case.case.clone()];
-    one.report_speeds_mps = study.speeds_mps.clone();
-    one.speed_weights = None;
-    one.outputs = Some(vec![]);
-    one.points = vec![];
-    one.index_sets = vec![ridespec::study::paper_index()];
-    one.grid = ridespec::study::GridSpec {
+    let case = &result.cases.first()?.case;
+    let model = study
+        .vehicle
+        .with_battery_at(case.e_m, case.f_m)
+        .linear_model(study.formulation)
+        .ok()?;
+    let grid = ridespec::frf::GridSpec {
         f_min_hz: MAP_BAND_HZ.0,
         f_max_hz: MAP_BAND_HZ.1,
         points: MAP_POINTS,
         spacing: ridespec::frf::Spacing::Log,
-    };
-    one.integration_band_hz = None;
-    let r = one.run(PsdSpeeds::All, &|_| {}).ok()?;
-    let cols: Vec<usize> = ["heave_m", "roll_rad", "pitch_rad"]
-        .iter()
-        .map(|q| r.column(q))
-        .collect::<Option<_>>()?;
-    let c = r.cases.first()?;
-    let psd = cols
-        .iter()
-        .map(|&q| c.psd.iter().map(|p| p.row(q)).collect())
+    }
+    .build()
+    .ok()?;
+    // Heave, roll and pitch.
+    let quantities = ridespec::model::full_car::outputs::body_displacements();
+    let sweep = ridespec::spectral::ResponseSweep::new(
+        &model,
+        study.formulation,
+        &study.road,
+        &grid,
+        &study.speeds_mps,
+        &quantities,
+        None,
+    )
+    .ok()?;
+    let psds = (0..study.speeds_mps.len())
+        .map(|s| sweep.psds(s))
+        .collect::<Result<Vec<_>, _>>()
+        .ok()?;
+    let psd = (0..quantities.len())
+        .map(|q| psds.iter().map(|p| p.row(q)).collect())
         .collect();
     Some(PsdMap {
-        speeds_mps: c.psd.iter().map(|p| p.speed_mps).collect(),
-        freqs_hz: r.freqs_hz.clone(),
+        speeds_mps: study.speeds_mps.clone(),
+        freqs_hz: grid.freqs_hz().to_vec(),
         psd,
     })
 }

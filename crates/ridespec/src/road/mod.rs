@@ -10,12 +10,14 @@ pub mod io;
 pub mod iri;
 pub mod profile;
 pub mod psd;
+mod symmetry;
 pub mod synth;
 pub mod welch;
 
 pub use coherence::Coherence;
 pub use profile::Profile;
 pub use psd::{ClassBound, IsoClass, TrackPsd};
+pub use symmetry::RoadSymmetry;
 
 use crate::error::{self, Result};
 use crate::linalg::C64;
@@ -103,7 +105,7 @@ impl RoadSpectrum {
     /// What holds for this road's spectra at every frequency: equal tracks, a real or a zero
     /// cross-spectrum. The spectral engine merges terms with it
     /// ([`crate::spectral::InputMatrix::for_road`]).
-    pub fn symmetry(&self) -> crate::spectral::RoadSymmetry {
+    pub fn symmetry(&self) -> RoadSymmetry {
         let (real_cross, uncorrelated) = match &self.coherence {
             Coherence::Independent => (true, true),
             Coherence::Constant(r) => (true, *r == 0.0),
@@ -113,7 +115,7 @@ impl RoadSpectrum {
                 rho.iter().all(|r| r.re == 0.0 && r.im == 0.0),
             ),
         };
-        crate::spectral::RoadSymmetry {
+        RoadSymmetry {
             equal_tracks: self.right == self.left,
             real_cross,
             uncorrelated,

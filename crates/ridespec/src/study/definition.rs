@@ -1,0 +1,369 @@
+//! What a study is: the vehicle, the battery cases, the speeds, the road, the grid and the
+//! index sets, with the paper's defaults and the checks that name study-file keys.
+
+use super::index::Aggregation;
+use crate::comfort::{self, Axis, Location};
+use crate::error::{self, Error, Result};
+use crate::frf::GridSpec;
+use crate::model::full_car::outputs::{self, BodyPoint};
+use crate::model::{Formulation, FullCar, OutputRow};
+use crate::road::RoadSpectrum;
+use crate::statics::static_equilibrium;
+
+/// One battery position.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Case {
+    /// A description ("front right").
+    #[serde(default)]
+    pub name: String,
+    /// Battery longitudinal offset e, m (forward positive).
+    pub e_m: f64,
+    /// Battery lateral offset f, m (left positive).
+    pub f_m: f64,
+}
+
+/// A complete study: one vehicle, battery cases, a speed sweep and a road.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Study {
+    /// A name for reports.
+    pub name: String,
+    /// The vehicle; each case moves its battery.
+    pub vehicle: FullCar,
+    /// The battery cases, in order (case numbers are 1-based positions in this list).
+    pub cases: Vec<Case>,
+    /// The speeds of the sweep, m/s.
+    pub speeds_mps: Vec<f64>,
+    /// Speeds at which response PSDs are reported, m/s (each must be in the sweep).
+    pub report_speeds_mps: Vec<f64>,
+    /// Optional speed-distribution weights, one per speed, for the weighted mean.
+    pub speed_weights: Option<Vec<f64>>,
+    /// The road.
+    pub road: RoadSpectrum,
+    /// The frequency grid.
+    pub grid: GridSpec,
+    /// Integration band for RMS, Hz; `None` integrates over the whole grid.
+    pub integration_band_hz: Option<(f64, f64)>,
+    /// Which equations to use.
+    pub formulation: Formulation,
+    /// The aggregation that defines the headline index and rank.
+    pub aggregation: Aggregation,
+    /// Quantities to compute besides those of the index sets, by stable name (see
+    /// [`outputs::catalogue`]); `None` computes every standard quantity.
+    pub outputs: Option<Vec<String>>,
+    /// Body points whose vertical motion is reported besides the battery CG.
+    pub points: Vec<BodyPoint>,
+    /// The compound vibration indices to compute; the first is the headline.
+    pub index_sets: Vec<IndexSet>,
+}
+
+/// A named set of quantities over which a compound vibration index is computed.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct IndexSet {
+    /// Name used in files (`paper`, `battery-comfort`).
+    pub name: String,
+    /// Quantity names.
+    pub quantities: Vec<String>,
+}
+
+/// The paper's index: heave, roll and pitch displacement (Fig. 10).
+pub fn paper_index() -> IndexSet {
+    IndexSet {
+        name: "paper".into(),
+        quantities: vec!["heave_m".into(), "roll_rad".into(), "pitch_rad".into()],
+    }
+}
+
+/// The battery and comfort index: acceleration at the battery CG and at the driver seat.
+pub fn battery_comfort_index() -> IndexSet {
+    IndexSet {
+        name: "battery-comfort".into(),
+        quantities: vec!["battery_acc_m_s2".into(), "seat_acc_m_s2".into()],
+    }
+}
+
+/// The paper's nine battery cases (Table 1).
+pub fn paper_cases() -> Vec<Case> {
+    [
+        ("at car CG (concentric)", 0.0, 0.0),
+        ("front right", 0.3, -0.2),
+        ("front left", 0.3, 0.2),
+        ("rear right", -0.3, -0.2),
+        ("rear left", -0.3, 0.2),
+        ("front centre, away from CG", 0.6, 0.0),
+        ("front centre, close to CG", 0.3, 0.0),
+        ("rear centre, close to CG", -0.3, 0.0),
+        ("rear centre, away from CG", -0.6, 0.0),
+    ]
+    .iter()
+    .map(|&(name, e, f)| Case {
+        name: name.into(),
+        e_m: e,
+        f_m: f,
+    })
+    .collect()
+}
+
+/// The default report speeds, m/s.
+pub const DEFAULT_REPORT_SPEEDS_MPS: [f64; 5] = [3.0, 10.0, 18.0, 27.0, 40.0];
+
+impl Study {
+    /// The paper's study (SPEC §6) on the embedded default road: `paper-ev`, nine cases,
+    /// 1…46 m/s, ISO 8608 class A with isotropic coherence, 2048 log-spaced points 0.01–200 Hz.
+    pub fn paper() -> Self {
+        let vehicle = FullCar::paper_ev();
+        let road = RoadSpectrum::paper_default(vehicle.track_width_m())
+            .expect("the embedded default road is valid");
+        Study {
+            name: "paper".into(),
+            vehicle,
+            cases: paper_cases(),
+            speeds_mps: (1..=46).map(f64::from).collect(),
+            report_speeds_mps: DEFAULT_REPORT_SPEEDS_MPS.to_vec(),
+            speed_weights: None,
+            road,
+            grid: GridSpec::default(),
+            integration_band_hz: None,
+            formulation: Formulation::Consistent,
+            aggregation: Aggregation::Mean,
+            outputs: Some(Vec::new()),
+            points: vec![outputs::default_seat()],
+            index_sets: vec![paper_index(), battery_comfort_index()],
+        }
+    }
+
+    /// The quantities the study reports for one case (the battery point moves with the case,
+    /// and load ratios use the case's static tyre loads), in catalogue order.
+    pub fn quantities(&self, car: &FullCar, static_q: &[f64]) -> Result<Vec<OutputRow>> {
+        let all = outputs::catalogue(car, static_q, &self.points);
+        match &self.outputs {
+            None => Ok(all),
+            Some(names) => {
+                for (i, n) in names.iter().enumerate() {
+                    if !all.iter().any(|q| &q.name == n) {
+                        let known: Vec<&str> = all.iter().map(|q| q.name.as_str()).collect();
+                        return Err(Error::invalid(
+                            format!("outputs[{i}]"),
+                            format!("unknown quantity `{n}`; known: {}", known.join(", ")),
+                        ));
+                    }
+                }
+                let mut wanted: Vec<&str> = names.iter().map(String::as_str).collect();
+                for set in &self.index_sets {
+                    wanted.extend(set.quantities.iter().map(String::as_str));
+                }
+                Ok(all
+                    .into_iter()
+                    .filter(|q| wanted.contains(&q.name.as_str()))
+                    .collect())
+            }
+        }
+    }
+
+    /// The quantities the study reports, for its vehicle as given (names and units are the same
+    /// for every case).
+    pub fn reference_quantities(&self) -> Result<Vec<OutputRow>> {
+        let model = self.vehicle.linear_model(self.formulation)?;
+        let q = static_equilibrium(&model)?;
+        self.quantities(&self.vehicle, &q)
+    }
+
+    /// The names of the quantities the study reports, in order.
+    pub fn quantity_names(&self) -> Result<Vec<String>> {
+        Ok(self
+            .reference_quantities()?
+            .into_iter()
+            .map(|r| r.name)
+            .collect())
+    }
+
+    /// Checks the study; errors name the study-file key.
+    pub fn validate(&self) -> Result<()> {
+        self.vehicle.validate().map_err(|e| prefix("vehicle", e))?;
+        if self.cases.is_empty() {
+            return Err(Error::invalid("cases", "the study has no cases"));
+        }
+        for (i, c) in self.cases.iter().enumerate() {
+            error::finite(&format!("cases[{i}].e_m"), c.e_m)?;
+            error::finite(&format!("cases[{i}].f_m"), c.f_m)?;
+        }
+        if self.speeds_mps.is_empty() {
+            return Err(Error::invalid("speeds.list_mps", "the speed list is empty"));
+        }
+        for (i, &v) in self.speeds_mps.iter().enumerate() {
+            error::positive(&format!("speeds.list_mps[{i}]"), v)?;
+        }
+        for (i, &v) in self.report_speeds_mps.iter().enumerate() {
+            let key = format!("speeds.report_mps[{i}]");
+            error::positive(&key, v)?;
+            if self.speed_index(v).is_none() {
+                return Err(Error::invalid(
+                    key,
+                    format!("report speed {v} m/s is not one of the sweep's speeds"),
+                ));
+            }
+        }
+        if let Some(w) = &self.speed_weights {
+            if w.len() != self.speeds_mps.len() {
+                return Err(Error::invalid(
+                    "index.speed_weights",
+                    format!(
+                        "needs one weight per speed ({}), got {}",
+                        self.speeds_mps.len(),
+                        w.len()
+                    ),
+                ));
+            }
+            for (i, &x) in w.iter().enumerate() {
+                error::non_negative(&format!("index.speed_weights[{i}]"), x)?;
+            }
+            if w.iter().sum::<f64>() <= 0.0 {
+                return Err(Error::invalid(
+                    "index.speed_weights",
+                    "the weights must not all be zero",
+                ));
+            }
+        } else if self.aggregation == Aggregation::WeightedMean {
+            return Err(Error::invalid(
+                "index.aggregation",
+                "`weighted-mean` needs `index.speed_weights`",
+            ));
+        }
+        for (i, p) in self.points.iter().enumerate() {
+            error::finite(&format!("points[{i}].x_m"), p.x_m)?;
+            error::finite(&format!("points[{i}].y_m"), p.y_m)?;
+            let ok = !p.name.is_empty()
+                && p.name
+                    .chars()
+                    .all(|c| c.is_ascii_alphanumeric() || c == '_');
+            if !ok {
+                return Err(Error::invalid(
+                    format!("points[{i}].name"),
+                    "a point name must be letters, digits or underscores",
+                ));
+            }
+        }
+        let names = self.quantity_names()?;
+        if self.index_sets.is_empty() {
+            return Err(Error::invalid(
+                "index.sets",
+                "at least one index set is needed",
+            ));
+        }
+        for (i, set) in self.index_sets.iter().enumerate() {
+            if set.quantities.is_empty() {
+                return Err(Error::invalid(
+                    format!("index.sets[{i}].quantities"),
+                    "an index needs at least one quantity",
+                ));
+            }
+            for (j, q) in set.quantities.iter().enumerate() {
+                if !names.contains(q) {
+                    return Err(Error::invalid(
+                        format!("index.sets[{i}].quantities[{j}]"),
+                        format!("unknown quantity `{q}`; known: {}", names.join(", ")),
+                    ));
+                }
+            }
+        }
+        self.road.validate()?;
+        self.grid.build()?;
+        if let Some((lo, hi)) = self.integration_band_hz {
+            error::band("integration.band_hz", lo, hi)?;
+            let grid = self.grid.build()?;
+            let inside = grid
+                .freqs_hz()
+                .iter()
+                .filter(|&&f| f >= lo && f <= hi)
+                .count();
+            if inside < 2 {
+                return Err(Error::invalid(
+                    "integration.band_hz",
+                    format!(
+                        "the band {lo}–{hi} Hz holds {inside} grid point(s) of {}–{} Hz; it needs at least 2",
+                        self.grid.f_min_hz, self.grid.f_max_hz
+                    ),
+                ));
+            }
+        }
+        let work = self.cases.len() as f64 * self.speeds_mps.len() as f64 * self.grid.points as f64;
+        if work > 2e9 {
+            return Err(Error::invalid(
+                "grid.points",
+                format!(
+                    "{} cases × {} speeds × {} frequencies is more than this tool computes in one run (2·10⁹)",
+                    self.cases.len(),
+                    self.speeds_mps.len(),
+                    self.grid.points
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    /// The point whose vertical acceleration is the seat-surface z axis of the comfort
+    /// evaluation: the study point named `seat`, else the first study point, else
+    /// [`outputs::default_seat`].
+    pub fn seat_point(&self) -> BodyPoint {
+        self.points
+            .iter()
+            .find(|p| p.name == "seat")
+            .or(self.points.first())
+            .cloned()
+            .unwrap_or_else(outputs::default_seat)
+    }
+
+    /// The seat-surface comfort quantities of ISO 2631-1, unweighted: the seat point's
+    /// vertical acceleration, roll and pitch angular acceleration, in
+    /// [`COMFORT_COLUMNS`](super::COMFORT_COLUMNS) order.
+    pub(super) fn comfort_rows(&self) -> Result<Vec<OutputRow>> {
+        let seat_acc = outputs::body_point_motion(&self.seat_point()).swap_remove(2);
+        let rates = outputs::body_rates();
+        let find = |name: &str| {
+            rates
+                .iter()
+                .find(|r| r.name == name)
+                .cloned()
+                .ok_or_else(|| Error::invalid("outputs", format!("missing body rate `{name}`")))
+        };
+        Ok(vec![
+            seat_acc,
+            find("roll_acc_rad_s2")?,
+            find("pitch_acc_rad_s2")?,
+        ])
+    }
+
+    /// `|W(f)|²` of the comfort weightings (Wk vertical, We roll and pitch) on the grid, once
+    /// per study: the PSD of a weighted quantity is `|W|²` times the unweighted one's.
+    pub(super) fn comfort_factors(&self, freqs: &[f64]) -> Result<Vec<Vec<f64>>> {
+        [Axis::Z, Axis::Roll, Axis::Pitch]
+            .iter()
+            .map(|&axis| {
+                let w = comfort::comfort_axis(Location::SeatSurface, axis)
+                    .ok_or_else(|| Error::invalid("comfort", "no seat-surface weighting"))?;
+                Ok(freqs
+                    .iter()
+                    .map(|&f| w.weighting.complex(f).norm_sqr())
+                    .collect())
+            })
+            .collect()
+    }
+
+    pub(super) fn speed_index(&self, v: f64) -> Option<usize> {
+        self.speeds_mps
+            .iter()
+            .position(|&s| (s - v).abs() <= 1e-9 * v.abs().max(1.0))
+    }
+}
+
+/// `e` with its key under `p` (`vehicle.mass_kg`).
+pub(super) fn prefix(p: &str, e: Error) -> Error {
+    match e {
+        Error::InvalidParameter { key, reason } => Error::InvalidParameter {
+            key: format!("{p}.{key}"),
+            reason,
+        },
+        other => other,
+    }
+}

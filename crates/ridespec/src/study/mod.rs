@@ -1,0 +1,33 @@
+//! Studies: battery cases × speeds on one vehicle and road, and the compound vibration index
+//! (SPEC §6, paper §3 and Fig. 10).
+//!
+//! Per case the vehicle is built, its static equilibrium and modes found, and its FRF computed
+//! once on the grid. The road's speed-dependent input factors are computed once per speed and
+//! shared by every case. A quantity whose FRF is a fixed multiple of another's (a velocity or
+//! an acceleration of a displacement, a tyre force of a tyre deflection) reuses that row's
+//! quadratic form; the mean squares of every quantity at every speed are then one blocked
+//! matrix product per case. The PSDs kept at the report speeds are stored compactly
+//! ([`SpeedPsds`]).//!
+//! - `definition`: [`Study`], [`Case`], [`GridSpec`], [`IndexSet`], the paper's study and its
+//!   checks;
+//! - `run`: [`Study::run`], orchestration over [`crate::spectral::ResponseSweep`];
+//! - `index`: the compound [`VibrationIndex`] and its [`Aggregation`];
+//! - `results`: [`StudyResult`], [`CaseResult`], [`ComfortRow`], [`QuantityStats`].
+
+mod definition;
+mod index;
+mod results;
+mod run;
+
+pub use crate::frf::GridSpec;
+pub use crate::spectral::SpeedPsds;
+pub use definition::{
+    battery_comfort_index, paper_cases, paper_index, Case, IndexSet, Study,
+    DEFAULT_REPORT_SPEEDS_MPS,
+};
+pub use index::{Aggregation, VibrationIndex};
+pub use results::{
+    CaseResult, ComfortRow, QuantityStats, StudyResult, ACC_THRESHOLD_M_S2, COMFORT_COLUMNS,
+    STATS_EXPOSURE_S,
+};
+pub use run::PsdSpeeds;

@@ -1,0 +1,188 @@
+//! What a study computes: per case the static state, modes, FRF, RMS, PSDs, comfort and
+//! statistics; per study the indices.
+
+use super::definition::Case;
+use super::index::{Aggregation, VibrationIndex};
+use crate::comfort::{self, Axis, ComfortCategory};
+use crate::conventions::{Corner, GRAVITY};
+use crate::frf::OutputFrf;
+use crate::modal::ModalAnalysis;
+use crate::model::OutputRow;
+use crate::spectral::SpeedPsds;
+use crate::stats::{self, SpectralStats};
+
+/// The weighted quantities of [`ComfortRow`], as named in files.
+pub const COMFORT_COLUMNS: [&str; 3] = [
+    "seat_acc_wk_m_s2",
+    "roll_acc_we_rad_s2",
+    "pitch_acc_we_rad_s2",
+];
+
+/// The ISO 2631-1 comfort evaluation on the seat surface of a seated driver at one speed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ComfortRow {
+    /// The speed, m/s.
+    pub speed_mps: f64,
+    /// Wk-weighted RMS of the seat point's vertical acceleration, m/s².
+    pub seat_acc_wk_m_s2: f64,
+    /// We-weighted RMS of the body roll acceleration, rad/s².
+    pub roll_acc_we_rad_s2: f64,
+    /// We-weighted RMS of the body pitch acceleration, rad/s².
+    pub pitch_acc_we_rad_s2: f64,
+    /// The vibration total value `√(awz² + 0.63²·aw_roll² + 0.4²·aw_pitch²)` with the
+    /// seat-surface comfort factors of [`comfort::comfort_axis`], m/s² (as a plain number).
+    pub vibration_total_value_m_s2: f64,
+    /// The Annex C category of the total value.
+    pub category: ComfortCategory,
+}
+
+impl ComfortRow {
+    /// The row from the three weighted RMS values.
+    pub fn new(speed_mps: f64, seat_wk: f64, roll_we: f64, pitch_we: f64) -> Self {
+        let total = comfort::seat_comfort_total_value(&[
+            (Axis::Z, seat_wk),
+            (Axis::Roll, roll_we),
+            (Axis::Pitch, pitch_we),
+        ]);
+        ComfortRow {
+            speed_mps,
+            seat_acc_wk_m_s2: seat_wk,
+            roll_acc_we_rad_s2: roll_we,
+            pitch_acc_we_rad_s2: pitch_we,
+            vibration_total_value_m_s2: total,
+            category: comfort::comfort_category(total),
+        }
+    }
+}
+
+/// The exposure over which [`QuantityStats::expected_peak`] is the expected largest peak, s.
+pub const STATS_EXPOSURE_S: f64 = 3600.0;
+
+/// The acceleration level of [`QuantityStats::prob_abs_exceeds_g`], m/s².
+pub const ACC_THRESHOLD_M_S2: f64 = GRAVITY;
+
+/// Spectral statistics of one quantity at one speed, from its response PSD.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct QuantityStats {
+    /// Moments, rates and bandwidths ([`stats::spectral_stats`]).
+    pub spectral: SpectralStats,
+    /// Davenport's expected largest peak over [`STATS_EXPOSURE_S`], in the quantity's unit.
+    pub expected_peak: f64,
+    /// For a dynamic tyre force: `P(F < −static load)`, wheel lift-off.
+    pub lift_off_probability: Option<f64>,
+    /// For a translational acceleration (m/s²): `P(|a| > 9.81 m/s²)`.
+    pub prob_abs_exceeds_g: Option<f64>,
+}
+
+impl QuantityStats {
+    /// The statistics of quantity `q` from its PSD `psd` on `freqs_hz` with quadrature weights
+    /// `quad_weights`; `static_tyre_loads_n` (per corner, N) for the lift-off probability.
+    pub fn new(
+        q: &OutputRow,
+        psd: &[f64],
+        freqs_hz: &[f64],
+        quad_weights: &[f64],
+        static_tyre_loads_n: &[f64],
+    ) -> Self {
+        Self::from_spectral(
+            q,
+            stats::spectral_stats(psd, freqs_hz, quad_weights),
+            static_tyre_loads_n,
+        )
+    }
+
+    /// The statistics of quantity `q` from its spectral statistics.
+    pub fn from_spectral(
+        q: &OutputRow,
+        spectral: SpectralStats,
+        static_tyre_loads_n: &[f64],
+    ) -> Self {
+        let expected_peak = stats::expected_largest_peak(
+            spectral.rms,
+            spectral.zero_upcrossing_hz,
+            STATS_EXPOSURE_S,
+        );
+        let tag = q
+            .name
+            .strip_prefix("tyre_force_")
+            .and_then(|t| t.strip_suffix("_n"));
+        let lift_off_probability = Corner::ALL
+            .iter()
+            .position(|c| tag == Some(c.tag()))
+            .and_then(|i| static_tyre_loads_n.get(i))
+            .map(|&load| stats::lift_off_probability(spectral.rms, load));
+        let prob_abs_exceeds_g =
+            (q.unit == "m/s²").then(|| stats::prob_abs_exceeds(spectral.rms, ACC_THRESHOLD_M_S2));
+        QuantityStats {
+            spectral,
+            expected_peak,
+            lift_off_probability,
+            prob_abs_exceeds_g,
+        }
+    }
+}
+
+/// Everything computed for one case.
+#[derive(Debug, Clone)]
+pub struct CaseResult {
+    /// 1-based case number.
+    pub number: usize,
+    /// The case.
+    pub case: Case,
+    /// Static equilibrium δ_st of every DoF (m, rad), from the unloaded springs.
+    pub static_q: Vec<f64>,
+    /// Static tyre loads per corner, N (compression positive).
+    pub static_tyre_loads_n: Vec<f64>,
+    /// Modes and characteristic polynomial.
+    pub modal: ModalAnalysis,
+    /// FRF of heave, roll and pitch to each road input.
+    pub frf: Vec<OutputFrf>,
+    /// RMS `[speed][quantity]` about static equilibrium.
+    pub rms: Vec<Vec<f64>>,
+    /// Response PSDs kept, one set per speed.
+    pub psd: Vec<SpeedPsds>,
+    /// The ISO 2631-1 seat comfort evaluation at every speed of the sweep.
+    pub comfort: Vec<ComfortRow>,
+    /// Spectral statistics at the speeds whose PSDs are kept: `(speed, [quantity])`.
+    pub stats: Vec<(f64, Vec<QuantityStats>)>,
+}
+
+/// The result of [`Study::run`](super::Study::run).
+#[derive(Debug, Clone)]
+pub struct StudyResult {
+    /// Names of the study quantities (with units: `heave_m`, `roll_rad`, ...).
+    pub quantities: Vec<String>,
+    /// Their SI units (`m`, `rad`, `m/s²`, `N`, `1`).
+    pub units: Vec<String>,
+    /// The speeds, m/s.
+    pub speeds_mps: Vec<f64>,
+    /// The grid, Hz.
+    pub freqs_hz: Vec<f64>,
+    /// Per-case results, in case order.
+    pub cases: Vec<CaseResult>,
+    /// The index under each aggregation computed (mean, max, and weighted mean when weights
+    /// were given).
+    pub indices: Vec<VibrationIndex>,
+    /// The aggregation that defines the headline index.
+    pub aggregation: Aggregation,
+}
+
+impl StudyResult {
+    /// The headline index (the first index set, under the study's aggregation).
+    pub fn index(&self) -> &VibrationIndex {
+        self.index_of(&self.indices[0].set)
+            .unwrap_or(&self.indices[0])
+    }
+
+    /// The index of a named set under the study's aggregation.
+    pub fn index_of(&self, set: &str) -> Option<&VibrationIndex> {
+        self.indices
+            .iter()
+            .find(|i| i.set == set && i.aggregation == self.aggregation)
+    }
+
+    /// The column of a quantity in the RMS and PSD tables.
+    pub fn column(&self, quantity: &str) -> Option<usize> {
+        self.quantities.iter().position(|q| q == quantity)
+    }
+}

@@ -1,0 +1,165 @@
+//! Running a study: per case the vehicle, its static equilibrium, modes and FRF, then one
+//! [`ResponseSweep`] over the road side shared by every case.
+
+use super::definition::{prefix, Study};
+use super::index::{Aggregation, VibrationIndex};
+use super::results::{CaseResult, ComfortRow, QuantityStats, StudyResult};
+use crate::error::{Error, Result};
+use crate::frf::OutputFrf;
+use crate::modal::modal_analysis;
+use crate::model::full_car::outputs;
+use crate::spectral::{ResponseSweep, RoadSweep, SpeedPsds, WeightedQuantity, Workspace};
+use crate::statics::static_equilibrium;
+use rayon::prelude::*;
+
+/// Which speeds get their response PSD kept in the result.
+#[derive(Debug, Clone, PartialEq)]
+pub enum PsdSpeeds {
+    /// Only the study's report speeds.
+    Report,
+    /// Every speed of the sweep.
+    All,
+}
+
+impl Study {
+    /// Runs the study. `progress` is called once per finished case with the number finished so
+    /// far; it may be called from several threads.
+    pub fn run(
+        &self,
+        psd_speeds: PsdSpeeds,
+        progress: &(dyn Fn(usize) + Sync),
+    ) -> Result<StudyResult> {
+        self.validate()?;
+        let grid = self.grid.build()?;
+        let freqs = grid.freqs_hz();
+
+        let layout_model = self.vehicle.linear_model(self.formulation)?;
+        let mut road = RoadSweep::new(
+            &layout_model.inputs,
+            self.formulation,
+            &self.road,
+            &grid,
+            &self.speeds_mps,
+            self.integration_band_hz,
+        )?;
+        let psd_speed_idx: Vec<usize> = match psd_speeds {
+            PsdSpeeds::Report => self
+                .report_speeds_mps
+                .iter()
+                .filter_map(|&v| self.speed_index(v))
+                .collect(),
+            PsdSpeeds::All => (0..self.speeds_mps.len()).collect(),
+        };
+        // Only the speeds whose PSDs are kept need their factors one by one.
+        road.keep_psds_at(&psd_speed_idx)?;
+        // The three ISO 2631-1 weighted comfort quantities follow the study's quantities.
+        let comfort: Vec<WeightedQuantity> = self
+            .comfort_rows()?
+            .into_iter()
+            .zip(self.comfort_factors(freqs)?)
+            .map(|(quantity, gain_sq)| WeightedQuantity { quantity, gain_sq })
+            .collect();
+        let done = std::sync::atomic::AtomicUsize::new(0);
+        let cases: Vec<CaseResult> = self
+            .cases
+            .par_iter()
+            .enumerate()
+            .map_init(Workspace::new, |ws, (i, case)| {
+                let car = self.vehicle.with_battery_at(case.e_m, case.f_m);
+                let model = car
+                    .linear_model(self.formulation)
+                    .map_err(|e| prefix(&format!("cases[{i}]"), e))?;
+                let static_q = static_equilibrium(&model)?;
+                let static_tyre_loads_n: Vec<f64> = (0..4)
+                    .map(|c| -car.tyre_stiffness_n_per_m[c] * static_q[3 + c])
+                    .collect();
+                if let Some(c) = static_tyre_loads_n.iter().position(|&l| l <= 0.0) {
+                    return Err(Error::invalid(
+                        format!("cases[{i}]"),
+                        format!(
+                            "the static load on tyre {} is not positive: the wheel lifts off",
+                            c + 1
+                        ),
+                    ));
+                }
+                let quantities = self.quantities(&car, &static_q)?;
+                let modal = modal_analysis(&model)?;
+                // Each worker keeps its workspace (kernel coefficients, FRF) from case to case.
+                let frf = ws.frf(&model, &grid)?;
+                let sweep = ResponseSweep::from_frf_in(&road, &frf, &quantities, &comfort, ws)?;
+                // The paper's FRF rows (heave, roll, pitch) for the files and figures.
+                let body_frf: Vec<OutputFrf> = outputs::body_displacements()
+                    .iter()
+                    .map(|q| frf.output(q))
+                    .collect::<Result<_>>()?;
+                let nq = quantities.len();
+                let mut rms: Vec<Vec<f64>> = Vec::with_capacity(self.speeds_mps.len());
+                let mut comfort = Vec::with_capacity(self.speeds_mps.len());
+                for (root, &v) in sweep.rms().into_iter().zip(&self.speeds_mps) {
+                    comfort.push(ComfortRow::new(v, root[nq], root[nq + 1], root[nq + 2]));
+                    rms.push(root[..nq].to_vec());
+                }
+                let psd: Vec<SpeedPsds> = psd_speed_idx
+                    .iter()
+                    .map(|&s| sweep.psds(s))
+                    .collect::<Result<_>>()?;
+                let stats = psd
+                    .iter()
+                    .map(|p| {
+                        let spectral = sweep.spectral_stats(p);
+                        let per = quantities
+                            .iter()
+                            .zip(spectral)
+                            .map(|(q, s)| QuantityStats::from_spectral(q, s, &static_tyre_loads_n))
+                            .collect();
+                        (p.speed_mps, per)
+                    })
+                    .collect();
+                sweep.recycle(ws);
+                ws.recycle_frf(frf);
+                let n = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+                progress(n);
+                Ok(CaseResult {
+                    number: i + 1,
+                    case: case.clone(),
+                    static_q,
+                    static_tyre_loads_n,
+                    modal,
+                    frf: body_frf,
+                    rms,
+                    psd,
+                    comfort,
+                    stats,
+                })
+            })
+            .collect::<Result<_>>()?;
+
+        let reference = self.reference_quantities()?;
+        let names: Vec<String> = reference.iter().map(|q| q.name.clone()).collect();
+        let units: Vec<String> = reference.iter().map(|q| q.unit.clone()).collect();
+        let mut indices = Vec::new();
+        for set in &self.index_sets {
+            let cols: Vec<usize> = set
+                .quantities
+                .iter()
+                .filter_map(|q| names.iter().position(|n| n == q))
+                .collect();
+            let mut aggs = vec![(Aggregation::Mean, None), (Aggregation::Max, None)];
+            if let Some(w) = &self.speed_weights {
+                aggs.push((Aggregation::WeightedMean, Some(w.as_slice())));
+            }
+            for (agg, w) in aggs {
+                indices.push(VibrationIndex::compute(set, &cases, &cols, agg, w));
+            }
+        }
+        Ok(StudyResult {
+            quantities: names,
+            units,
+            speeds_mps: self.speeds_mps.clone(),
+            freqs_hz: freqs.to_vec(),
+            cases,
+            indices,
+            aggregation: self.aggregation,
+        })
+    }
+}
