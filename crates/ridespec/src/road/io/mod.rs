@@ -1,0 +1,5 @@
+//! Road profile files: ERD and CSV, read and written.
+
+mod erd;
+
+pub use erd::*;
