@@ -1,10 +1,4 @@
-//! Road profile files (SPEC §7): ERD (the UMTRI / ProVAL text format) and CSV, read and written.
-//!
-//! The library does no file I/O: readers take the file's text, writers return it. Every reader
-//! error is an [`Error::Parse`] with the 1-based line of the file it is about; no input makes a
-//! reader panic (the `fuzz/` target `read_profiles` checks this).
-//!
-//! # ERD
+//! ERD, the UMTRI / ProVAL text format for road profiles: read and written.
 //!
 //! What the format is, from the public material found while writing this module:
 //!
@@ -53,79 +47,14 @@
 //! [`write_erd`] writes version 2.00 text: line 2 as in the LTPP example above, the profile's
 //! kept keywords, `SHORTNAM` (`LElev`, `RElev`, or `Elev` for a single track), `UNITSNAM` and
 //! `XUNITS` in m, `XSTART` when the start is not 0, `END`, then the rows (left then right).
-//!
-//! # CSV
-//!
-//! A header line `distance_m,left_m,right_m` (a single track: `distance_m,elevation_m`; columns
-//! in any order, names case-insensitive), then one comma-separated row per sample. The
-//! distances must be uniform: dx is fitted from the first and last rows, and every distance
-//! must lie within [`DISTANCE_REL_TOL`]`·dx` of `d₀ + i·dx`; the first distance is the
-//! profile's start.
 
 use std::fmt::Write as _;
-use std::path::Path;
 
+use super::channels::{erd_sides, ChannelOrder};
+use super::units::Unit;
+use super::{finish, strip_bom};
 use crate::error::{parse_number, shorten, Error, Result};
 use crate::road::profile::Profile;
-
-/// Tolerance on CSV distances, relative to dx: row i must be within `1e-6·dx` of `d₀ + i·dx`.
-pub const DISTANCE_REL_TOL: f64 = 1e-6;
-
-/// A profile file format.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Format {
-    /// ERD, the UMTRI / ProVAL text format.
-    Erd,
-    /// CSV with a `distance_m,left_m,right_m` (or `distance_m,elevation_m`) header.
-    Csv,
-}
-
-impl Format {
-    /// The format a file name's extension stands for (`.erd`, `.csv`, any case); `None` for
-    /// any other extension. Looks at the name only.
-    pub fn from_path_ext(path: impl AsRef<Path>) -> Option<Format> {
-        let ext = path.as_ref().extension()?.to_str()?;
-        if ext.eq_ignore_ascii_case("erd") {
-            Some(Format::Erd)
-        } else if ext.eq_ignore_ascii_case("csv") {
-            Some(Format::Csv)
-        } else {
-            None
-        }
-    }
-
-    /// The format of a file's text: ERD when its first non-blank line starts with the
-    /// `ERDFILEV` magic, CSV otherwise.
-    pub fn sniff(text: &str) -> Format {
-        let first = strip_bom(text).lines().find(|l| !l.trim().is_empty());
-        match first {
-            Some(l) if l.trim_start().starts_with("ERDFILEV") => Format::Erd,
-            _ => Format::Csv,
-        }
-    }
-}
-
-/// Which ERD channel is which track when the file's labels do not say.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum ChannelOrder {
-    /// Channel 1 is the left track, channel 2 the right one (the default).
-    #[default]
-    LeftRight,
-    /// Channel 1 is the right track, channel 2 the left one.
-    RightLeft,
-}
-
-/// Reads a profile in `format`; `order` is used by ERD files whose labels do not name the sides.
-pub fn read_profile(text: &str, format: Format, order: ChannelOrder) -> Result<Profile> {
-    match format {
-        Format::Erd => read_erd(text, order),
-        Format::Csv => read_csv(text),
-    }
-}
-
-// ---------------------------------------------------------------------------------------------
-// ERD
-// ---------------------------------------------------------------------------------------------
 
 /// Keywords the ERD reader interprets itself (and so does not keep) and the writer generates.
 const ERD_RESERVED: [&str; 9] = [
@@ -133,16 +62,21 @@ const ERD_RESERVED: [&str; 9] = [
 ];
 
 /// Channel-name keywords, in the order they are consulted for the sides.
-const ERD_LABEL_KEYS: [&str; 4] = ["LABELS", "SHORTNAM", "LONGNAME", "GENNAME"];
+pub(super) const ERD_LABEL_KEYS: [&str; 4] = ["LABELS", "SHORTNAM", "LONGNAME", "GENNAME"];
 
 /// One header keyword line.
-struct Keyword<'a> {
+pub(super) struct Keyword<'a> {
     line: usize,
-    key: &'a str,
-    value: &'a str,
+    pub(super) key: &'a str,
+    pub(super) value: &'a str,
 }
 
 /// Reads an ERD file (see the module documentation for what is read and how).
+///
+/// # Errors
+/// An [`Error::Parse`] naming the line: a missing or foreign magic line, a bad line 2, no `END`,
+/// unknown units, unlabelled channels beyond two, a value that is not a finite number, a row of the
+/// wrong width, or fewer or more samples than line 2 declares.
 pub fn read_erd(text: &str, order: ChannelOrder) -> Result<Profile> {
     let text = strip_bom(text);
     if text.trim().is_empty() {
@@ -412,98 +346,9 @@ fn is_reserved(key: &str) -> bool {
     ERD_RESERVED.iter().any(|r| key.eq_ignore_ascii_case(r))
 }
 
-/// A wheel track named by a label.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum Side {
-    Left,
-    Right,
-}
-
-/// The side a channel label names, if it names exactly one.
-fn side_of(label: &str) -> Option<Side> {
-    let s: String = label
-        .chars()
-        .filter(|c| c.is_ascii_alphanumeric())
-        .map(|c| c.to_ascii_lowercase())
-        .collect();
-    let left = s.contains("left")
-        || s.starts_with("lelev")
-        || s.starts_with("lwp")
-        || s == "l"
-        || s == "lt";
-    let right = s.contains("right")
-        || s.starts_with("relev")
-        || s.starts_with("rwp")
-        || s == "r"
-        || s == "rt";
-    match (left, right) {
-        (true, false) => Some(Side::Left),
-        (false, true) => Some(Side::Right),
-        _ => None,
-    }
-}
-
-/// (left, right) channel indices from labels, when they tell.
-fn sides_from_labels(labels: &[&str]) -> Option<(usize, usize)> {
-    let mut lefts = Vec::new();
-    let mut rights = Vec::new();
-    for (i, l) in labels.iter().enumerate() {
-        match side_of(l) {
-            Some(Side::Left) => lefts.push(i),
-            Some(Side::Right) => rights.push(i),
-            None => {}
-        }
-    }
-    match (lefts.as_slice(), rights.as_slice(), labels.len()) {
-        (&[l], &[r], _) => Some((l, r)),
-        (&[l], &[], 2) => Some((l, 1 - l)),
-        (&[], &[r], 2) => Some((1 - r, r)),
-        _ => None,
-    }
-}
-
-/// (left, right) channel indices of a two-channel file from a title naming both sides.
-fn sides_from_title(title: &str) -> Option<(usize, usize)> {
-    let t = title.to_ascii_lowercase();
-    match (t.find("left"), t.find("right")) {
-        (Some(l), Some(r)) if l < r => Some((0, 1)),
-        (Some(_), Some(_)) => Some((1, 0)),
-        _ => None,
-    }
-}
-
-/// (left, right) channel indices of a file of `nchan ≥ 2` channels.
-fn erd_sides(nchan: usize, header: &[Keyword], order: ChannelOrder) -> Result<(usize, usize)> {
-    for key in ERD_LABEL_KEYS {
-        if let Some(kw) = header.iter().find(|k| k.key.eq_ignore_ascii_case(key)) {
-            if let Some(lr) = split_channels(kw.value, nchan).and_then(|l| sides_from_labels(&l)) {
-                return Ok(lr);
-            }
-        }
-    }
-    if nchan == 2 {
-        if let Some(kw) = header.iter().find(|k| k.key.eq_ignore_ascii_case("TITLE")) {
-            if let Some(lr) = sides_from_title(kw.value) {
-                return Ok(lr);
-            }
-        }
-        return Ok(match order {
-            ChannelOrder::LeftRight => (0, 1),
-            ChannelOrder::RightLeft => (1, 0),
-        });
-    }
-    Err(Error::parse(
-        2,
-        format!(
-            "{nchan} channels and no channel labels (LABELS, SHORTNAM, LONGNAME) saying which \
-             is the left and which the right track"
-        ),
-    ))
-}
-
 /// Splits a per-channel keyword value into exactly `nchan` fields, if it can: by commas or
 /// tabs, by blanks, by runs of two or more blanks, or in 8-character columns.
-fn split_channels(value: &str, nchan: usize) -> Option<Vec<&str>> {
+pub(super) fn split_channels(value: &str, nchan: usize) -> Option<Vec<&str>> {
     if value.contains([',', '\t']) {
         let mut v: Vec<&str> = value.split([',', '\t']).map(str::trim).collect();
         if v.len() == nchan + 1 && v.last() == Some(&"") {
@@ -610,65 +455,6 @@ fn erd_channel_units(nchan: usize, kw: Option<&Keyword>) -> Result<ChannelUnits>
     }
 }
 
-/// A length unit: values are converted to m by dividing by `per_m` (metric units, so that mm
-/// convert as exactly as the decimal text allows) or multiplying by `m_per`.
-#[derive(Debug, Clone, Copy)]
-enum Unit {
-    PerMetre(f64),
-    MetresPer(f64),
-}
-
-impl Unit {
-    const METRE: Unit = Unit::PerMetre(1.0);
-
-    fn parse(name: &str) -> Option<Unit> {
-        let n = name.trim().trim_end_matches('.').to_ascii_lowercase();
-        Some(match n.as_str() {
-            "m" | "meter" | "meters" | "metre" | "metres" => Unit::METRE,
-            "mm" | "millimeter" | "millimeters" | "millimetre" | "millimetres" => {
-                Unit::PerMetre(1e3)
-            }
-            "cm" | "centimeter" | "centimeters" | "centimetre" | "centimetres" => {
-                Unit::PerMetre(1e2)
-            }
-            "um" | "\u{b5}m" | "\u{3bc}m" | "micron" | "microns" => Unit::PerMetre(1e6),
-            "km" | "kilometer" | "kilometers" | "kilometre" | "kilometres" => Unit::MetresPer(1e3),
-            "in" | "inch" | "inches" => Unit::MetresPer(0.0254),
-            "ft" | "foot" | "feet" => Unit::MetresPer(0.3048),
-            "mil" | "mils" => Unit::MetresPer(0.0254e-3),
-            "mi" | "mile" | "miles" => Unit::MetresPer(1609.344),
-            _ => return None,
-        })
-    }
-
-    /// A unit for elevations (km and mi are refused: no road rises in them).
-    fn parse_elevation(name: &str) -> Option<Unit> {
-        match Unit::parse(name)? {
-            Unit::MetresPer(k) if k > 1.0 => None,
-            u => Some(u),
-        }
-    }
-
-    fn to_m(self, v: f64) -> f64 {
-        match self {
-            Unit::PerMetre(k) => v / k,
-            Unit::MetresPer(k) => v * k,
-        }
-    }
-
-    fn convert_all(self, values: &mut [f64]) {
-        let identity = match self {
-            Unit::PerMetre(k) | Unit::MetresPer(k) => k == 1.0,
-        };
-        if identity {
-            return;
-        }
-        for v in values {
-            *v = self.to_m(*v);
-        }
-    }
-}
-
 /// Writes an ERD file (version 2.00, text): the profile's kept keywords, channel names and
 /// units in m, then one row per sample (left then right, or the one track). Keywords the
 /// reader interprets itself (`UNITSNAM`, `XUNITS`, `SHORTNAM`, …, `END`) are not copied from
@@ -724,198 +510,6 @@ pub fn write_erd(p: &Profile) -> String {
     s
 }
 
-// ---------------------------------------------------------------------------------------------
-// CSV
-// ---------------------------------------------------------------------------------------------
-
-/// Reads a CSV profile: header `distance_m,left_m,right_m` or `distance_m,elevation_m`, then
-/// uniformly spaced rows (see [`DISTANCE_REL_TOL`]).
-pub fn read_csv(text: &str) -> Result<Profile> {
-    let text = strip_bom(text);
-    if text.trim().is_empty() {
-        return Err(Error::parse(1, "empty file"));
-    }
-    let mut lines = text
-        .lines()
-        .enumerate()
-        .map(|(i, l)| (i + 1, l))
-        .skip_while(|(_, l)| l.trim().is_empty());
-    let Some((header_line, header)) = lines.next() else {
-        return Err(Error::parse(1, "empty file"));
-    };
-
-    // Columns: index of distance, left, right, elevation.
-    const NAMES: [&str; 4] = ["distance_m", "left_m", "right_m", "elevation_m"];
-    let mut index: [Option<usize>; 4] = [None; 4];
-    let mut ncols = 0usize;
-    for (i, col) in header.split(',').enumerate() {
-        let name = col.trim().trim_matches('"').trim();
-        let Some(j) = NAMES.iter().position(|n| name.eq_ignore_ascii_case(n)) else {
-            return Err(Error::parse(
-                header_line,
-                format!(
-                    "unknown column `{}`: the header must be `distance_m,left_m,right_m` or \
-                     `distance_m,elevation_m`",
-                    shorten(name)
-                ),
-            ));
-        };
-        if index[j].is_some() {
-            return Err(Error::parse(
-                header_line,
-                format!("column `{}` appears twice", NAMES[j]),
-            ));
-        }
-        index[j] = Some(i);
-        ncols += 1;
-    }
-    let (di, li, ri, single) = match index {
-        [Some(d), Some(l), Some(r), None] => (d, l, r, false),
-        [Some(d), None, None, Some(e)] => (d, e, e, true),
-        _ => {
-            return Err(Error::parse(
-                header_line,
-                format!(
-                    "the header must be `distance_m,left_m,right_m` or `distance_m,elevation_m`, \
-                     found `{}`",
-                    shorten(header.trim())
-                ),
-            ))
-        }
-    };
-    let col_name = |k: usize| -> &'static str {
-        index
-            .iter()
-            .position(|&c| c == Some(k))
-            .map_or("?", |j| NAMES[j])
-    };
-
-    let cap = text.len() / 8 + 1;
-    let mut dist = Vec::with_capacity(cap);
-    let mut left = Vec::with_capacity(cap);
-    let mut right = Vec::with_capacity(if single { 0 } else { cap });
-    let mut line_of = Vec::with_capacity(cap);
-    let mut last_line = header_line;
-    let mut row = [0.0f64; 3];
-    for (ln, line) in lines {
-        last_line = ln;
-        if line.trim().is_empty() {
-            continue;
-        }
-        let mut k = 0usize;
-        for tok in line.split(',') {
-            if k == ncols {
-                return Err(Error::parse(
-                    ln,
-                    format!(
-                        "{} values on this row, expected {ncols} (the header's columns)",
-                        line.split(',').count()
-                    ),
-                ));
-            }
-            let t = tok.trim();
-            if t.is_empty() {
-                return Err(Error::parse(
-                    ln,
-                    format!("empty value in column `{}`", col_name(k)),
-                ));
-            }
-            row[k] = parse_number(t, ln, col_name(k))?;
-            k += 1;
-        }
-        if k < ncols {
-            return Err(Error::parse(
-                ln,
-                format!(
-                    "{k} value{} on this row, expected {ncols}: column `{}` is missing (the \
-                     tracks would have unequal lengths)",
-                    if k == 1 { "" } else { "s" },
-                    col_name(k)
-                ),
-            ));
-        }
-        dist.push(row[di]);
-        left.push(row[li]);
-        if !single {
-            right.push(row[ri]);
-        }
-        line_of.push(ln);
-    }
-
-    let n = dist.len();
-    if n < 2 {
-        return Err(Error::parse(
-            last_line + 1,
-            format!("a profile needs at least 2 data rows, found {n}"),
-        ));
-    }
-    for i in 1..n {
-        if dist[i] <= dist[i - 1] {
-            return Err(Error::parse(
-                line_of[i],
-                format!(
-                    "zero or negative spacing: distance {} follows {} (line {})",
-                    dist[i],
-                    dist[i - 1],
-                    line_of[i - 1]
-                ),
-            ));
-        }
-    }
-    let d0 = dist[0];
-    let dx = (dist[n - 1] - d0) / (n - 1) as f64;
-    if !dx.is_finite() || dx <= 0.0 {
-        return Err(Error::parse(
-            line_of[n - 1],
-            format!("the distances give no usable spacing (dx = {dx})"),
-        ));
-    }
-    let tol = DISTANCE_REL_TOL * dx;
-    for (i, &d) in dist.iter().enumerate() {
-        let expected = d0 + i as f64 * dx;
-        if (d - expected).abs() > tol {
-            return Err(Error::parse(
-                line_of[i],
-                format!(
-                    "non-uniform distance {d}: expected {expected} (first distance {d0} + \
-                     {i}·dx, dx = {dx} from the first and last rows; tolerance 1e-6·dx)"
-                ),
-            ));
-        }
-    }
-    let right = if single { left.clone() } else { right };
-    finish(Profile {
-        dx_m: dx,
-        start_m: d0,
-        right_m: right,
-        left_m: left,
-        single_track: single,
-        keywords: Vec::new(),
-    })
-}
-
-/// Writes a CSV profile: `distance_m,left_m,right_m` (or `distance_m,elevation_m` for a single
-/// track), distances `start + i·dx`, every number in the shortest form that reads back exactly.
-pub fn write_csv(p: &Profile) -> String {
-    let mut s = String::with_capacity(32 + p.len() * if p.single_track { 36 } else { 56 });
-    if p.single_track {
-        s.push_str("distance_m,elevation_m\n");
-        for (i, v) in p.right_m.iter().enumerate() {
-            let _ = writeln!(s, "{},{v}", p.distance_m(i));
-        }
-    } else {
-        s.push_str("distance_m,left_m,right_m\n");
-        for (i, (l, r)) in p.left_m.iter().zip(&p.right_m).enumerate() {
-            let _ = writeln!(s, "{},{l},{r}", p.distance_m(i));
-        }
-    }
-    s
-}
-
-// ---------------------------------------------------------------------------------------------
-// Shared helpers
-// ---------------------------------------------------------------------------------------------
-
 /// The values of an ERD data row: runs of bytes between commas and ASCII blanks. Works on
 /// bytes (the separators are ASCII, so every cut is a character boundary): this loop runs once
 /// per sample and must stay cheap.
@@ -958,10 +552,6 @@ impl<'a> Iterator for Tokens<'a> {
     }
 }
 
-fn strip_bom(text: &str) -> &str {
-    text.strip_prefix('\u{feff}').unwrap_or(text)
-}
-
 /// A finite number in ERD data column `col` (1-based).
 fn parse_value(tok: &str, line: usize, col: usize) -> Result<f64> {
     match tok.parse::<f64>() {
@@ -977,43 +567,11 @@ fn parse_value(tok: &str, line: usize, col: usize) -> Result<f64> {
     }
 }
 
-/// Validates a freshly read profile (the readers check everything first; this is a backstop).
-fn finish(p: Profile) -> Result<Profile> {
-    p.validate().map_err(|e| Error::parse(0, e.to_string()))?;
-    Ok(p)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    fn parse_line(r: Result<Profile>) -> (usize, String) {
-        match r {
-            Err(Error::Parse { line, message }) => (line, message),
-            other => panic!("expected a parse error, got {other:?}"),
-        }
-    }
-
-    fn sample_profile() -> Profile {
-        let n = 50;
-        let left: Vec<f64> = (0..n)
-            .map(|i| 1e-3 * (0.37 * i as f64).sin() + 2e-4 * i as f64)
-            .collect();
-        let right: Vec<f64> = (0..n)
-            .map(|i| -7e-4 * (0.21 * i as f64 + 0.3).cos())
-            .collect();
-        let mut p = Profile::two_track(0.025, right, left).unwrap();
-        p.keywords = vec![
-            ("TITLE".into(), "Test road, lane 1".into()),
-            ("DATE".into(), "11/Apr/1997".into()),
-            ("OPERATOR".into(), "J. Doe".into()),
-        ];
-        p
-    }
-
-    fn close(a: &[f64], b: &[f64], tol: f64) -> bool {
-        a.len() == b.len() && a.iter().zip(b).all(|(x, y)| (x - y).abs() <= tol)
-    }
+    use crate::road::io::test_support::{close, parse_line, sample_profile};
+    use crate::road::io::Format;
 
     // --- round trips -----------------------------------------------------------------------
 
@@ -1045,34 +603,6 @@ mod tests {
         let back = read_erd(&text, ChannelOrder::LeftRight).unwrap();
         assert_eq!(back, p);
         assert!(back.single_track);
-    }
-
-    #[test]
-    fn csv_round_trip() {
-        let mut p = sample_profile();
-        p.keywords.clear();
-        p.start_m = 100.0;
-        let text = write_csv(&p);
-        assert!(text.starts_with("distance_m,left_m,right_m\n"));
-        assert_eq!(Format::sniff(&text), Format::Csv);
-        let back = read_csv(&text).unwrap();
-        // dx is refitted from the written distances: equal to rounding.
-        assert!((back.dx_m - p.dx_m).abs() <= 1e-12 * p.dx_m);
-        assert_eq!(back.start_m, p.start_m);
-        assert_eq!(back.left_m, p.left_m);
-        assert_eq!(back.right_m, p.right_m);
-        assert!(!back.single_track);
-        // An exactly representable spacing comes back bit for bit.
-        let q = Profile::two_track(0.25, p.right_m.clone(), p.left_m.clone()).unwrap();
-        assert_eq!(read_csv(&write_csv(&q)).unwrap(), q);
-    }
-
-    #[test]
-    fn csv_single_track_round_trip() {
-        let p = Profile::single_track(0.5, vec![0.001, -0.002, 0.0005]).unwrap();
-        let text = write_csv(&p);
-        assert!(text.starts_with("distance_m,elevation_m\n"));
-        assert_eq!(read_csv(&text).unwrap(), p);
     }
 
     // --- ERD reading -----------------------------------------------------------------------
@@ -1137,47 +667,6 @@ END
         assert_eq!(p.left_m, vec![0.5, 0.125]);
         assert_eq!(p.right_m, vec![0.25, 1.0]);
         assert_eq!(p.start_m, 0.0);
-    }
-
-    #[test]
-    fn erd_order_by_option_when_unlabelled() {
-        let t = "ERDFILEV2.00\n2,2,-1,1,5,0.1,-1,\nTITLE   untitled\nEND\n1 2\n3 4\n";
-        let lr = read_erd(t, ChannelOrder::LeftRight).unwrap();
-        assert_eq!(
-            (lr.left_m.clone(), lr.right_m.clone()),
-            (vec![1.0, 3.0], vec![2.0, 4.0])
-        );
-        let rl = read_erd(t, ChannelOrder::RightLeft).unwrap();
-        assert_eq!((rl.left_m, rl.right_m), (vec![2.0, 4.0], vec![1.0, 3.0]));
-        assert_eq!(ChannelOrder::default(), ChannelOrder::LeftRight);
-    }
-
-    #[test]
-    fn erd_order_by_labels_overrides_option() {
-        let cases = [
-            "LABELS  RElev, LElev",
-            "SHORTNAMRElev   LElev",
-            "LONGNAMERight wheel path            Left wheel path",
-            "SHORTNAMRWP     Elev",
-            "LABELS  R L",
-        ];
-        for kw in cases {
-            let t = format!("ERDFILEV2.00\n2,2,-1,1,5,0.1,-1,\n{kw}\nEND\n1 2\n3 4\n");
-            let p = read_erd(&t, ChannelOrder::LeftRight).unwrap();
-            assert_eq!(p.left_m, vec![2.0, 4.0], "{kw}");
-            assert_eq!(p.right_m, vec![1.0, 3.0], "{kw}");
-        }
-    }
-
-    #[test]
-    fn erd_order_by_title() {
-        let t =
-            "ERDFILEV2.00\n2,2,-1,1,5,0.1,-1,\nTITLE   Right and left elevation\nEND\n1 2\n3 4\n";
-        let p = read_erd(t, ChannelOrder::LeftRight).unwrap();
-        assert_eq!(p.left_m, vec![2.0, 4.0]);
-        assert_eq!(p.right_m, vec![1.0, 3.0]);
-        // The title is kept.
-        assert_eq!(p.keywords[0].1, "Right and left elevation");
     }
 
     #[test]
@@ -1306,111 +795,10 @@ END
     }
 
     #[test]
-    fn erd_three_unlabelled_channels_is_an_error() {
-        let t = "ERDFILEV2.00\n3,2,-1,1,5,0.1,-1,\nEND\n1 2 3\n3 4 5\n";
-        assert_eq!(parse_line(read_erd(t, Default::default())).0, 2);
-    }
-
-    #[test]
     fn erd_huge_declared_count_does_not_allocate() {
         let t = "ERDFILEV2.00\n2,999999999999999,-1,1,5,0.1,-1,\nEND\n1 2\n3 4\n";
         assert_eq!(parse_line(read_erd(t, Default::default())).0, 6);
         let t = "ERDFILEV2.00\n999999999999999,2,-1,1,5,0.1,-1,\nEND\n1 2\n3 4\n";
         assert_eq!(parse_line(read_erd(t, Default::default())).0, 2);
-    }
-
-    // --- CSV errors ------------------------------------------------------------------------
-
-    #[test]
-    fn csv_empty_and_bad_header() {
-        assert_eq!(parse_line(read_csv("")).0, 1);
-        assert_eq!(parse_line(read_csv("\n \n")).0, 1);
-        assert_eq!(parse_line(read_csv("distance_m,left_m\n0,1\n1,2\n")).0, 1);
-        assert_eq!(parse_line(read_csv("x,y,z\n0,1,2\n")).0, 1);
-        assert_eq!(parse_line(read_csv("distance_m,left_m,left_m\n")).0, 1);
-    }
-
-    #[test]
-    fn csv_non_uniform_names_the_line() {
-        let t = "distance_m,left_m,right_m\n0,0,0\n0.1,0,0\n0.2,0,0\n0.31,0,0\n0.4,0,0\n";
-        let (line, msg) = parse_line(read_csv(t));
-        assert_eq!(line, 5, "{msg}");
-        assert!(msg.contains("non-uniform"), "{msg}");
-        // Within 1e-6·dx is accepted.
-        let t = "distance_m,elevation_m\n0,0\n0.10000000001,0\n0.2,0\n";
-        assert!(read_csv(t).is_ok());
-    }
-
-    #[test]
-    fn csv_zero_or_negative_spacing() {
-        let t = "distance_m,left_m,right_m\n0,0,0\n0,0,0\n";
-        assert_eq!(parse_line(read_csv(t)).0, 3);
-        let t = "distance_m,left_m,right_m\n1,0,0\n0.5,0,0\n0,0,0\n";
-        assert_eq!(parse_line(read_csv(t)).0, 3);
-    }
-
-    #[test]
-    fn csv_missing_column_and_bad_values() {
-        let t = "distance_m,left_m,right_m\n0,0,0\n0.1,0\n0.2,0,0\n";
-        let (line, msg) = parse_line(read_csv(t));
-        assert_eq!(line, 3);
-        assert!(msg.contains("right_m"), "{msg}");
-        let t = "distance_m,left_m,right_m\n0,0,0\n0.1,0,\n";
-        assert_eq!(parse_line(read_csv(t)).0, 3);
-        let t = "distance_m,left_m,right_m\n0,0,0\n0.1,NaN,0\n";
-        let (line, msg) = parse_line(read_csv(t));
-        assert_eq!(line, 3);
-        assert!(msg.contains("left_m"), "{msg}");
-        let t = "distance_m,left_m,right_m\n0,0,0\n0.1,x,0\n";
-        assert_eq!(parse_line(read_csv(t)).0, 3);
-        let t = "distance_m,left_m,right_m\n0,0,0\n0.1,0,0,7\n";
-        assert_eq!(parse_line(read_csv(t)).0, 3);
-        // Too few rows.
-        assert_eq!(parse_line(read_csv("distance_m,elevation_m\n0,1\n")).0, 3);
-    }
-
-    #[test]
-    fn csv_columns_in_any_order_with_blank_lines() {
-        let t = "\nright_m, distance_m ,LEFT_M\r\n2,10,1\r\n\r\n4,10.5,3\r\n";
-        let p = read_csv(t).unwrap();
-        assert_eq!(p.start_m, 10.0);
-        assert_eq!(p.dx_m, 0.5);
-        assert_eq!(p.left_m, vec![1.0, 3.0]);
-        assert_eq!(p.right_m, vec![2.0, 4.0]);
-    }
-
-    // --- format selection ------------------------------------------------------------------
-
-    #[test]
-    fn format_from_ext_and_read_profile() {
-        assert_eq!(Format::from_path_ext("a/b/road.ERD"), Some(Format::Erd));
-        assert_eq!(Format::from_path_ext("road.csv"), Some(Format::Csv));
-        assert_eq!(Format::from_path_ext("road.txt"), None);
-        assert_eq!(Format::from_path_ext("road"), None);
-        let p = sample_profile();
-        let erd = write_erd(&p);
-        assert_eq!(
-            read_profile(&erd, Format::sniff(&erd), ChannelOrder::LeftRight).unwrap(),
-            p
-        );
-    }
-
-    /// Inputs that once broke the reader (none so far from the fuzzer; kept as the place for
-    /// them) and odd bytes that must give errors, not panics.
-    #[test]
-    fn odd_inputs_do_not_panic() {
-        let inputs = [
-            "ERDFILEV2.00\n\u{fffd}\u{fffd},2\nEND\n",
-            "ERDFILEV2.00\n2,2,-1,1,5,0.1,-1,\n\u{fffd}\u{fffd}\u{fffd}\u{fffd}\u{fffd}\u{fffd}\u{fffd}\u{fffd}\u{fffd}x\nEND\n1 2\n3 4\n",
-            "ERDFILEV2.00\n2,2,-1,1,5,1e308,-1,\nXUNITS  km\nEND\n1 2\n3 4\n",
-            "ERDFILEV2.00\n2,2,-1,1,5,0.1,-1,\nXSTART  1e308\nXUNITS  mi\nEND\n1 2\n3 4\n",
-            "ERDFILEV2.00\n2,2,-1,1,5,0.1,-1,\nLABELS  ,,,,\nUNITSNAM,\nEND\n1 2\n3 4\n",
-            "distance_m,elevation_m\n-1e308,0\n1e308,0\n",
-            "distance_m,elevation_m\n0,0\n1e-320,0\n",
-        ];
-        for t in inputs {
-            let _ = read_erd(t, ChannelOrder::LeftRight);
-            let _ = read_csv(t);
-        }
     }
 }
