@@ -7,7 +7,10 @@
 
 use ridespec::model::full_car::outputs::BodyPoint;
 use ridespec::model::{Battery, Formulation, FullCar};
-use ridespec::road::{ClassBound, Coherence, IsoClass, RoadSpectrum, TrackPsd, DEFAULT_BAND_CPM};
+use ridespec::road::{
+    ClassBound, Coherence, IsoClass, ProfileSpectrumOptions, RoadSpectrum, TrackPsd,
+    DEFAULT_BAND_CPM,
+};
 use ridespec::study::{Aggregation, Case, GridSpec, IndexSet, Study, DEFAULT_REPORT_SPEEDS_MPS};
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
@@ -419,10 +422,6 @@ pub struct ProfileInfo {
     pub profile: ridespec::road::Profile,
 }
 
-/// Default Welch segment length for a study road from a profile, m: long enough to resolve the
-/// 0.011 cycles/m band edge (bins 1/409.6 = 0.0024 cycles/m apart).
-pub const STUDY_SEGMENT_M: f64 = 409.6;
-
 #[derive(Debug, Deserialize)]
 #[serde(untagged)]
 enum CoherenceFile {
@@ -488,14 +487,16 @@ impl RoadFile {
             ))
         })?;
         let p = &loaded.profile;
-        let opts = ridespec::road::welch::WelchOptions {
-            segment_m: self
-                .segment_m
-                .unwrap_or(STUDY_SEGMENT_M.min(p.length_m() / 4.0)),
-            overlap: self.overlap.unwrap_or(0.5),
-            ..Default::default()
+        let defaults = ProfileSpectrumOptions::default();
+        let opts = ProfileSpectrumOptions {
+            segment_m: self.segment_m,
+            overlap: self.overlap.unwrap_or(defaults.overlap),
+            band_cpm: self.band_cpm.map_or(defaults.band_cpm, |b| (b[0], b[1])),
         };
-        let est = ridespec::road::welch::welch(p, &opts).map_err(|e| match e {
+        let (mut road, est) = RoadSpectrum::from_profile(p, &opts).map_err(|e| match e {
+            ridespec::Error::InvalidParameter { key, reason } if key == "band_cpm" => {
+                doc.key_error("road.band_cpm", &reason)
+            }
             ridespec::Error::InvalidParameter { key, reason } => {
                 let k = if key.contains("overlap") {
                     "road.overlap"
@@ -506,10 +507,6 @@ impl RoadFile {
             }
             other => doc.key_error("road.profile", &other.to_string()),
         })?;
-        let band = self.band_cpm.map_or(DEFAULT_BAND_CPM, |b| (b[0], b[1]));
-        let mut road = est
-            .to_road_spectrum(band)
-            .map_err(|e| doc.key_error("road.band_cpm", &reason_of(e)))?;
         if p.single_track {
             // One measured track serves both sides; the coherence between them is the user's.
             road.coherence = match &self.coherence {
@@ -575,7 +572,7 @@ impl RoadFile {
         let psd = if let Some(g) = self.gd_n0_m3 {
             TrackPsd::PowerLaw {
                 gd_n0_m3: g,
-                n0_cpm: self.n0_cpm.unwrap_or(ridespec::road::psd::ISO_N0_CPM),
+                n0_cpm: self.n0_cpm.unwrap_or(ridespec::road::iso8608::ISO_N0_CPM),
                 waviness: self.waviness.unwrap_or(2.0),
             }
         } else if let Some(p) = self.phi_omega0_m3 {

@@ -5,9 +5,11 @@ use crate::output::{self, OutDir};
 use crate::table::Table;
 use ridespec::road::io::{self, ChannelOrder, Format};
 use ridespec::road::iri;
+use ridespec::road::iso8608::{IsoFit, IsoFitOptions, ISO_N0_CPM};
 use ridespec::road::synth::{self, Realisation, SynthesisMethod, SynthesisOptions};
-use ridespec::road::welch::{self, IsoFitOptions, WelchOptions};
-use ridespec::road::{ClassBound, Coherence, IsoClass, Profile, RoadSpectrum, TrackPsd};
+use ridespec::road::{
+    ClassBound, Coherence, IsoClass, Profile, ProfileSpectrumOptions, RoadSpectrum, TrackPsd,
+};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
@@ -84,12 +86,12 @@ pub fn psd(
 ) -> Result<String, UserError> {
     let loaded = load_profile(file, channels)?;
     let p = &loaded.profile;
-    let opts = WelchOptions {
-        segment_m,
+    let opts = ProfileSpectrumOptions {
+        segment_m: Some(segment_m),
         overlap,
-        ..WelchOptions::default()
+        ..ProfileSpectrumOptions::default()
     };
-    let est = welch::welch(p, &opts).map_err(|e| in_file(file, e))?;
+    let est = opts.estimate(p).map_err(|e| in_file(file, e))?;
     let fit_opts = IsoFitOptions {
         band_cpm: fit_band,
         ..IsoFitOptions::default()
@@ -111,10 +113,10 @@ pub fn psd(
             est.msc[k]
         );
     }
-    let fit_json = |f: &welch::IsoFit| {
+    let fit_json = |f: &IsoFit| {
         serde_json::json!({
             "gd_n0_m3": f.gd_n0_m3,
-            "n0_cpm": ridespec::road::psd::ISO_N0_CPM,
+            "n0_cpm": ISO_N0_CPM,
             "waviness": f.waviness,
             "r_squared": f.r_squared,
             "class": f.class.letter().to_string(),
@@ -321,7 +323,7 @@ pub fn synth_cmd(a: &SynthArgs) -> Result<String, UserError> {
     let psd = match a.gd_n0_m3 {
         Some(g) => TrackPsd::PowerLaw {
             gd_n0_m3: g,
-            n0_cpm: ridespec::road::psd::ISO_N0_CPM,
+            n0_cpm: ISO_N0_CPM,
             waviness: a.waviness,
         },
         None => {

@@ -646,17 +646,10 @@ fn remove_stale_figures(fig_dir: &std::path::Path, kept: &[String]) -> Result<()
 /// The Welch estimate of a measured profile's spectra, as a study on that profile uses them;
 /// `None` when the profile is too short.
 fn welch_spectrum(p: &Profile) -> Option<RoadSpectrum> {
-    let opts = ridespec::road::welch::WelchOptions {
-        segment_m: config::STUDY_SEGMENT_M.min(p.length_m() / 4.0),
-        overlap: 0.5,
-        ..Default::default()
-    };
-    let est = ridespec::road::welch::welch(p, &opts).ok()?;
-    let mut road = est.to_road_spectrum(DEFAULT_BAND_CPM).ok()?;
-    if p.single_track {
-        road.coherence = Coherence::Identical;
-    }
-    Some(road)
+    let opts = ridespec::road::ProfileSpectrumOptions::default();
+    RoadSpectrum::from_profile(p, &opts)
+        .ok()
+        .map(|(road, _)| road)
 }
 
 fn reason(e: ridespec::Error) -> String {

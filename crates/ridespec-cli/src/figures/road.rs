@@ -5,7 +5,7 @@ use super::common::*;
 use super::{DrawResult, Input};
 use plotters::coord::Shift;
 use plotters::prelude::*;
-use ridespec::road::psd::{IsoClass, ISO_N0_CPM};
+use ridespec::road::iso8608::{IsoClass, ISO_N0_CPM};
 
 /// Spatial frequencies drawn, cycles/m: the default study band and a little more.
 const N_RANGE: (f64, f64) = (0.01, 4.0);

@@ -6,16 +6,20 @@
 //! the temporal spectra are `G(f) = Gd(f/v)/v`.
 
 pub mod coherence;
+mod from_profile;
 pub mod io;
 pub mod iri;
+pub mod iso8608;
 pub mod profile;
 pub mod psd;
 pub mod synth;
 pub mod welch;
 
 pub use coherence::Coherence;
+pub use from_profile::{ProfileSpectrumOptions, PROFILE_SEGMENT_M};
+pub use iso8608::{ClassBound, IsoClass};
 pub use profile::Profile;
-pub use psd::{ClassBound, IsoClass, TrackPsd};
+pub use psd::TrackPsd;
 
 use crate::error::{self, Result};
 use crate::linalg::C64;

@@ -1,91 +1,10 @@
-//! Track spatial PSDs: ISO 8608 classes, power laws, tables.
+//! Track spatial PSDs: power laws (the ISO 8608 classes among them) and tables.
 //!
 //! All in the cycles/m form `Gd(n)` \[m³\], one-sided. The angular form `Φ(Ω) = Gd(n)/2π`,
 //! Ω = 2πn rad/m, is accepted by [`TrackPsd::power_law_angular`].
 
+use super::iso8608::{ClassBound, IsoClass, ISO_N0_CPM};
 use crate::error::{self, Error, Result};
-
-/// ISO 8608 reference spatial frequency n0, cycles/m.
-pub const ISO_N0_CPM: f64 = 0.1;
-
-/// ISO 8608 road classes.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
-#[allow(missing_docs)]
-pub enum IsoClass {
-    A,
-    B,
-    C,
-    D,
-    E,
-    F,
-    G,
-    H,
-}
-
-impl IsoClass {
-    /// All classes, smoothest first.
-    pub const ALL: [IsoClass; 8] = [
-        IsoClass::A,
-        IsoClass::B,
-        IsoClass::C,
-        IsoClass::D,
-        IsoClass::E,
-        IsoClass::F,
-        IsoClass::G,
-        IsoClass::H,
-    ];
-
-    /// Class mean Gd(n0), m³: 16·4^k ×10⁻⁶ for class index k (A = 0).
-    pub fn mean_gd_n0_m3(self) -> f64 {
-        16e-6 * 4f64.powi(self as i32)
-    }
-
-    /// The class letter.
-    pub fn letter(self) -> char {
-        (b'A' + self as u8) as char
-    }
-}
-
-impl std::str::FromStr for IsoClass {
-    type Err = Error;
-    fn from_str(s: &str) -> Result<Self> {
-        let up = s.trim().to_ascii_uppercase();
-        IsoClass::ALL
-            .iter()
-            .find(|c| up.len() == 1 && up.starts_with(c.letter()))
-            .copied()
-            .ok_or_else(|| {
-                Error::invalid(
-                    "road.iso8608_class",
-                    format!("unknown ISO 8608 class `{s}`; use one of A, B, C, D, E, F, G, H"),
-                )
-            })
-    }
-}
-
-/// Which value of an ISO 8608 class to use.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum ClassBound {
-    /// The class mean.
-    #[default]
-    Mean,
-    /// The lower bound, mean ÷ 2 (the geometric midpoint with the class below).
-    Lower,
-    /// The upper bound, mean × 2.
-    Upper,
-}
-
-impl ClassBound {
-    /// Factor applied to the class mean.
-    pub fn factor(self) -> f64 {
-        match self {
-            ClassBound::Mean => 1.0,
-            ClassBound::Lower => 0.5,
-            ClassBound::Upper => 2.0,
-        }
-    }
-}
 
 /// A track's spatial PSD.
 #[derive(Debug, Clone, PartialEq)]

@@ -2,8 +2,9 @@
 //! it was synthesised from, within the Welch estimate's own statistical error.
 
 use ridespec::road::synth::{synthesize, SynthesisOptions};
-use ridespec::road::welch::{welch, WelchOptions};
-use ridespec::road::{ClassBound, Coherence, IsoClass, RoadSpectrum, TrackPsd};
+use ridespec::road::{
+    ClassBound, Coherence, IsoClass, ProfileSpectrumOptions, RoadSpectrum, TrackPsd,
+};
 use ridespec::study::{PsdSpeeds, Study};
 
 #[test]
@@ -20,12 +21,11 @@ fn study_on_synthesised_profile_matches_the_formula_study() {
     // 30 km at 0.1 m (300,000 samples per track): the Nyquist frequency 5 cycles/m lies above
     // the band, so the profile carries all of it.
     let profile = synthesize(&formula, &SynthesisOptions::new(30_000.0, 0.1, 2026)).unwrap();
-    let opts = WelchOptions {
-        segment_m: 409.6,
-        ..WelchOptions::default()
-    };
-    let est = welch(&profile, &opts).unwrap();
-    let measured = est.to_road_spectrum((0.011, 2.83)).unwrap();
+    // As `ridespec study` with `[road] profile`: 409.6 m segments, the band 0.011–2.83 cycles/m.
+    let (measured, est) =
+        RoadSpectrum::from_profile(&profile, &ProfileSpectrumOptions::default()).unwrap();
+    assert_eq!(est.segment_samples, 4096);
+    assert_eq!(measured.band_cpm, (0.011, 2.83));
 
     let mut study = Study::paper();
     study.cases = vec![study.cases[0].clone(), study.cases[1].clone()];
