@@ -181,13 +181,16 @@ Writes road_psd.csv (n_cpm,gll_m3,grr_m3,glr_re_m3,glr_im_m3,coherence,msc) and 
         #[arg(long, short, default_value = "road")]
         out: PathBuf,
         /// Welch segment length, m.
-        #[arg(long, default_value_t = 102.4)]
+        #[arg(long, default_value_t = ridespec::road::welch::DEFAULT_SEGMENT_M)]
         segment_m: f64,
         /// Segment overlap, a fraction in [0, 1).
-        #[arg(long, default_value_t = 0.5)]
+        #[arg(long, default_value_t = ridespec::road::welch::DEFAULT_OVERLAP)]
         overlap: f64,
         /// Band of the ISO 8608 fit N_LO,N_HI, cycles/m.
-        #[arg(long, value_delimiter = ',', num_args = 2, default_values_t = [0.011, 2.83])]
+        #[arg(long, value_delimiter = ',', num_args = 2, default_values_t = {
+            let (lo, hi) = ridespec::road::iso8608::DEFAULT_FIT_BAND_CPM;
+            [lo, hi]
+        })]
         fit_band: Vec<f64>,
         /// ERD channel order when the labels do not name the sides.
         #[arg(long, value_enum, default_value = "left-right")]
