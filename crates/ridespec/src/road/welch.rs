@@ -1,6 +1,9 @@
 //! Spatial auto- and cross-spectra of a measured two-track profile by Welch's method
 //! (paper Eqs. 16–19).
 //!
+//! [`RoadSpectrum::from_profile`](super::RoadSpectrum::from_profile) turns a profile into the road
+//! spectrum a study runs on by this estimate; [`RoadPsd::fit_iso8608`] fits and classifies it.
+//!
 //! # Estimator
 //!
 //! The profile is cut into `K` segments of `M` samples (`M = round(segment_m/dx)`), each starting
