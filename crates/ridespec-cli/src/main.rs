@@ -1,15 +1,15 @@
 //! `ridespec`: random-vibration analysis of road vehicles from the command line.
 
+mod commands;
 mod config;
 mod figures;
 mod output;
 mod report;
-mod road_cmd;
-mod simulate_cmd;
 mod table;
 mod template;
 
 use clap::{Parser, Subcommand};
+use commands::{road as road_cmd, simulate as simulate_cmd};
 use config::{StudySource, UserError};
 use ridespec::conventions::Corner;
 use ridespec::model::full_car::{outputs, DOF_NAMES};

@@ -1,0 +1,4 @@
+//! One module per command.
+
+pub(crate) mod road;
+pub(crate) mod simulate;
