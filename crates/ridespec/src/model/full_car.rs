@@ -44,6 +44,18 @@ impl std::str::FromStr for Formulation {
     }
 }
 
+impl Formulation {
+    /// Every formulation, the default first.
+    pub const ALL: [Formulation; 2] = [Formulation::Consistent, Formulation::PaperAsPrinted];
+}
+
+/// Writes [`Formulation::name`], which [`FromStr`](std::str::FromStr) reads back.
+impl std::fmt::Display for Formulation {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
 /// A battery: a point mass rigidly attached at (e, f) in the body's x–y plane through the CG.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields)]

@@ -126,6 +126,77 @@ impl Coherence {
     }
 }
 
+/// A coherence model as a user names it: one of the named models or a constant. The isotropic
+/// model's track spacing and waviness belong to the road, not to the name, so
+/// [`CoherenceModel::with`] supplies them.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum CoherenceModel {
+    /// [`Coherence::Isotropic`]; the default.
+    #[default]
+    Isotropic,
+    /// [`Coherence::Independent`].
+    Independent,
+    /// [`Coherence::Identical`].
+    Identical,
+    /// [`Coherence::Constant`].
+    Constant(f64),
+}
+
+impl CoherenceModel {
+    /// The named models, the default first (a constant is written as its number).
+    pub const NAMED: [CoherenceModel; 3] = [
+        CoherenceModel::Isotropic,
+        CoherenceModel::Independent,
+        CoherenceModel::Identical,
+    ];
+
+    /// The model, with the track spacing B and waviness w an isotropic one needs.
+    pub fn with(self, track_spacing_m: f64, waviness: f64) -> Coherence {
+        match self {
+            CoherenceModel::Isotropic => Coherence::Isotropic {
+                track_spacing_m,
+                waviness,
+            },
+            CoherenceModel::Independent => Coherence::Independent,
+            CoherenceModel::Identical => Coherence::Identical,
+            CoherenceModel::Constant(r) => Coherence::Constant(r),
+        }
+    }
+}
+
+/// Reads a model name or a number; the range of a number is checked by [`Coherence::validate`].
+impl std::str::FromStr for CoherenceModel {
+    type Err = Error;
+    fn from_str(s: &str) -> Result<Self> {
+        match s {
+            "isotropic" => Ok(CoherenceModel::Isotropic),
+            "independent" => Ok(CoherenceModel::Independent),
+            "identical" => Ok(CoherenceModel::Identical),
+            _ => s.parse().map(CoherenceModel::Constant).map_err(|_| {
+                Error::invalid(
+                    "road.coherence",
+                    format!(
+                        "unknown coherence `{s}`; use `independent`, `identical`, `isotropic` or a number in [−1, 1]"
+                    ),
+                )
+            }),
+        }
+    }
+}
+
+/// Writes the model name, or the constant's number, which [`FromStr`](std::str::FromStr) reads
+/// back.
+impl std::fmt::Display for CoherenceModel {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            CoherenceModel::Isotropic => f.write_str("isotropic"),
+            CoherenceModel::Independent => f.write_str("independent"),
+            CoherenceModel::Identical => f.write_str("identical"),
+            CoherenceModel::Constant(r) => write!(f, "{r}"),
+        }
+    }
+}
+
 /// The isotropic-road coherence `(2/Γ(ν))·(κ/2)^ν·K_ν(κ)`, ν = w/2, for κ = 2π·n·B ≥ 0.
 ///
 /// It is 1 at κ = 0 and decays like `√κ^(2ν−1)·e^−κ`; beyond κ = 700 it is below 10⁻³⁰⁰ and

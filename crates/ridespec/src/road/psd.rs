@@ -63,6 +63,20 @@ impl std::str::FromStr for IsoClass {
     }
 }
 
+impl IsoClass {
+    /// The class letter as a string slice, the name [`FromStr`](std::str::FromStr) reads.
+    pub fn name(self) -> &'static str {
+        ["A", "B", "C", "D", "E", "F", "G", "H"][self as usize]
+    }
+}
+
+/// Writes the class letter, which [`FromStr`](std::str::FromStr) reads back.
+impl std::fmt::Display for IsoClass {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}", self.letter())
+    }
+}
+
 /// Which value of an ISO 8608 class to use.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "lowercase")]
@@ -84,6 +98,42 @@ impl ClassBound {
             ClassBound::Lower => 0.5,
             ClassBound::Upper => 2.0,
         }
+    }
+}
+
+impl ClassBound {
+    /// Every bound, the default first.
+    pub const ALL: [ClassBound; 3] = [ClassBound::Mean, ClassBound::Lower, ClassBound::Upper];
+
+    /// The name used in files and on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            ClassBound::Mean => "mean",
+            ClassBound::Lower => "lower",
+            ClassBound::Upper => "upper",
+        }
+    }
+}
+
+impl std::str::FromStr for ClassBound {
+    type Err = Error;
+    fn from_str(s: &str) -> Result<Self> {
+        ClassBound::ALL
+            .into_iter()
+            .find(|b| b.name() == s)
+            .ok_or_else(|| {
+                Error::invalid(
+                    "road.bound",
+                    format!("unknown class bound `{s}`; use `mean`, `lower` or `upper`"),
+                )
+            })
+    }
+}
+
+/// Writes [`ClassBound::name`], which [`FromStr`](std::str::FromStr) reads back.
+impl std::fmt::Display for ClassBound {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
     }
 }
 

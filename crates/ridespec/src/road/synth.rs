@@ -60,6 +60,42 @@ pub enum SynthesisMethod {
     SinusoidSum,
 }
 
+impl SynthesisMethod {
+    /// Every method, the default first.
+    pub const ALL: [SynthesisMethod; 2] =
+        [SynthesisMethod::InverseFft, SynthesisMethod::SinusoidSum];
+
+    /// The name used on the command line: `ifft` or `sinusoid`.
+    pub fn name(self) -> &'static str {
+        match self {
+            SynthesisMethod::InverseFft => "ifft",
+            SynthesisMethod::SinusoidSum => "sinusoid",
+        }
+    }
+}
+
+impl std::str::FromStr for SynthesisMethod {
+    type Err = Error;
+    fn from_str(s: &str) -> Result<Self> {
+        SynthesisMethod::ALL
+            .into_iter()
+            .find(|m| m.name() == s)
+            .ok_or_else(|| {
+                Error::invalid(
+                    "method",
+                    format!("unknown synthesis method `{s}`; use `ifft` or `sinusoid`"),
+                )
+            })
+    }
+}
+
+/// Writes [`SynthesisMethod::name`], which [`FromStr`](std::str::FromStr) reads back.
+impl std::fmt::Display for SynthesisMethod {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
 /// How line amplitudes and phases are drawn (module documentation).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Realisation {
