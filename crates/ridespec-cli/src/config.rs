@@ -5,28 +5,13 @@
 //! from validation carry a key path (`vehicle.spring_n_per_m[2]`) that [`Located`] resolves to
 //! the span of that key in the document, or of its nearest parent that is present.
 
+use crate::error::UserError;
 use ridespec::model::full_car::outputs::BodyPoint;
 use ridespec::model::{Battery, Formulation, FullCar};
 use ridespec::road::{ClassBound, Coherence, IsoClass, RoadSpectrum, TrackPsd, DEFAULT_BAND_CPM};
 use ridespec::study::{Aggregation, Case, GridSpec, IndexSet, Study, DEFAULT_REPORT_SPEEDS_MPS};
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
-
-/// A user-facing error: the CLI prints it and exits with status 2.
-#[derive(Debug)]
-pub struct UserError(pub String);
-
-impl std::fmt::Display for UserError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(&self.0)
-    }
-}
-
-impl From<ridespec::Error> for UserError {
-    fn from(e: ridespec::Error) -> Self {
-        UserError(e.to_string())
-    }
-}
 
 /// A TOML document kept beside its parsed form, to turn key paths into line:column.
 pub struct Located<'a> {
@@ -471,8 +456,8 @@ impl RoadFile {
         let base = doc.path.parent().unwrap_or(Path::new("."));
         let path = base.join(file);
         let channels = match self.channels.as_deref() {
-            None | Some("left-right") => crate::road_cmd::Channels::LeftRight,
-            Some("right-left") => crate::road_cmd::Channels::RightLeft,
+            None | Some("left-right") => crate::road_file::Channels::LeftRight,
+            Some("right-left") => crate::road_file::Channels::RightLeft,
             Some(other) => {
                 return Err(doc.key_error(
                     "road.channels",
@@ -480,7 +465,7 @@ impl RoadFile {
                 ))
             }
         };
-        let loaded = crate::road_cmd::load_profile(&path, channels).map_err(|e| {
+        let loaded = crate::road_file::load_profile(&path, channels).map_err(|e| {
             UserError(format!(
                 "{} (from `road.profile` in {})",
                 e.0,

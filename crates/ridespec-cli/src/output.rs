@@ -3,7 +3,8 @@
 //! Every file is written to a temporary name in the output directory and renamed into place,
 //! so an interrupted run never leaves a half-written file under its final name.
 
-use crate::config::{StudySource, UserError};
+use crate::config::StudySource;
+use crate::error::UserError;
 use ridespec::model::full_car::DOF_NAMES;
 use ridespec::study::{Study, StudyResult};
 use std::fmt::Write as _;

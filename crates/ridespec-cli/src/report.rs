@@ -3,7 +3,8 @@
 //! The report is one self-contained HTML file: inline CSS, the figures as inline SVG, the
 //! embedded font as a data URL, no scripts and nothing fetched from a network.
 
-use crate::config::{ProfileInfo, UserError};
+use crate::config::ProfileInfo;
+use crate::error::UserError;
 use crate::figures::{self, Formats, Kind, Rendered};
 use crate::output;
 use ridespec::model::Formulation;

@@ -1,4 +1,49 @@
-//! One module per command.
+//! One module per command: its flags, its `--help` examples, and `run`, which resolves the flags
+//! into library values, computes, and writes.
 
+pub(crate) mod frf;
+pub(crate) mod init;
+pub(crate) mod modes;
 pub(crate) mod road;
 pub(crate) mod simulate;
+pub(crate) mod static_eq;
+pub(crate) mod study;
+
+use crate::args::VehicleArgs;
+use crate::config;
+use crate::error::UserError;
+use ridespec::model::{Formulation, FullCar, LinearModel};
+use std::io::Write;
+
+/// Prints to stdout; a closed pipe (`ridespec modes | head`) ends quietly.
+pub(crate) fn emit(text: &str) {
+    let mut out = std::io::stdout().lock();
+    if out
+        .write_all(text.as_bytes())
+        .and_then(|_| out.flush())
+        .is_err()
+    {
+        std::process::exit(0);
+    }
+}
+
+/// The vehicle of `--vehicle` and `--battery`, and its model in `--formulation`.
+pub(crate) fn vehicle_of(args: &VehicleArgs) -> Result<(FullCar, LinearModel), UserError> {
+    let mut car = config::vehicle_arg(&args.vehicle)?;
+    if let Some((e, f)) = args.battery {
+        car = car.with_battery_at(e, f);
+    }
+    let model = car.linear_model(args.formulation)?;
+    Ok((car, model))
+}
+
+/// "battery 300 kg at e = 0 m, f = 0 m; consistent formulation", for the table titles.
+fn describe(car: &FullCar, f: Formulation) -> String {
+    format!(
+        "battery {:.0} kg at e = {} m, f = {} m; {} formulation",
+        car.battery.mass_kg,
+        car.battery.e_m,
+        car.battery.f_m,
+        f.name()
+    )
+}

@@ -1,73 +1,19 @@
 //! `ridespec road …`: read, analyse and synthesise two-track road profiles (SPEC §7).
 
-use crate::config::UserError;
+use super::emit;
+use crate::args::{closed, from_str, ChannelArgs, DefaultDir, OutDirArg, Quiet};
+use crate::error::UserError;
 use crate::output::{self, OutDir};
+use crate::road_file::{load_profile, Channels};
 use crate::table::Table;
-use ridespec::road::io::{self, ChannelOrder, Format};
+use ridespec::road::coherence::CoherenceModel;
+use ridespec::road::io::{self, Format};
 use ridespec::road::iri;
 use ridespec::road::synth::{self, Realisation, SynthesisMethod, SynthesisOptions};
 use ridespec::road::welch::{self, IsoFitOptions, WelchOptions};
-use ridespec::road::{ClassBound, Coherence, IsoClass, Profile, RoadSpectrum, TrackPsd};
+use ridespec::road::{ClassBound, IsoClass, RoadSpectrum, TrackPsd, DEFAULT_BAND_CPM};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
-
-/// Which ERD channel is which side, when the file's labels do not say.
-#[derive(Debug, Clone, Copy, clap::ValueEnum, Default)]
-pub enum Channels {
-    /// Channel 1 left, channel 2 right.
-    #[default]
-    LeftRight,
-    /// Channel 1 right, channel 2 left.
-    RightLeft,
-}
-
-impl From<Channels> for ChannelOrder {
-    fn from(c: Channels) -> Self {
-        match c {
-            Channels::LeftRight => ChannelOrder::LeftRight,
-            Channels::RightLeft => ChannelOrder::RightLeft,
-        }
-    }
-}
-
-/// A profile read from a file, with what a report needs to identify it.
-pub struct LoadedProfile {
-    /// The profile.
-    pub profile: Profile,
-    /// SHA-256 of the file's bytes, hex.
-    pub sha256: String,
-}
-
-/// Reads an ERD or CSV profile; errors name the file and the line.
-pub fn load_profile(path: &Path, channels: Channels) -> Result<LoadedProfile, UserError> {
-    use sha2::Digest;
-    let bytes = std::fs::read(path)
-        .map_err(|e| UserError(format!("{}: cannot read the file: {e}", path.display())))?;
-    let sha256 = sha2::Sha256::digest(&bytes)
-        .iter()
-        .fold(String::with_capacity(64), |mut s, b| {
-            let _ = write!(s, "{b:02x}");
-            s
-        });
-    let text = String::from_utf8(bytes).map_err(|e| {
-        UserError(format!(
-            "{}: not a text file (invalid UTF-8 at byte {})",
-            path.display(),
-            e.utf8_error().valid_up_to()
-        ))
-    })?;
-    let format = Format::from_path_ext(path).unwrap_or_else(|| Format::sniff(&text));
-    let profile = io::read_profile(&text, format, channels.into()).map_err(|e| match e {
-        ridespec::Error::Parse { line, message } if line > 0 => {
-            UserError(format!("{}:{line}: {message}", path.display()))
-        }
-        ridespec::Error::Parse { message, .. } => {
-            UserError(format!("{}: {message}", path.display()))
-        }
-        other => UserError(format!("{}: {other}", path.display())),
-    })?;
-    Ok(LoadedProfile { profile, sha256 })
-}
 
 fn in_file(path: &Path, e: ridespec::Error) -> UserError {
     UserError(format!("{}: {e}", path.display()))
@@ -272,11 +218,11 @@ pub fn iri_cmd(
 #[derive(clap::Args, Debug)]
 pub struct SynthArgs {
     /// ISO 8608 class A–H (ignored when --gd-n0-m3 is given).
-    #[arg(long, default_value = "A")]
-    pub class: String,
+    #[arg(long, value_parser = closed::<IsoClass>(), default_value_t = IsoClass::A)]
+    pub class: IsoClass,
     /// Class value: mean, lower or upper.
-    #[arg(long, default_value = "mean")]
-    pub bound: String,
+    #[arg(long, value_parser = closed::<ClassBound>(), default_value_t = ClassBound::default())]
+    pub bound: ClassBound,
     /// A custom power law instead of a class: Gd(n0) in m³ (n0 = 0.1 cycles/m).
     #[arg(long)]
     pub gd_n0_m3: Option<f64>,
@@ -284,11 +230,13 @@ pub struct SynthArgs {
     #[arg(long, default_value_t = 2.0)]
     pub waviness: f64,
     /// Spatial band N_MIN,N_MAX in cycles/m.
-    #[arg(long, value_delimiter = ',', num_args = 2, default_values_t = [0.011, 2.83])]
+    #[arg(long, value_delimiter = ',', num_args = 2,
+          default_values_t = [DEFAULT_BAND_CPM.0, DEFAULT_BAND_CPM.1])]
     pub band_cpm: Vec<f64>,
     /// Left/right coherence: isotropic, independent, identical, or a number in [−1, 1].
-    #[arg(long, default_value = "isotropic", allow_hyphen_values = true)]
-    pub coherence: String,
+    #[arg(long, value_parser = from_str::<CoherenceModel>, allow_hyphen_values = true,
+          default_value_t = CoherenceModel::default())]
+    pub coherence: CoherenceModel,
     /// Track spacing B for isotropic coherence, m.
     #[arg(long, default_value_t = 1.6)]
     pub track_spacing_m: f64,
@@ -302,14 +250,17 @@ pub struct SynthArgs {
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
     /// Evaluation: ifft (O(N log N)) or sinusoid (direct sum of the random-phase sinusoids).
-    #[arg(long, default_value = "ifft")]
-    pub method: String,
+    #[arg(long, value_parser = closed::<SynthesisMethod>(),
+          default_value_t = SynthesisMethod::default())]
+    pub method: SynthesisMethod,
     /// Reproduce the target auto- and cross-spectra exactly in this realisation.
     #[arg(long)]
     pub exact: bool,
     /// Output file; `.erd` or `.csv` picks the format.
     #[arg(long, short)]
     pub out: PathBuf,
+    #[command(flatten)]
+    quiet: Quiet,
 }
 
 fn bad(flag: &str, msg: impl std::fmt::Display) -> UserError {
@@ -324,51 +275,14 @@ pub fn synth_cmd(a: &SynthArgs) -> Result<String, UserError> {
             n0_cpm: ridespec::road::psd::ISO_N0_CPM,
             waviness: a.waviness,
         },
-        None => {
-            let class: IsoClass = a.class.parse().map_err(|_| {
-                bad(
-                    "--class",
-                    format!("unknown ISO 8608 class `{}`; use A to H", a.class),
-                )
-            })?;
-            let bound = match a.bound.as_str() {
-                "mean" => ClassBound::Mean,
-                "lower" => ClassBound::Lower,
-                "upper" => ClassBound::Upper,
-                other => {
-                    return Err(bad(
-                        "--bound",
-                        format!("`{other}`: use mean, lower or upper"),
-                    ))
-                }
-            };
-            TrackPsd::iso8608(class, bound)
-        }
+        None => TrackPsd::iso8608(a.class, a.bound),
     };
     let w = psd.waviness().unwrap_or(2.0);
-    let coherence = match a.coherence.as_str() {
-        "isotropic" => Coherence::Isotropic {
-            track_spacing_m: a.track_spacing_m,
-            waviness: w,
-        },
-        "independent" => Coherence::Independent,
-        "identical" => Coherence::Identical,
-        other => Coherence::Constant(other.parse().map_err(|_| {
-            bad(
-                "--coherence",
-                format!("`{other}`: use isotropic, independent, identical or a number in [−1, 1]"),
-            )
-        })?),
-    };
+    let coherence = a.coherence.with(a.track_spacing_m, w);
     let band = (a.band_cpm[0], a.band_cpm[1]);
     let road = RoadSpectrum::new(psd, coherence, band).map_err(|e| bad("road", e))?;
-    let method = match a.method.as_str() {
-        "ifft" => SynthesisMethod::InverseFft,
-        "sinusoid" => SynthesisMethod::SinusoidSum,
-        other => return Err(bad("--method", format!("`{other}`: use ifft or sinusoid"))),
-    };
     let opts = SynthesisOptions {
-        method,
+        method: a.method,
         realisation: if a.exact {
             Realisation::Exact
         } else {
@@ -413,4 +327,104 @@ fn variance(x: &[f64]) -> f64 {
     let n = x.len().max(1) as f64;
     let mean = x.iter().sum::<f64>() / n;
     x.iter().map(|v| (v - mean) * (v - mean)).sum::<f64>() / n
+}
+
+/// The subcommands of `ridespec road`.
+#[derive(clap::Subcommand)]
+pub(crate) enum RoadCommand {
+    /// Welch spectra, coherence and the ISO 8608 fit of a measured profile (ERD or CSV).
+    #[command(after_help = "\
+Examples:
+  ridespec road psd examples/roads/class_b_2km.erd --out road
+  ridespec road psd profile.csv --segment-m 204.8 --overlap 0.5 --fit-band 0.05,2
+
+Writes road_psd.csv (n_cpm,gll_m3,grr_m3,glr_re_m3,glr_im_m3,coherence,msc) and road_fit.json.")]
+    Psd(PsdArgs),
+    /// Synthesise a two-track profile from an ISO 8608 class or a power law (seeded).
+    #[command(after_help = "\
+Examples:
+  ridespec road synth --class B --length-m 2000 --dx-m 0.1 --seed 8608 --out class_b.erd
+  ridespec road synth --gd-n0-m3 1e-4 --waviness 2.5 --coherence independent --out r.csv
+  ridespec road synth --class C --exact --method sinusoid --out exact.erd")]
+    Synth(SynthArgs),
+    /// International Roughness Index per track (ASTM E1926), whole profile and per segment.
+    #[command(after_help = "\
+Examples:
+  ridespec road iri examples/roads/class_b_2km.erd
+  ridespec road iri profile.csv --segment-m 50 --out iri_50m.csv")]
+    Iri(IriArgs),
+}
+
+/// `road`, the default `--out` of `road psd`.
+#[derive(Clone)]
+pub(crate) struct RoadDir;
+
+impl DefaultDir for RoadDir {
+    const DIR: &'static str = "road";
+}
+
+/// The flags of `ridespec road psd`.
+#[derive(clap::Args)]
+pub(crate) struct PsdArgs {
+    /// Profile file (.erd or .csv).
+    file: PathBuf,
+    #[command(flatten)]
+    out: OutDirArg<RoadDir>,
+    /// Welch segment length, m.
+    #[arg(long, default_value_t = welch::DEFAULT_SEGMENT_M)]
+    segment_m: f64,
+    /// Segment overlap, a fraction in [0, 1).
+    #[arg(long, default_value_t = welch::DEFAULT_OVERLAP)]
+    overlap: f64,
+    /// Band of the ISO 8608 fit N_LO,N_HI, cycles/m.
+    #[arg(long, value_delimiter = ',', num_args = 2,
+          default_values_t = [welch::DEFAULT_FIT_BAND_CPM.0, welch::DEFAULT_FIT_BAND_CPM.1])]
+    fit_band: Vec<f64>,
+    #[command(flatten)]
+    channels: ChannelArgs,
+    #[command(flatten)]
+    quiet: Quiet,
+}
+
+/// The flags of `ridespec road iri`.
+#[derive(clap::Args)]
+pub(crate) struct IriArgs {
+    /// Profile file (.erd or .csv).
+    file: PathBuf,
+    /// Reporting segment length, m.
+    #[arg(long, default_value_t = iri::DEFAULT_SEGMENT_M)]
+    segment_m: f64,
+    /// CSV file for the segments.
+    #[arg(long, short, default_value = "iri.csv")]
+    out: PathBuf,
+    #[command(flatten)]
+    channels: ChannelArgs,
+    #[command(flatten)]
+    quiet: Quiet,
+}
+
+/// `ridespec road …`: runs the subcommand and prints its summary.
+pub(crate) fn run(cmd: &RoadCommand) -> Result<(), UserError> {
+    let (text, quiet) = match cmd {
+        RoadCommand::Psd(a) => (
+            psd(
+                &a.file,
+                &a.out.out,
+                a.segment_m,
+                a.overlap,
+                (a.fit_band[0], a.fit_band[1]),
+                a.channels.channels,
+            )?,
+            &a.quiet,
+        ),
+        RoadCommand::Synth(a) => (synth_cmd(a)?, &a.quiet),
+        RoadCommand::Iri(a) => (
+            iri_cmd(&a.file, a.segment_m, &a.out, a.channels.channels)?,
+            &a.quiet,
+        ),
+    };
+    if !quiet.quiet {
+        emit(&text);
+    }
+    Ok(())
 }

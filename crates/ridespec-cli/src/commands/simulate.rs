@@ -8,10 +8,12 @@
 //! sums. (A synthesised road is one period of at most [`MAX_SYNTH_M`] that the run wraps
 //! around.)
 
-use crate::config::{self, UserError};
+use crate::args::{closed, ChannelArgs, DefaultDir, FigureArgs, OutDirArg, Quiet, VehicleArgs};
+use crate::config;
+use crate::error::UserError;
 use crate::figures::simulate as sim_figs;
 use crate::output::{self, num, AtomicStream, OutDir};
-use crate::road_cmd::{self, Channels};
+use crate::road_file::load_profile;
 use crate::table::Table;
 use ridespec::drive::{
     Drive, QuasiStationary, RoadSampler, RunningRms, SpeedProfile, Stop, TimeStats,
@@ -81,23 +83,22 @@ const QS_MIN_SPEED: f64 = 1.0;
 #[command(group(clap::ArgGroup::new("length").required(true).args(["duration_s", "distance_m"])))]
 pub(crate) struct SimulateArgs {
     #[command(flatten)]
-    vehicle: crate::VehicleArgs,
+    vehicle: VehicleArgs,
     /// Road profile file (.erd or .csv); a single track drives both sides.
     #[arg(long, value_name = "FILE")]
     road: Option<PathBuf>,
     /// Instead of a file, synthesise an ISO 8608 class A–H road (mean of the class, isotropic
     /// coherence, band 0.011–2.83 cycles/m, seeded, periodic).
-    #[arg(long)]
-    class: Option<String>,
+    #[arg(long, value_parser = closed::<IsoClass>())]
+    class: Option<IsoClass>,
     /// Seed of the synthesised road.
     #[arg(long, default_value_t = 1)]
     seed: u64,
     /// Sample spacing of the synthesised road, m.
     #[arg(long, default_value_t = 0.05, allow_hyphen_values = true)]
     dx_m: f64,
-    /// ERD channel order when the labels do not name the sides.
-    #[arg(long, value_enum, default_value = "left-right")]
-    channels: Channels,
+    #[command(flatten)]
+    channels: ChannelArgs,
     /// Constant speed, m/s.
     #[arg(long, allow_hyphen_values = true)]
     speed_mps: Option<f64>,
@@ -121,18 +122,20 @@ pub(crate) struct SimulateArgs {
     /// Window of the running RMS (speed profiles), s.
     #[arg(long, default_value_t = 10.0, allow_hyphen_values = true)]
     window_s: f64,
-    /// Skip the figures (no figures/ directory is written; stale ones are removed).
-    #[arg(long)]
-    no_figures: bool,
-    /// Figure files to write under figures/.
-    #[arg(long, value_enum, default_value = "both", value_name = "FORMAT")]
-    figures: crate::figures::Formats,
-    /// Output directory (created if missing).
-    #[arg(long, short, default_value = "sim")]
-    out: PathBuf,
-    /// Print nothing but errors.
-    #[arg(long, short)]
-    quiet: bool,
+    #[command(flatten)]
+    figures: FigureArgs,
+    #[command(flatten)]
+    out: OutDirArg<SimDir>,
+    #[command(flatten)]
+    quiet: Quiet,
+}
+
+/// `sim`, the default `--out` of a simulation.
+#[derive(Clone)]
+pub(crate) struct SimDir;
+
+impl DefaultDir for SimDir {
+    const DIR: &'static str = "sim";
 }
 
 fn bad(flag: &str, msg: impl std::fmt::Display) -> UserError {
@@ -159,7 +162,7 @@ enum RoadSource {
 /// `ridespec simulate`.
 pub(crate) fn run(a: &SimulateArgs) -> Result<(), UserError> {
     let t0 = Instant::now();
-    let (car, model) = crate::vehicle_of(&a.vehicle)?;
+    let (car, model) = super::vehicle_of(&a.vehicle)?;
 
     // Speed.
     let speed = match (a.speed_mps, &a.speed_profile) {
@@ -207,7 +210,7 @@ pub(crate) fn run(a: &SimulateArgs) -> Result<(), UserError> {
         Option<RoadSpectrum>,
     ) = match (&a.road, &a.class) {
         (Some(path), _) => {
-            let loaded = road_cmd::load_profile(path, a.channels)?;
+            let loaded = load_profile(path, a.channels.channels)?;
             let p = loaded.profile;
             if reach > p.length_m() * (1.0 + 1e-12) {
                 return Err(UserError(format!(
@@ -228,12 +231,7 @@ pub(crate) fn run(a: &SimulateArgs) -> Result<(), UserError> {
             )
         }
         (None, Some(c)) => {
-            let class: IsoClass = c.parse().map_err(|_| {
-                bad(
-                    "--class",
-                    format!("unknown ISO 8608 class `{c}`; use A to H"),
-                )
-            })?;
+            let class = *c;
             let dx = positive("--dx-m", a.dx_m)?;
             let road = RoadSpectrum::new(
                 TrackPsd::iso8608(class, Default::default()),
@@ -317,7 +315,7 @@ pub(crate) fn run(a: &SimulateArgs) -> Result<(), UserError> {
     }
 
     // Everything is checked: write.
-    let dir = OutDir::create(&a.out)?;
+    let dir = OutDir::create(&a.out.out)?;
     let mut time_csv = AtomicStream::create(&dir.path().join("time.csv"))?;
     let mut header = String::from("time_s,distance_m,speed_mps");
     for r in &rows {
@@ -345,7 +343,7 @@ pub(crate) fn run(a: &SimulateArgs) -> Result<(), UserError> {
         Some(s)
     };
 
-    let bar = if !a.quiet && std::io::stderr().is_terminal() && drive.steps() > 200_000 {
+    let bar = if !a.quiet.quiet && std::io::stderr().is_terminal() && drive.steps() > 200_000 {
         let pb = indicatif::ProgressBar::new(drive.steps());
         pb.set_style(
             indicatif::ProgressStyle::with_template(
@@ -376,9 +374,9 @@ pub(crate) fn run(a: &SimulateArgs) -> Result<(), UserError> {
         .iter()
         .map(|i| format!("{}_m", i.name))
         .collect();
-    let mut hist = (!a.no_figures)
+    let mut hist = (!a.figures.no_figures)
         .then(|| sim_figs::Histories::new(drive.steps() as f64 * h, &row_names, &input_names));
-    let mut run_fig = (!a.no_figures && !constant)
+    let mut run_fig = (!a.figures.no_figures && !constant)
         .then(|| sim_figs::RunningSeries::new((block_len * blocks) as f64 * h, &row_names));
     drive.run(|s| {
         stats.push(s.outputs);
@@ -469,7 +467,7 @@ pub(crate) fn run(a: &SimulateArgs) -> Result<(), UserError> {
             histories: hs,
             running: run_fig.as_ref(),
         };
-        let rendered = sim_figs::render_all(&input, a.figures).map_err(UserError)?;
+        let rendered = sim_figs::render_all(&input, a.figures.figures).map_err(UserError)?;
         std::fs::create_dir_all(&fig_dir)
             .map_err(|e| UserError(format!("{}: cannot create: {e}", fig_dir.display())))?;
         for (name, bytes) in &rendered {
@@ -575,8 +573,8 @@ pub(crate) fn run(a: &SimulateArgs) -> Result<(), UserError> {
         &[serde_json::to_string_pretty(&json).unwrap_or_default()],
     )?;
 
-    if !a.quiet {
-        crate::emit(&summary(
+    if !a.quiet.quiet {
+        super::emit(&summary(
             &rows,
             &st,
             spectral.as_deref(),

@@ -1,0 +1,129 @@
+//! `ridespec frf`: the frequency response of heave, roll and pitch from each road input.
+
+use super::{describe, emit, vehicle_of};
+use crate::args::{Quiet, VehicleArgs};
+use crate::error::UserError;
+use crate::output;
+use crate::table::Table;
+use ridespec::model::full_car::outputs;
+use std::path::PathBuf;
+
+/// The examples of `ridespec frf --help`.
+pub(crate) const AFTER_HELP: &str = "\
+Examples:
+  ridespec frf
+  ridespec frf --battery 0.3,0.2 --freqs 0.5,1,1.5,2,5,10,11
+  ridespec frf --points 200 --out frf.csv";
+
+/// The flags of `ridespec frf`.
+#[derive(clap::Args)]
+pub(crate) struct FrfArgs {
+    #[command(flatten)]
+    vehicle: VehicleArgs,
+    /// Frequencies to print, Hz (comma-separated). Default: the natural frequencies and a few
+    /// decades around them.
+    #[arg(long, value_delimiter = ',')]
+    freqs: Option<Vec<f64>>,
+    /// Instead of printing, write a log-spaced FRF (0.01–200 Hz) with this many points to --out.
+    #[arg(long)]
+    points: Option<usize>,
+    /// CSV file for --points.
+    #[arg(long, short)]
+    out: Option<PathBuf>,
+    #[command(flatten)]
+    quiet: Quiet,
+}
+
+/// `ridespec frf`.
+pub(crate) fn run(a: &FrfArgs) -> Result<(), UserError> {
+    let args = &a.vehicle;
+    let (freqs, points, out) = (a.freqs.clone(), a.points, a.out.clone());
+    let (car, model) = vehicle_of(args)?;
+    let rows = outputs::body_displacements();
+    if let Some(n) = points {
+        let grid = ridespec::frf::FrequencyGrid::new(0.01, 200.0, n, ridespec::frf::Spacing::Log)
+            .map_err(|e| UserError(format!("--points: {e}")))?;
+        let frf = ridespec::frf::Frf::compute(&model, &grid)?;
+        let path = out.unwrap_or_else(|| PathBuf::from("frf.csv"));
+        let mut s = String::from("freq_hz,output,input,magnitude,phase_deg,unit\n");
+        for row in &rows {
+            let o = frf.output(row)?;
+            for (k, f) in grid.freqs_hz().iter().enumerate() {
+                for (j, h) in o.at(k).iter().enumerate() {
+                    s.push_str(&format!(
+                        "{f},{},{},{},{},{}/m\n",
+                        output::base_name(&row.name, &row.unit),
+                        model.inputs[j].name,
+                        h.norm(),
+                        h.arg().to_degrees(),
+                        row.unit
+                    ));
+                }
+            }
+        }
+        output::write_atomic(&path, s.as_bytes())?;
+        if !a.quiet.quiet {
+            emit(&format!("wrote {} ({n} frequencies)\n", path.display()));
+        }
+        return Ok(());
+    }
+    if out.is_some() {
+        return Err(UserError("--out goes with --points".into()));
+    }
+    let freqs = match freqs {
+        Some(f) => f,
+        None => {
+            let modal = ridespec::modal::modal_analysis(&model)?;
+            let mut f: Vec<f64> = vec![0.1, 0.5, 3.0, 5.0, 20.0, 50.0];
+            f.extend(modal.modes.iter().map(|m| (m.freq_hz * 1e3).round() / 1e3));
+            f.sort_by(f64::total_cmp);
+            f.dedup_by(|a, b| (*a - *b).abs() < 0.05);
+            f
+        }
+    };
+    let grid = ridespec::frf::FrequencyGrid::from_values(freqs)
+        .map_err(|e| UserError(format!("--freqs: {e}")))?;
+    let frf = ridespec::frf::Frf::compute(&model, &grid)?;
+    let mut header = vec!["freq Hz".to_string()];
+    for row in &rows {
+        for inp in &model.inputs {
+            header.push(format!(
+                "|{}/{}| {}/m",
+                output::base_name(&row.name, &row.unit),
+                inp.name,
+                if row.unit == "m" { "mm/mm" } else { "deg" }
+            ));
+        }
+    }
+    // Compact columns: one per output and input.
+    let hdr: Vec<&str> = header.iter().map(|h| h.as_str()).collect();
+    let mut t = Table::new(&hdr, &vec![false; hdr.len()]);
+    let out_rows: Vec<_> = rows
+        .iter()
+        .map(|r| frf.output(r))
+        .collect::<Result<_, _>>()?;
+    for (k, f) in grid.freqs_hz().iter().enumerate() {
+        let mut cells = vec![format!("{f:.3}")];
+        for (o, row) in out_rows.iter().zip(&rows) {
+            for h in o.at(k) {
+                let m = h.norm();
+                cells.push(if row.unit == "m" {
+                    format!("{m:.4}")
+                } else {
+                    format!("{:.4}", m.to_degrees())
+                });
+            }
+        }
+        t.row(cells);
+    }
+    if a.quiet.quiet {
+        return Ok(());
+    }
+    emit(&format!(
+        "FRF magnitudes of `{}` ({}): heave in m per m of road, roll and pitch in degrees per m\n\n{}",
+        args.vehicle,
+        describe(&car, args.formulation),
+        t.render()
+    ));
+    Ok(())
+}

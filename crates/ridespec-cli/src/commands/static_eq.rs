@@ -1,0 +1,66 @@
+//! `ridespec static`: the static equilibrium δ = K⁻¹W of one vehicle.
+
+use super::{describe, emit, vehicle_of};
+use crate::args::VehicleArgs;
+use crate::error::UserError;
+use crate::table::Table;
+use ridespec::conventions::Corner;
+
+/// The examples of `ridespec static --help`.
+pub(crate) const AFTER_HELP: &str = "\
+Examples:
+  ridespec static
+  ridespec static --battery -0.3,0.2";
+
+/// The flags of `ridespec static`.
+#[derive(clap::Args)]
+pub(crate) struct StaticArgs {
+    #[command(flatten)]
+    vehicle: VehicleArgs,
+}
+
+/// `ridespec static`.
+pub(crate) fn run(a: &StaticArgs) -> Result<(), UserError> {
+    let args = &a.vehicle;
+    let (car, model) = vehicle_of(args)?;
+    let q = ridespec::statics::static_equilibrium(&model)?;
+    let mut t = Table::new(&["quantity", "value", "unit"], &[true, false, true]);
+    t.row(vec![
+        "heave".into(),
+        format!("{:.3}", q[0] * 1e3),
+        "mm".into(),
+    ]);
+    t.row(vec![
+        "roll".into(),
+        format!("{:.4}", q[1].to_degrees()),
+        "deg".into(),
+    ]);
+    t.row(vec![
+        "pitch".into(),
+        format!("{:.4}", q[2].to_degrees()),
+        "deg".into(),
+    ]);
+    for c in Corner::ALL {
+        let i = c.index();
+        t.row(vec![
+            format!("wheel {} z{}", c.tag(), i + 1),
+            format!("{:.3}", q[3 + i] * 1e3),
+            "mm".into(),
+        ]);
+    }
+    for c in Corner::ALL {
+        let i = c.index();
+        t.row(vec![
+            format!("tyre load {}", c.tag()),
+            format!("{:.1}", -car.tyre_stiffness_n_per_m[i] * q[3 + i]),
+            "N".into(),
+        ]);
+    }
+    emit(&format!(
+        "Static equilibrium δ = K⁻¹W of `{}` ({}), from the unloaded springs\n\n{}",
+        args.vehicle,
+        describe(&car, args.formulation),
+        t.render()
+    ));
+    Ok(())
+}
