@@ -36,6 +36,7 @@ mod bad_input;
 mod battery_test;
 mod browser;
 mod figures;
+mod flags;
 mod init;
 mod quick;
 mod road;
