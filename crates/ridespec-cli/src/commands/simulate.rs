@@ -1,5 +1,5 @@
 //! `ridespec simulate`: drive the model over a two-track profile at a constant speed or along a
-//! speed profile, streaming the time histories to disk (issue 6).
+//! speed profile, streaming the time histories to disk.
 //!
 //! Everything is checked before the output directory is touched; `time.csv` and
 //! `running_rms.csv` stream through a temporary file renamed at the end, the small files are
