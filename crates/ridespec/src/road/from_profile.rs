@@ -3,9 +3,9 @@
 //! [`RoadSpectrum::from_profile`] is the one place that turns a [`Profile`] into the
 //! [`RoadSpectrum`] a study or a simulation's spectral estimate runs on. It holds the policy every
 //! front end would otherwise repeat: the segment length (the shorter of [`PROFILE_SEGMENT_M`] and a
-//! quarter of the profile, so that even a short profile averages four segments), 50 % overlap, a
-//! linear detrend, the band the spectra are kept on, and, for a profile of one track, identical
-//! left and right tracks (ρ = 1).
+//! quarter of the profile, so that a short profile still averages seven segments at the default
+//! 50 % overlap), a linear detrend, the band the spectra are kept on, and, for a profile of one
+//! track, identical left and right tracks (ρ = 1).
 
 use super::welch::{welch, RoadPsd, WelchOptions, DEFAULT_OVERLAP};
 use super::{Coherence, Profile, RoadSpectrum, TrackPsd, DEFAULT_BAND_CPM};
