@@ -12,6 +12,7 @@
 // Index loops read like the equations they check.
 #![allow(clippy::needless_range_loop)]
 
+mod closed_sets;
 mod coherence;
 mod drive;
 mod frf;
