@@ -183,7 +183,7 @@ fn fig_text(kind: Kind, profile: bool) -> FigText {
         },
         Kind::Formulations => FigText {
             title: "Formulation comparison",
-            caption: "Change of each case's mean RMS when the paper's equations are used as printed (SPEC §9) instead of the consistent ones, percent.",
+            caption: "Change of each case's mean RMS when the paper's equations are used as printed (docs/conventions.md#inconsistencies) instead of the consistent ones, percent.",
         },
     }
 }
@@ -546,9 +546,9 @@ fn html(
         "<h3>Analysis</h3>\n<p>Formulation <b>{}</b>{}. Speeds {}–{} m/s ({} speeds); PSDs kept at {} m/s. Frequency grid {} points, {}–{} Hz ({:?}); RMS integrated over {}. Index aggregation: {}.</p>\n",
         study.formulation.name(),
         if study.formulation == Formulation::Consistent {
-            " (SPEC §2 and §5: the paper's equations with the three corrections of SPEC §9)"
+            " (the paper's equations with the three corrections of docs/conventions.md#inconsistencies)"
         } else {
-            " (the paper's equations exactly as printed, SPEC §9)"
+            " (the paper's equations exactly as printed, docs/conventions.md#inconsistencies)"
         },
         study.speeds_mps.first().copied().unwrap_or(0.0),
         study.speeds_mps.last().copied().unwrap_or(0.0),
@@ -580,7 +580,7 @@ fn formulation_section(h: &mut String, study: &Study, r: &StudyResult, other: &S
         (other, r)
     };
     let (ic, ip) = (cons.index(), printed.index());
-    h.push_str("<h2 id=\"formulations\">Consistent against paper-as-printed</h2>\n<p>The study was run twice (<code>--compare-formulations</code>): with the <b>consistent</b> equations and with the paper's equations <b>as printed</b>, which omit the heave–roll/pitch mass coupling of an offset battery, flip the sign of the battery's pitch moment, and use an input spectral matrix that describes a car driving backwards (SPEC §9). The table gives each case's mean RMS under both and the change.</p>\n<div class=\"scroll\"><table id=\"table-formulations\">\n<tr><th>case</th><th>heave RMS (mm) consistent</th><th>as printed</th><th>Δ</th><th>roll RMS (deg) consistent</th><th>as printed</th><th>Δ</th><th>pitch RMS (deg) consistent</th><th>as printed</th><th>Δ</th><th>index consistent</th><th>as printed</th><th>rank consistent</th><th>as printed</th></tr>\n");
+    h.push_str("<h2 id=\"formulations\">Consistent against paper-as-printed</h2>\n<p>The study was run twice (<code>--compare-formulations</code>): with the <b>consistent</b> equations and with the paper's equations <b>as printed</b>, which omit the heave–roll/pitch mass coupling of an offset battery, flip the sign of the battery's pitch moment, and use an input spectral matrix that describes a car driving backwards (docs/conventions.md#inconsistencies). The table gives each case's mean RMS under both and the change.</p>\n<div class=\"scroll\"><table id=\"table-formulations\">\n<tr><th>case</th><th>heave RMS (mm) consistent</th><th>as printed</th><th>Δ</th><th>roll RMS (deg) consistent</th><th>as printed</th><th>Δ</th><th>pitch RMS (deg) consistent</th><th>as printed</th><th>Δ</th><th>index consistent</th><th>as printed</th><th>rank consistent</th><th>as printed</th></tr>\n");
     let qs = ["heave_m", "roll_rad", "pitch_rad"];
     for c in 0..cons.cases.len().min(printed.cases.len()) {
         let _ = write!(h, "<tr><td>{}</td>", cons.cases[c].number);
@@ -605,7 +605,7 @@ fn formulation_section(h: &mut String, study: &Study, r: &StudyResult, other: &S
     h.push_str("</table></div>\n");
 }
 
-const CONVENTIONS: &str = "<h2 id=\"conventions\">Conventions in force (SPEC §1)</h2>\n<ul class=\"conv\">\n\
+const CONVENTIONS: &str = "<h2 id=\"conventions\">Conventions in force (docs/conventions.md)</h2>\n<ul class=\"conv\">\n\
 <li>Axes ISO 8855: x forward, y left, z up. Roll φ about +x (right side down positive), pitch θ about +y (nose down positive). A body point (x, y) moves vertically by z + y·φ − x·θ.</li>\n\
 <li>Coordinates q = [z, φ, θ, z1, z2, z3, z4] from the unloaded springs, SI units (m, rad); corners 1 front right, 2 front left, 3 rear right, 4 rear left.</li>\n\
 <li>Battery at (e, f) from the body CG: e &gt; 0 forward, f &gt; 0 left.</li>\n\

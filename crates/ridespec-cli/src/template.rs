@@ -37,7 +37,8 @@ pub fn study_toml(study: &Study) -> String {
     w("# x forward, y left, z up; roll is right side down positive, pitch nose down positive.");
     w("");
     w(&format!("name = \"{}\"", study.name));
-    w("# \"consistent\" (SPEC §2, §5) or \"paper-as-printed\" (the paper's Eqs. 8, 9, 15 as printed).");
+    w("# \"consistent\" or \"paper-as-printed\" (the paper's Eqs. 8, 9, 15 as printed); see");
+    w("# docs/conventions.md#formulations in the ridespec repository.");
     w(&format!("formulation = \"{}\"", study.formulation.name()));
     w("# Quantities to compute besides those of the indices at the end (psd.csv and rms.csv get a");
     w("# column each), by name, or [\"all\"]. Names: heave_m roll_rad pitch_rad, *_vel_*, *_acc_*,");

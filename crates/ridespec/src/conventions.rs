@@ -1,4 +1,5 @@
-//! The conventions of SPEC.md §1, encoded once.
+//! The conventions of docs/conventions.md (#axes, #corners, #spectra, #cross-spectra), encoded
+//! once.
 //!
 //! - Axes (ISO 8855): x forward, y left, z up. Roll φ about +x (right side down positive), pitch θ
 //!   about +y (nose down positive). A body point at (x, y) moves vertically by `z + y·φ − x·θ`.

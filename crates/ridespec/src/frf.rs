@@ -1,4 +1,4 @@
-//! Frequency grids and frequency responses (SPEC §4, paper Eq. 13).
+//! Frequency grids and frequency responses (docs/conventions.md#frf, paper Eq. 13).
 //!
 //! ```text
 //! H(ω) = (K − ω²M + jωC)⁻¹ (F_k + jω F_c),   ω = 2πf

@@ -17,8 +17,8 @@
 //!                         study: cases × speeds, vibration index
 //! ```
 //!
-//! Conventions (SPEC §1) live in [`conventions`]: ISO 8855 axes, corners 1 FR, 2 FL, 3 RR, 4 RL,
-//! one-sided PSDs in Hz, cross-spectra `G_xy ∝ E[X·Y*]`.
+//! Conventions (docs/conventions.md) live in [`conventions`]: ISO 8855 axes, corners 1 FR, 2 FL,
+//! 3 RR, 4 RL, one-sided PSDs in Hz, cross-spectra `G_xy ∝ E[X·Y*]`.
 //!
 //! The library takes and returns values: it never prints, reads or writes files.
 

@@ -1,4 +1,4 @@
-//! Static equilibrium (SPEC §2, paper Eq. 9): `K δ_st = W`.
+//! Static equilibrium (docs/conventions.md#static-equilibrium, paper Eq. 9): `K δ_st = W`.
 
 use crate::error::Result;
 use crate::model::LinearModel;

@@ -3,7 +3,8 @@
 //!
 //! # Moments
 //!
-//! The moments are taken in **Hz**, of the one-sided PSD `G(f)` (unit²/Hz, SPEC §1):
+//! The moments are taken in **Hz**, of the one-sided PSD `G(f)` (unit²/Hz,
+//! docs/conventions.md#spectra):
 //!
 //! ```text
 //! m_k = ∫₀^∞ f^k G(f) df            m0 = σ² (the mean square)

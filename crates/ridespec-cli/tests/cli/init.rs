@@ -43,7 +43,7 @@ clitest!(init_writes_study_toml_by_default, |dir, cmd| {
     let stdout = run_ok(cmd.arg("init"));
     assert!(stdout.contains("study.toml"), "{stdout}");
     let text = dir.read("study.toml");
-    // The nine paper cases (SPEC §6), each with its battery position.
+    // The nine paper cases (docs/conventions.md#paper-study), each with its battery position.
     assert_eq!(text.matches("[[cases]]").count(), 9);
     for (e, f) in PAPER_CASES {
         assert!(
@@ -88,8 +88,8 @@ clitest!(
         assert_eq!(summary(&dir, "P")["formulation"], "paper-as-printed");
         assert_eq!(summary(&dir, "C")["formulation"], "consistent");
 
-        // SPEC §9: the printed Eq. (15) is a car driving backwards, which changes pitch RMS by up
-        // to ~20 % at some speeds.
+        // docs/conventions.md#inconsistencies: the printed Eq. (15) is a car driving backwards,
+        // which changes pitch RMS by up to ~20 % at some speeds.
         let (p, c) = (
             Csv::read(&dir.join("P/rms.csv")),
             Csv::read(&dir.join("C/rms.csv")),
@@ -103,8 +103,9 @@ clitest!(
             .fold(0.0, f64::max);
         assert!(worst > 0.05, "pitch RMS changes by at most {worst}");
 
-        // SPEC §9.2: only the sign of the battery's pitch load flips, and δ = K⁻¹W is linear in W,
-        // so δ_printed(e, f) = δ(e, f) − 2·(δ(e, 0) − δ(0, 0)) with δ from the consistent run.
+        // docs/conventions.md#inconsistencies, item 2: only the sign of the battery's pitch load
+        // flips, and δ = K⁻¹W is linear in W, so δ_printed(e, f) = δ(e, f) − 2·(δ(e, 0) − δ(0, 0))
+        // with δ from the consistent run.
         let (sp, sc) = (
             Csv::read(&dir.join("P/static.csv")),
             Csv::read(&dir.join("C/static.csv")),

@@ -12,7 +12,8 @@
 //! ```
 //!
 //! Every check compares against something independent of the binary's own printed numbers:
-//! the SPEC, the paper, a physical law, or a value recomputed here from the written files.
+//! docs/conventions.md, the paper, a physical law, or a value recomputed here from the written
+//! files.
 
 use std::path::{Path, PathBuf};
 use std::process::Output;
@@ -248,7 +249,8 @@ pub fn rel_diff(a: f64, b: f64) -> f64 {
     }
 }
 
-/// The battery positions (e, f) of the paper's nine cases, SPEC §6 (paper Table 1).
+/// The battery positions (e, f) of the paper's nine cases, docs/conventions.md#paper-study (paper
+/// Table 1).
 pub const PAPER_CASES: [(f64, f64); 9] = [
     (0.0, 0.0),
     (0.3, -0.2),

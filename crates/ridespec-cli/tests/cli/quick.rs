@@ -20,7 +20,8 @@ clitest!(
             assert!((fd - f * (1.0 - zeta * zeta).sqrt()).abs() < 2e-4, "{r:?}");
             assert!(zeta > 0.0 && zeta < 1.0, "{r:?}");
             if k < 3 {
-                // Body modes: 1.0–1.9 Hz; the paper's case 1 has them near 6–11 rad/s (SPEC §3).
+                // Body modes: 1.0–1.9 Hz; the paper's case 1 has them near 6–11 rad/s
+                // (docs/conventions.md#modes).
                 assert!((1.0..=1.9).contains(&f), "body mode {r:?}");
                 assert!((6.0..=11.5).contains(&w), "body mode {r:?}");
                 body_dofs.insert(r[5].clone());
@@ -96,7 +97,8 @@ clitest!(
             value(&fwd, "pitch"),
             value(&aft, "pitch")
         );
-        // SPEC §2 check, and the tyre loads carry the whole car's weight.
+        // The check of docs/conventions.md#static-equilibrium, and the tyre loads carry the whole
+        // car's weight.
         let cg = static_values(&run_ok(dir.command().arg("static")));
         assert!((value(&cg, "heave") + 208.44).abs() < 5e-3, "{cg:?}");
         assert!((value(&cg, "pitch") - 0.5966).abs() < 1e-4, "{cg:?}");

@@ -18,7 +18,7 @@ const SOME_QUANTITIES: [&str; 8] = [
     "wheel_acc_rr_m_s2",
 ];
 
-/// Wheelbase of `paper-ev`, a + b (SPEC §2).
+/// Wheelbase of `paper-ev`, a + b (docs/conventions.md#model).
 const WHEELBASE_M: f64 = 3.1;
 
 clitest!(

@@ -3,7 +3,7 @@
 use crate::{num, rel_diff, run_ok, Csv, TestDir, PAPER_CASES};
 use std::collections::BTreeSet;
 
-/// The files `study` writes, SPEC §6 and the CLI's help.
+/// The files `study` writes, README.md (output files) and the CLI's help.
 pub const STUDY_FILES: [&str; 13] = [
     "charpoly.csv",
     "comfort.csv",
@@ -40,7 +40,8 @@ const BODY_KG: f64 = 1500.0;
 const BATTERY_KG: f64 = 300.0;
 const WHEEL_KG: f64 = 45.0;
 const TYRE_N_PER_M: f64 = 180_000.0;
-/// Corner positions (x, y), SPEC §1: FR (a, −c), FL (a, +d), RR (−b, −c), RL (−b, +d).
+/// Corner positions (x, y), docs/conventions.md#corners: FR (a, −c), FL (a, +d), RR (−b, −c),
+/// RL (−b, +d).
 const CORNER_XY: [(f64, f64); 4] = [(1.4, -0.8), (1.4, 0.8), (-1.7, -0.8), (-1.7, 0.8)];
 const GRID_POINTS: usize = 2048;
 const SPEEDS: usize = 46;
@@ -197,7 +198,7 @@ clitest!(row_counts_and_every_number_finite, |dir, cmd| {
     // 3 outputs (heave, roll, pitch) × 4 road inputs at every grid frequency.
     per_case("frf.csv", GRID_POINTS * 3 * 4);
 
-    // The battery positions are the paper's (SPEC §6 Table 1).
+    // The battery positions are the paper's (docs/conventions.md#paper-study, paper Table 1).
     for name in ["static.csv", "rms.csv"] {
         let csv = get(name);
         for c in 1..=9 {
@@ -230,7 +231,7 @@ clitest!(row_counts_and_every_number_finite, |dir, cmd| {
             "case {c}: not monic"
         );
     }
-    // RMS at 1, 2, …, 46 m/s (SPEC §6).
+    // RMS at 1, 2, …, 46 m/s (docs/conventions.md#paper-study).
     let rms = get("rms.csv");
     for c in 1..=9 {
         let v: Vec<f64> = rms
@@ -274,7 +275,8 @@ clitest!(full_psd_writes_every_speed, |dir, cmd| {
 clitest!(static_matches_spec_and_balances_the_weights, |dir, cmd| {
     run_paper(&dir, &mut cmd, &[]);
     let st = read(&dir, "static.csv");
-    // SPEC §2 check: concentric battery, δ = (−208.44 mm, 0, +0.5966°).
+    // The check of docs/conventions.md#static-equilibrium: concentric battery,
+    // δ = (−208.44 mm, 0, +0.5966°).
     let r1 = st.case_rows(1)[0];
     assert!((st.get(r1, "heave_m") * 1e3 + 208.44).abs() < 5e-3, "heave");
     assert!(
@@ -319,7 +321,8 @@ clitest!(static_matches_spec_and_balances_the_weights, |dir, cmd| {
             }
         }
     }
-    // SPEC §2: moving the battery forward increases the nose-down pitch (cases 9, 8, 1, 7, 6).
+    // docs/conventions.md#static-equilibrium: moving the battery forward increases the nose-down
+    // pitch (cases 9, 8, 1, 7, 6).
     let pitch: Vec<f64> = [9, 8, 1, 7, 6]
         .iter()
         .map(|&c| st.get(st.case_rows(c)[0], "pitch_rad"))
@@ -395,7 +398,7 @@ clitest!(rms_is_the_integral_of_the_written_psd, |dir, cmd| {
         for (v, g) in groups {
             let f: Vec<f64> = g.iter().map(|&i| num(&psd.rows[i][freq_col])).collect();
             assert_eq!(f.len(), GRID_POINTS);
-            // The default grid: 2048 points log-spaced over 0.01–200 Hz (SPEC §6).
+            // The default grid: 2048 points log-spaced over 0.01–200 Hz (docs/conventions.md#rms).
             for (k, &fk) in f.iter().enumerate() {
                 let want = 0.01 * (200.0f64 / 0.01).powf(k as f64 / (GRID_POINTS - 1) as f64);
                 assert!(rel_diff(fk, want) < 1e-12, "grid point {k}: {fk} vs {want}");
@@ -431,7 +434,7 @@ clitest!(rms_is_the_integral_of_the_written_psd, |dir, cmd| {
     assert_eq!(checked, 9 * 5 * 3);
 });
 
-/// The compound vibration index of SPEC §6, recomputed from rms.csv.
+/// The compound vibration index of docs/conventions.md#vibration-index, recomputed from rms.csv.
 struct Index {
     mean: Vec<[f64; 3]>,
     index: Vec<f64>,
@@ -487,7 +490,7 @@ clitest!(index_is_recomputed_from_rms, |dir, cmd| {
             "case {c}: rank"
         );
         for (k, q) in ["heave", "roll", "pitch"].iter().enumerate() {
-            // Percent change relative to case 1 (SPEC §6).
+            // Percent change relative to case 1 (docs/conventions.md#vibration-index).
             let pct = 100.0 * (want.mean[c - 1][k] / want.mean[0][k] - 1.0);
             let got = idx.get(r, &format!("{q}_change_pct"));
             assert!(

@@ -1,4 +1,4 @@
-//! The 7-DoF full-car model with an eccentric battery (SPEC §2, paper §2.1).
+//! The 7-DoF full-car model with an eccentric battery (docs/conventions.md#model, paper §2.1).
 //!
 //! Coordinates `q = [z, φ, θ, z1, z2, z3, z4]` from the unloaded-spring configuration; corner i's
 //! body-side displacement is `t_i·[z, φ, θ]` with `t_i = [1, y_i, −x_i]`.
@@ -12,11 +12,12 @@ use crate::linalg::Matrix;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Formulation {
-    /// SPEC §2 and §5: the battery couples heave to roll and pitch in M, a forward battery
-    /// pitches the nose down, and the input matrix follows `G_xy ∝ E[X·Y*]`.
+    /// docs/conventions.md#model and #input-matrix: the battery couples heave to roll and pitch in
+    /// M, a forward battery pitches the nose down, and the input matrix follows `G_xy ∝ E[X·Y*]`.
     #[default]
     Consistent,
-    /// The paper's printed Eqs. (8), (9) and (15), inconsistencies included (SPEC §9).
+    /// The paper's printed Eqs. (8), (9) and (15), inconsistencies included
+    /// (docs/conventions.md#inconsistencies).
     PaperAsPrinted,
 }
 
@@ -59,7 +60,7 @@ pub struct Battery {
 }
 
 /// Parameters of the 7-DoF full car. Per-corner arrays are in the paper's corner order
-/// `[FR, FL, RR, RL]` (SPEC §1).
+/// `[FR, FL, RR, RL]` (docs/conventions.md#corners).
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct FullCar {
@@ -203,7 +204,7 @@ impl FullCar {
         Ok(())
     }
 
-    /// Builds `M, C, K, F, W` (SPEC §2) in the chosen formulation.
+    /// Builds `M, C, K, F, W` (docs/conventions.md#model) in the chosen formulation.
     pub fn linear_model(&self, formulation: Formulation) -> Result<LinearModel> {
         self.validate()?;
         let Battery {
@@ -219,7 +220,7 @@ impl FullCar {
         mass[(2, 1)] = -mb * e * f;
         if formulation == Formulation::Consistent {
             // The battery's vertical displacement is z + f·φ − e·θ, so its kinetic energy
-            // couples heave with roll and pitch (SPEC §9 item 1).
+            // couples heave with roll and pitch (docs/conventions.md#inconsistencies, item 1).
             mass[(0, 1)] = mb * f;
             mass[(1, 0)] = mb * f;
             mass[(0, 2)] = -mb * e;
@@ -239,7 +240,7 @@ impl FullCar {
         }
 
         // Gravity on the battery at (e, f): moment about +x is −Mb·g·f, about +y is +Mb·g·e
-        // (a forward battery pitches the nose down, SPEC §9 item 2).
+        // (a forward battery pitches the nose down, docs/conventions.md#inconsistencies, item 2).
         let pitch_load = match formulation {
             Formulation::Consistent => mb * GRAVITY * e,
             Formulation::PaperAsPrinted => -mb * GRAVITY * e,
@@ -306,8 +307,9 @@ impl FullCar {
     }
 }
 
-/// Standard response quantities of the full car (SPEC §4), each an [`OutputRow`] with a stable
-/// name that carries its unit (`battery_acc_m_s2`, `tyre_force_fl_n`, ...).
+/// Standard response quantities of the full car (docs/conventions.md#frf; names, units and signs in
+/// docs/quantities.md), each an [`OutputRow`] with a stable name that carries its unit
+/// (`battery_acc_m_s2`, `tyre_force_fl_n`, ...).
 pub mod outputs {
     use super::*;
 

@@ -1,4 +1,4 @@
-//! Left/right coherence `ρ(n) = G_LR(n)/√(G_LL·G_RR)` (SPEC §5).
+//! Left/right coherence `ρ(n) = G_LR(n)/√(G_LL·G_RR)` (docs/conventions.md#coherence).
 //!
 //! Isotropic road (Kamash & Robson), exact for a power law of waviness w and track spacing B:
 //!

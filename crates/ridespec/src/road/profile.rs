@@ -1,4 +1,5 @@
-//! Two-track road profiles: right and left elevations at a constant spacing (SPEC §7).
+//! Two-track road profiles: right and left elevations at a constant spacing
+//! (docs/conventions.md#profiles).
 
 use crate::error::{self, Error, Result};
 

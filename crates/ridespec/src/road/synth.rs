@@ -1,4 +1,4 @@
-//! Synthesis of two-track road profiles from any [`RoadSpectrum`] (SPEC §7).
+//! Synthesis of two-track road profiles from any [`RoadSpectrum`] (docs/conventions.md#synthesis).
 //!
 //! # The profile
 //!
@@ -12,8 +12,8 @@
 //! over every h with `n_h` inside the road's band and strictly below the Nyquist frequency
 //! `1/(2dx)` (lines above it would alias; the band is clipped there). A line of complex amplitude
 //! `X` has variance `|X|²/2` and one-sided line density `|X|²/(2Δn)`; the realised line
-//! cross-spectrum of two tracks is `X_L·X_R*/(2Δn)` (`G_LR ∝ E[L·R*]`, SPEC §1). The target line
-//! amplitude is `A = √(2·G(n_h)·Δn)`.
+//! cross-spectrum of two tracks is `X_L·X_R*/(2Δn)` (`G_LR ∝ E[L·R*]`,
+//! docs/conventions.md#cross-spectra). The target line amplitude is `A = √(2·G(n_h)·Δn)`.
 //!
 //! # Realisations
 //!

@@ -1,7 +1,7 @@
-//! Left/right coherence (SPEC §5): the isotropic-road coherence against tabulated Bessel
-//! functions (Abramowitz & Stegun Table 9.8), closed forms for half-integer order, a quadrature
-//! of the integral representation of K_ν, and a quadrature of the isotropic-road definition
-//! itself (Kamash & Robson); the other coherence models and their validation.
+//! Left/right coherence (docs/conventions.md#coherence): the isotropic-road coherence against
+//! tabulated Bessel functions (Abramowitz & Stegun Table 9.8), closed forms for half-integer order,
+//! a quadrature of the integral representation of K_ν, and a quadrature of the isotropic-road
+//! definition itself (Kamash & Robson); the other coherence models and their validation.
 
 use crate::{assert_key, simpson};
 use ridespec::road::coherence::{isotropic, Coherence};

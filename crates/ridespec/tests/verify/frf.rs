@@ -1,6 +1,7 @@
-//! Frequency response (SPEC §4, §8 "Limits"): the quarter car against its closed-form transfer
-//! functions, the quarter-car reduction of a symmetric full car, the dynamic-stiffness residual
-//! of the full car, the static limit, response rows, and the frequency grids.
+//! Frequency response (docs/conventions.md#frf, #verification): the quarter car against its
+//! closed-form transfer functions, the quarter-car reduction of a symmetric full car, the
+//! dynamic-stiffness residual of the full car, the static limit, response rows, and the frequency
+//! grids.
 
 use crate::{arb_car, assert_key, asymmetric_car, complex_solve, rows, SplitMix};
 use proptest::prelude::*;
@@ -61,9 +62,9 @@ fn quarter_car_matches_closed_form() {
     }
 }
 
-/// SPEC §8 "Limits": a full car with four identical corners, a = b, c = d and a concentric
-/// battery, lifted by the same road motion under all four tyres, moves in pure heave, and
-/// heave and wheel hop are exactly the quarter car with a quarter of the sprung mass.
+/// docs/conventions.md#verification (limits): a full car with four identical corners, a = b, c = d
+/// and a concentric battery, lifted by the same road motion under all four tyres, moves in pure
+/// heave, and heave and wheel hop are exactly the quarter car with a quarter of the sprung mass.
 #[test]
 fn symmetric_full_car_reduces_to_quarter_car() {
     let (ks, cs, kt, mw) = (23_000.0, 1_750.0, 185_000.0, 44.0);
@@ -242,9 +243,9 @@ fn static_limit_is_rigid_lift() {
     }
 }
 
-/// Response rows (SPEC §4) built from H by hand: suspension deflection `t_i·H_body − H_wheel`,
-/// dynamic tyre force `kt(δ_ij − H_{z_i,j}) + jωct(δ_ij − H_{z_i,j})`, body-point acceleration
-/// `−ω²(H_z + y H_φ − x H_θ)`. Tolerance 1e-12 relative.
+/// Response rows (docs/conventions.md#frf) built from H by hand: suspension deflection `t_i·H_body
+/// − H_wheel`, dynamic tyre force `kt(δ_ij − H_{z_i,j}) + jωct(δ_ij − H_{z_i,j})`, body-point
+/// acceleration `−ω²(H_z + y H_φ − x H_θ)`. Tolerance 1e-12 relative.
 #[test]
 fn output_rows_match_hand_built_combinations() {
     let car = asymmetric_car();

@@ -1,4 +1,4 @@
-//! Independent verification of the ridespec library (SPEC §8).
+//! Independent verification of the ridespec library (docs/conventions.md#verification).
 //!
 //! Every test compares the library against something that does not come from the code under
 //! test: a closed form written out by hand here, a published value (the paper, Abramowitz &

@@ -1,6 +1,6 @@
-//! Modal analysis (SPEC §3, paper Eq. 14): the characteristic polynomial against the printed
-//! coefficients and against a determinant computed here, eigenpair residuals, mode counting,
-//! the paper's frequency ranges and a closed-form undamped quarter car.
+//! Modal analysis (docs/conventions.md#modes, paper Eq. 14): the characteristic polynomial against
+//! the printed coefficients and against a determinant computed here, eigenpair residuals, mode
+//! counting, the paper's frequency ranges and a closed-form undamped quarter car.
 
 use crate::{arb_car, asymmetric_car, complex_det, rows};
 use proptest::prelude::*;

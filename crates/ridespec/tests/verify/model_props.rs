@@ -1,6 +1,6 @@
-//! Structural properties of the 7-DoF model (SPEC §2) against the paper's printed closed forms
-//! (paper §2.1 matrices, written out by hand below) and against the kinetic energy of the body
-//! plus a point-mass battery.
+//! Structural properties of the 7-DoF model (docs/conventions.md#model) against the paper's printed
+//! closed forms (paper §2.1 matrices, written out by hand below) and against the kinetic energy of
+//! the body plus a point-mass battery.
 
 use crate::{arb_car, assert_key, cholesky_ok, rows, SplitMix};
 use proptest::prelude::*;
@@ -184,7 +184,7 @@ proptest! {
 }
 
 /// The printed M lacks exactly the heave–roll and heave–pitch couplings Mb·f and −Mb·e, and
-/// the printed W has the opposite pitch sign (SPEC §9 items 1, 2).
+/// the printed W has the opposite pitch sign (docs/conventions.md#inconsistencies, items 1, 2).
 #[test]
 fn paper_as_printed_differs_only_where_spec_says() {
     let car = FullCar::paper_ev().with_battery_at(0.3, -0.2);

@@ -41,8 +41,9 @@ pub fn road(speed: f64, df: f64, k_max: usize, seed: u64) -> (Vec<f64>, Vec<(C64
 }
 
 /// The power of each line of each of `rows` from the spectral engine fed with the road's exact
-/// line spectra: per line, G_RR = |X_R|²/2, G_LL = |X_L|²/2, G_LR = X_L·X_R*/2 (E[L·R*], SPEC §1).
-/// Returned `[row][line]`; a row's mean square is the sum of its lines.
+/// line spectra: per line, G_RR = |X_R|²/2, G_LL = |X_L|²/2, G_LR = X_L·X_R*/2 (E[L·R*],
+/// docs/conventions.md#cross-spectra). Returned `[row][line]`; a row's mean square is the sum of
+/// its lines.
 pub fn line_powers(
     model: &LinearModel,
     formulation: Formulation,

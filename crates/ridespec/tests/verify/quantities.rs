@@ -311,9 +311,9 @@ fn tyre_force_tends_to_kt_times_road_above_wheel_hop() {
 
 #[test]
 fn tyre_force_rms_matches_multisine_simulation_within_one_percent() {
-    // Same set-up as the SPEC §8 multi-sine check: Δf = 0.05 Hz, lines to 15 Hz (wheel hop at
-    // 10.5 Hz inside), h = 1 ms. Eccentric paper car at two speeds, and the asymmetric car
-    // (which has tyre damping, so the force has a rate term) at one.
+    // Same set-up as the multi-sine check of docs/conventions.md#verification: Δf = 0.05 Hz, lines
+    // to 15 Hz (wheel hop at 10.5 Hz inside), h = 1 ms. Eccentric paper car at two speeds, and the
+    // asymmetric car (which has tyre damping, so the force has a rate term) at one.
     let (df, k_max, h) = (0.05, 300, 1e-3);
     let runs = [
         (FullCar::paper_ev().with_battery_at(0.3, -0.2), 10.0, 1),
@@ -579,8 +579,8 @@ fn proportional_rows_are_proportional_frfs() {
 
 /// The study computes most rows as scaled copies of others (see `RowPlan` in `study.rs`). Every
 /// quantity's PSD and RMS from a study with all of them must still equal the literal quadratic
-/// form `h·G_uu·hᴴ` of SPEC §5 with that quantity's own FRF, and the weighted comfort values
-/// `√Σ|W|²·G·Δf` of their own unweighted FRFs.
+/// form `h·G_uu·hᴴ` of docs/conventions.md#input-matrix with that quantity's own FRF, and the
+/// weighted comfort values `√Σ|W|²·G·Δf` of their own unweighted FRFs.
 #[test]
 fn study_with_every_quantity_matches_literal_form() {
     let mut study = Study::paper();

@@ -1,5 +1,5 @@
-//! Road spectra (SPEC §1, §5): ISO 8608 classes, the angular form, the band, the temporal
-//! form, and the variance invariants that tie the forms together.
+//! Road spectra (docs/conventions.md#spectra, #road): ISO 8608 classes, the angular form, the band,
+//! the temporal form, and the variance invariants that tie the forms together.
 
 use crate::{assert_key, simpson_log};
 use ridespec::conventions::{

@@ -1,7 +1,8 @@
-//! Response spectra (SPEC §5–6, §8 "Symmetry"): the fast engine (`InputMatrix`,
-//! `InputSpectra`, `SpectralKernel`) against the literal quadratic form `h·G_uu·hᴴ` with `G_uu`
-//! written out here from the text of SPEC §5 (consistent) and of the paper's Eq. 15
-//! (paper-as-printed); properties of `G_uu`; symmetry; trapezoidal quadrature.
+//! Response spectra (docs/conventions.md#input-matrix, #rms, #verification): the fast engine
+//! (`InputMatrix`, `InputSpectra`, `SpectralKernel`) against the literal quadratic form `h·G_uu·hᴴ`
+//! with `G_uu` written out here from the text of docs/conventions.md#input-matrix (consistent) and
+//! of the paper's Eq. 15 (paper-as-printed); properties of `G_uu`; symmetry; trapezoidal
+//! quadrature.
 
 use crate::{asymmetric_car, SplitMix};
 use ridespec::conventions::Corner;
@@ -13,8 +14,8 @@ use ridespec::spectral::{rms, trapezoid_weights, InputMatrix, InputSpectra, Spec
 use ridespec::C64;
 use std::f64::consts::PI;
 
-/// SPEC §5, literally: inputs 1 FR, 2 FL, 3 RR, 4 RL; tracks R, L, R, L; fronts 1, 2;
-/// `G_uu[i][j] = G_{track(i),track(j)}·p_ij`, `p = e^{+j2πfτ}` for (front, rear),
+/// docs/conventions.md#input-matrix, literally: inputs 1 FR, 2 FL, 3 RR, 4 RL; tracks R, L, R, L;
+/// fronts 1, 2; `G_uu[i][j] = G_{track(i),track(j)}·p_ij`, `p = e^{+j2πfτ}` for (front, rear),
 /// `e^{−j2πfτ}` for (rear, front), 1 otherwise; `G_RL = conj(G_LR)`; τ = L/v.
 pub(crate) fn spec_guu(s: &TwoTrackSpectra, f: f64, v: f64, wheelbase: f64) -> [[C64; 4]; 4] {
     let right = [true, false, true, false];
@@ -130,7 +131,8 @@ fn complex_road(equal: bool) -> RoadSpectrum {
     }
 }
 
-/// The road's temporal spectra written out by hand from SPEC §5 for `complex_road`.
+/// The road's temporal spectra written out by hand from docs/conventions.md#input-matrix for
+/// `complex_road`.
 fn complex_road_by_hand(f: f64, v: f64, equal: bool) -> TwoTrackSpectra {
     let n = f / v;
     if !(0.011..=2.83).contains(&n) {
@@ -345,10 +347,11 @@ fn simplified_layouts_match_literal_form() {
     assert!(InputSpectra::new(&layout, &roads[1].0, &s.freqs, 10.0, &weights).is_err());
 }
 
-/// SPEC §5's cheaper per-row formula `|A|²G_RR + |Bl|²G_LL + 2Re(Bl·G_LR·A*)`, with
-/// `A = h₁ + h₃e^{−j2πfτ}`, `Bl = h₂ + h₄e^{−j2πfτ}`, agrees with the 4×4 form written above
-/// (this pins the hand-written matrix to a second reading of the spec), and `InputMatrix`'s
-/// own `G_uu` equals the hand-written one, is Hermitian and positive semidefinite.
+/// The cheaper per-row formula of docs/conventions.md#input-matrix,
+/// `|A|²G_RR + |Bl|²G_LL + 2Re(Bl·G_LR·A*)`, with `A = h₁ + h₃e^{−j2πfτ}`,
+/// `Bl = h₂ + h₄e^{−j2πfτ}`, agrees with the 4×4 form written above (this pins the hand-written
+/// matrix to a second reading of the conventions), and `InputMatrix`'s own `G_uu` equals the
+/// hand-written one, is Hermitian and positive semidefinite.
 #[test]
 fn input_matrix_is_hermitian_psd_and_matches_spec_text() {
     let car = asymmetric_car();
@@ -478,10 +481,10 @@ fn mean_squares(
     (psd, ms, scale)
 }
 
-/// SPEC §8 "Symmetry": a left/right symmetric car (c = d, equal left and right corners), a
-/// battery on the x axis and identical tracks give no roll. The roll PSD must vanish to
-/// rounding. The engine sums the form as 7 grouped terms of size ~|h|²G that cancel, so the
-/// residue is ~1e-16 of the terms: the PSD is below 1e-14 of `Σ|h_i|²G` at every frequency,
+/// docs/conventions.md#verification (symmetry): a left/right symmetric car (c = d, equal left and
+/// right corners), a battery on the x axis and identical tracks give no roll. The roll PSD must
+/// vanish to rounding. The engine sums the form as 7 grouped terms of size ~|h|²G that cancel, so
+/// the residue is ~1e-16 of the terms: the PSD is below 1e-14 of `Σ|h_i|²G` at every frequency,
 /// and the RMS (a square root) below 1e-7 of the same car's roll RMS on independent tracks.
 /// Holds in both formulations (the printed Eq. 15 with identical tracks is also a rank-one
 /// `G·a·aᴴ`).
@@ -605,9 +608,9 @@ fn trapezoid_weights_are_exact_for_linear_functions() {
 /// of Eq. 15 by Eqs. 16–19: `S_LL` from u1, `S_RR` from u2, `S_LR` from (u1, u2), and u1 is the
 /// front-right input (Eq. 4, corner at −c; the text: "the right front wheel is exposed to the
 /// input representing the road roughness in Figure 2(a)", the right-wheel profile). So the
-/// printed matrix's (1,1) entry is the right track's PSD, and SPEC §9 item 3 lists only two
-/// ways in which Eq. 15 differs from the consistent form (the sign of the delay phase, S_LR
-/// for S_RL) — not a swap of the tracks. The library reads the letters instead
+/// printed matrix's (1,1) entry is the right track's PSD, and docs/conventions.md#inconsistencies
+/// (item 3) lists only two ways in which Eq. 15 differs from the consistent form (the sign of the
+/// delay phase, S_LR for S_RL) — not a swap of the tracks. The library reads the letters instead
 /// (`printed_track = [Left, Right, Left, Right]` in `InputMatrix::new`), so in paper-as-printed
 /// the right wheels receive the left track's PSD. Physical symptom checked first: on a road
 /// whose right track is 10× rougher (independent tracks), the right-hand suspension must

@@ -1,5 +1,6 @@
-//! Static equilibrium (SPEC §2, §8 "Static"): the published check, the effect of the battery
-//! position, and the physical force and moment balance of the body and of each wheel.
+//! Static equilibrium (docs/conventions.md#static-equilibrium, #verification): the published check,
+//! the effect of the battery position, and the physical force and moment balance of the body and of
+//! each wheel.
 
 use crate::{arb_car, asymmetric_car};
 use proptest::prelude::*;
@@ -11,8 +12,9 @@ fn delta(car: &FullCar, formulation: Formulation) -> Vec<f64> {
     static_equilibrium(&car.linear_model(formulation).unwrap()).unwrap()
 }
 
-/// SPEC §2's published check: paper car, battery at the CG, δ_st = (−208.44 mm, 0, +0.5966°).
-/// Tolerance: half a unit in the last printed digit (0.005 mm, 0.00005°).
+/// The published check of docs/conventions.md#static-equilibrium: paper car, battery at the CG,
+/// δ_st = (−208.44 mm, 0, +0.5966°). Tolerance: half a unit in the last printed digit (0.005 mm,
+/// 0.00005°).
 #[test]
 fn paper_ev_published_static_deflection() {
     for formulation in [Formulation::Consistent, Formulation::PaperAsPrinted] {
@@ -51,7 +53,7 @@ fn paper_ev_front_sits_lower() {
 }
 
 /// Moving the battery forward increases the nose-down pitch (consistent), and the printed
-/// paper load sign (SPEC §9 item 2) reverses exactly that increment.
+/// paper load sign (docs/conventions.md#inconsistencies, item 2) reverses exactly that increment.
 #[test]
 fn forward_battery_pitches_nose_down() {
     let car = FullCar::paper_ev();
@@ -89,8 +91,8 @@ fn check_balance(car: &FullCar) {
     let (e, f) = (car.battery.e_m, car.battery.f_m);
     let body_weight = (car.body_mass_kg + mb) * g;
     let total_weight = body_weight + car.wheel_mass_kg.iter().sum::<f64>() * g;
-    // Corner positions written out from SPEC §1's table: FR (a, −c), FL (a, d), RR (−b, −c),
-    // RL (−b, d).
+    // Corner positions written out from the table of docs/conventions.md#corners: FR (a, −c),
+    // FL (a, d), RR (−b, −c), RL (−b, d).
     let pos = [
         (car.a_m, -car.c_m),
         (car.a_m, car.d_m),
@@ -136,9 +138,9 @@ fn check_balance(car: &FullCar) {
     );
 }
 
-/// A corner may lack a spring (SPEC: per-corner parameters; a failure study): with three
-/// springs the body is still held and the balance holds; with both right-hand springs missing
-/// the body is free to roll, K is singular and the static solve reports it.
+/// A corner may lack a spring (docs/conventions.md#model: per-corner parameters; a failure study):
+/// with three springs the body is still held and the balance holds; with both right-hand springs
+/// missing the body is free to roll, K is singular and the static solve reports it.
 #[test]
 fn missing_springs() {
     let mut car = asymmetric_car();

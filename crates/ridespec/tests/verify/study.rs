@@ -1,6 +1,6 @@
-//! The paper study (SPEC §6): shape of the result, the vibration index's defining properties,
-//! mirror symmetry of the battery cases, an independent recomputation of some RMS values, and
-//! validation errors naming the study-file key.
+//! The paper study (docs/conventions.md#paper-study, #vibration-index): shape of the result, the
+//! vibration index's defining properties, mirror symmetry of the battery cases, an independent
+//! recomputation of some RMS values, and validation errors naming the study-file key.
 
 use crate::assert_key;
 use ridespec::conventions::GRAVITY;
@@ -59,7 +59,7 @@ fn paper_study_shape() {
     assert_eq!(r.index().aggregation, Aggregation::Mean);
 }
 
-/// The index's defining properties (SPEC §6), for each aggregation.
+/// The index's defining properties (docs/conventions.md#vibration-index), for each aggregation.
 #[test]
 fn vibration_index_properties() {
     let r = paper_result();
@@ -188,9 +188,10 @@ fn mirror_cases_have_equal_rms() {
 }
 
 /// The study's RMS for an eccentric case at two speeds, recomputed from the FRF with the
-/// literal SPEC §5 input matrix and the road written out by hand (ISO 8608 class A mean,
-/// w = 2, band 0.011–2.83 cycles/m, isotropic coherence ρ = κK₁(κ) with κ = 2π·n·B,
-/// B = 1.6 m), integrated by the trapezoid rule over the whole grid. Tolerance 1e-9 relative.
+/// literal input matrix of docs/conventions.md#input-matrix and the road written out by hand
+/// (ISO 8608 class A mean, w = 2, band 0.011–2.83 cycles/m, isotropic coherence ρ = κK₁(κ) with
+/// κ = 2π·n·B, B = 1.6 m), integrated by the trapezoid rule over the whole grid. Tolerance 1e-9
+/// relative.
 #[test]
 fn study_rms_recomputed_by_hand() {
     let r = paper_result();
@@ -221,7 +222,8 @@ fn study_rms_recomputed_by_hand() {
                     let e = C64::from_polar(1.0, -2.0 * PI * f[k] * wheelbase / v);
                     let a = h[0] + h[2] * e; // right track: FR + RR delayed
                     let bl = h[1] + h[3] * e; // left track: FL + RL delayed
-                                              // |A|²G + |Bl|²G + 2Re(Bl·ρG·A*), written out (SPEC §5).
+                                              // |A|²G + |Bl|²G + 2Re(Bl·ρG·A*), written out
+                                              // (docs/conventions.md#input-matrix).
                     gd * (a.norm_sqr() + bl.norm_sqr() + 2.0 * rho * (bl * a.conj()).re)
                 })
                 .collect();

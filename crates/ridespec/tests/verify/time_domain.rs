@@ -1,6 +1,6 @@
-//! The time-domain cross-checks of SPEC §8: spectral results against an exact-discretisation
-//! simulation of the same linear model. These are the tests that fix every sign: the wheelbase
-//! delay, the `E[X·Y*]` cross-spectrum convention and the corner order.
+//! The time-domain cross-checks of docs/conventions.md#verification: spectral results against an
+//! exact-discretisation simulation of the same linear model. These are the tests that fix every
+//! sign: the wheelbase delay, the `E[X·Y*]` cross-spectrum convention and the corner order.
 
 use crate::multisine;
 use ridespec::frf::{FrequencyGrid, Frf};
@@ -66,8 +66,9 @@ fn spectral_rms_matches_multisine_simulation_within_one_percent() {
 
 #[test]
 fn printed_eq15_fails_the_same_check() {
-    // The check above can fail: the printed Eq. 15 (a car driving backwards, SPEC §9 item 3)
-    // misses the simulated pitch RMS by more than the 1 % tolerance at some speed.
+    // The check above can fail: the printed Eq. 15 (a car driving backwards,
+    // docs/conventions.md#inconsistencies, item 3) misses the simulated pitch RMS by more than the
+    // 1 % tolerance at some speed.
     let car = FullCar::paper_ev().with_battery_at(0.3, -0.2);
     let (df, k_max, h) = (0.05, 300, 1e-3);
     let mut worst: f64 = 0.0;
