@@ -55,8 +55,13 @@ pub struct BandRatio {
 impl TestProfile {
     /// Parses CSV text: the header [`PROFILE_HEADER`] on the first non-blank line, then one
     /// `freq_hz,psd_g2_per_hz` row per breakpoint (at least two). Values must be finite and
-    /// positive, frequencies strictly increasing. Blank lines are skipped. Errors are
-    /// [`Error::Parse`] with the 1-based line.
+    /// positive, frequencies strictly increasing. Blank lines are skipped.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::Parse`] with the 1-based line (0 for the whole table) for a missing or wrong
+    /// header, a row without exactly two values, a value that is not a positive finite number, a
+    /// frequency that does not increase, or fewer than two breakpoints.
     pub fn parse_csv(text: &str) -> Result<TestProfile> {
         let mut lines = text
             .lines()
@@ -119,11 +124,20 @@ impl TestProfile {
     }
 
     /// The table's frequency range `(first, last)`, Hz.
+    ///
+    /// # Panics
+    ///
+    /// When the table has no breakpoints (a table from [`TestProfile::parse_csv`] has at least
+    /// two).
     pub fn range_hz(&self) -> (f64, f64) {
         (self.freq_hz[0], self.freq_hz[self.freq_hz.len() - 1])
     }
 
     /// Log–log interpolated PSD at `f_hz`, g²/Hz; `None` outside the table's range.
+    ///
+    /// # Panics
+    ///
+    /// When the table has fewer than two breakpoints.
     pub fn psd_at(&self, f_hz: f64) -> Option<f64> {
         let (lo, hi) = self.range_hz();
         if !(f_hz >= lo && f_hz <= hi) {
@@ -147,8 +161,16 @@ impl TestProfile {
         (f1, g1, (g2 / g1).ln() / (f2 / f1).ln())
     }
 
-    /// `∫_lo^hi G df` of the log–log interpolant, g², in closed form per segment. The band must
-    /// lie inside the table's range.
+    /// `∫_lo^hi G df` of the log–log interpolant, g², in closed form per segment.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`] (`band_hz`) when `[lo, hi]` is not a valid band or does not
+    /// lie inside the table's range: nothing is extrapolated.
+    ///
+    /// # Panics
+    ///
+    /// When the table has no breakpoints.
     pub fn band_mean_square(&self, lo: f64, hi: f64) -> Result<f64> {
         let (a, b) = self.range_hz();
         crate::error::band("band_hz", lo, hi)?;
@@ -201,7 +223,12 @@ pub fn octave_bands(lo: f64, hi: f64) -> Vec<(f64, f64)> {
 }
 
 /// `∫_lo^hi G df` of the piecewise-linear interpolant of `psd` on the grid `freqs_hz` (the
-/// trapezoidal rule with the band edges interpolated). The band must lie inside the grid.
+/// trapezoidal rule with the band edges interpolated).
+///
+/// # Errors
+///
+/// [`Error::Length`] when `psd` and `freqs_hz` differ in length; [`Error::InvalidParameter`]
+/// when the grid is empty or `[lo, hi]` is not a valid band inside the grid.
 pub fn grid_band_mean_square(freqs_hz: &[f64], psd: &[f64], lo: f64, hi: f64) -> Result<f64> {
     if freqs_hz.len() != psd.len() {
         return Err(Error::Length {
@@ -236,8 +263,16 @@ pub fn grid_band_mean_square(freqs_hz: &[f64], psd: &[f64], lo: f64, hi: f64) ->
 }
 
 /// Compares a battery acceleration PSD (m²/s⁴/Hz on `freqs_hz`) with `profile` in each band.
-/// See the module docs for the definitions; every band must lie inside both the table's range
-/// and the grid.
+/// See the module docs for the definitions.
+///
+/// # Errors
+///
+/// As [`grid_band_mean_square`] and [`TestProfile::band_mean_square`]: every band must lie
+/// inside both the grid and the table's range, and the PSD must have one value per frequency.
+///
+/// # Panics
+///
+/// When `profile` has no breakpoints.
 pub fn compare(
     profile: &TestProfile,
     freqs_hz: &[f64],

@@ -205,6 +205,11 @@ pub fn weighted_rms(psd: &[f64], freqs_hz: &[f64], quad_weights: &[f64], w: Weig
 /// The FRF of the weighted quantity: `frf` multiplied at each grid frequency by the complex
 /// weighting `W(j2πf_k)`, so that its response PSD is `|W(f)|²·G_y(f)` and its mean square the
 /// weighted mean square of [`weighted_rms`]. `freqs_hz` is the FRF's grid.
+///
+/// # Errors
+///
+/// [`Error::Length`](crate::Error::Length) when `freqs_hz` does not have one value per frequency
+/// of `frf`.
 pub fn weighted_frf(
     frf: &crate::frf::OutputFrf,
     freqs_hz: &[f64],

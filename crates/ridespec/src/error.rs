@@ -101,6 +101,10 @@ pub(crate) fn parse_number(tok: &str, line: usize, what: &str) -> Result<f64> {
 }
 
 /// Checks that `value` is finite.
+///
+/// # Errors
+///
+/// [`Error::InvalidParameter`] for `key` when `value` is NaN or infinite.
 pub fn finite(key: &str, value: f64) -> Result<f64> {
     if value.is_finite() {
         Ok(value)
@@ -113,6 +117,10 @@ pub fn finite(key: &str, value: f64) -> Result<f64> {
 }
 
 /// Checks that `value` is finite and strictly positive.
+///
+/// # Errors
+///
+/// [`Error::InvalidParameter`] for `key` when `value` is NaN, infinite, zero or negative.
 pub fn positive(key: &str, value: f64) -> Result<f64> {
     finite(key, value)?;
     if value > 0.0 {
@@ -126,6 +134,10 @@ pub fn positive(key: &str, value: f64) -> Result<f64> {
 }
 
 /// Checks that `value` is finite and not negative.
+///
+/// # Errors
+///
+/// [`Error::InvalidParameter`] for `key` when `value` is NaN, infinite or negative.
 pub fn non_negative(key: &str, value: f64) -> Result<f64> {
     finite(key, value)?;
     if value >= 0.0 {
@@ -139,6 +151,11 @@ pub fn non_negative(key: &str, value: f64) -> Result<f64> {
 }
 
 /// Checks that `[lo, hi]` is a finite, non-empty interval with `lo >= 0`.
+///
+/// # Errors
+///
+/// [`Error::InvalidParameter`] for `key` when a limit is not finite, `lo` is negative, `hi` is
+/// not positive, or `lo >= hi`.
 pub fn band(key: &str, lo: f64, hi: f64) -> Result<(f64, f64)> {
     non_negative(key, lo)?;
     positive(key, hi)?;

@@ -36,6 +36,12 @@ pub struct FrequencyGrid {
 
 impl FrequencyGrid {
     /// `points` frequencies from `f_min` to `f_max` inclusive, log- or linearly spaced.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`] (`grid.f_min_hz`, `grid.f_max_hz`, `grid.points`) when a limit
+    /// is not finite, `f_min_hz` is negative (or zero for a log grid), `f_min_hz >= f_max_hz`, or
+    /// `points` is outside `2..=`[`MAX_GRID_POINTS`].
     pub fn new(f_min_hz: f64, f_max_hz: f64, points: usize, spacing: Spacing) -> Result<Self> {
         error::non_negative("grid.f_min_hz", f_min_hz)?;
         error::positive("grid.f_max_hz", f_max_hz)?;
@@ -83,7 +89,12 @@ impl FrequencyGrid {
         Ok(FrequencyGrid { freqs_hz })
     }
 
-    /// A grid from explicit values, which must be finite, non-negative and strictly increasing.
+    /// A grid from explicit values.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`] when there are no values, or a value is not finite, is
+    /// negative, or does not exceed the one before it.
     pub fn from_values(freqs_hz: Vec<f64>) -> Result<Self> {
         if freqs_hz.is_empty() {
             return Err(Error::invalid("grid", "has no frequencies"));
@@ -132,6 +143,16 @@ pub struct Frf {
 impl Frf {
     /// Computes `H(f) = (K − ω²M + jωC)⁻¹ (F_k + jω F_c)` on the grid, one complex LU per
     /// frequency with reused scratch.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::Singular`] when the dynamic stiffness is singular at a grid frequency (an
+    /// undamped resonance exactly on it, or a zero stiffness).
+    ///
+    /// # Panics
+    ///
+    /// When the model's matrices do not have the sizes `n × n` and `n × m` of its DoFs and
+    /// inputs; a model that passes [`LinearModel::check`] has the right sizes.
     pub fn compute(model: &LinearModel, grid: &FrequencyGrid) -> Result<Self> {
         Self::compute_in(model, grid, Vec::new())
     }
@@ -139,6 +160,14 @@ impl Frf {
     /// [`Frf::compute`] into the allocation of `buffer` (its contents are discarded): a sweep
     /// over many vehicles reuses it ([`Frf::into_buffer`]) instead of faulting in fresh pages
     /// for every vehicle.
+    ///
+    /// # Errors
+    ///
+    /// As [`Frf::compute`].
+    ///
+    /// # Panics
+    ///
+    /// As [`Frf::compute`].
     pub fn compute_in(model: &LinearModel, grid: &FrequencyGrid, buffer: Vec<f64>) -> Result<Self> {
         let (n, m) = (model.n_dofs(), model.n_inputs());
         let nf = grid.len();
@@ -208,6 +237,10 @@ impl Frf {
     }
 
     /// `H` at grid index `k`, row-major `n_dofs × n_inputs`.
+    ///
+    /// # Panics
+    ///
+    /// When `k` is not below the number of grid frequencies.
     pub fn at(&self, k: usize) -> Vec<C64> {
         let nf = self.freqs_hz.len();
         let (re, im) = self.parts();
@@ -218,6 +251,11 @@ impl Frf {
 
     /// The FRF of one response quantity: at each frequency, a row of `n_inputs` values
     /// `(Dq + jω Dv − ω² Da) H + Du + jω Du̇`.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::Length`] when a coefficient vector of `row` does not have one value per DoF
+    /// (`dq`, `dv`, `da`) or per input (`du`, `du_dot`) of this FRF.
     pub fn output(&self, row: &OutputRow) -> Result<OutputFrf> {
         let comb = self.combination(row)?;
         let m = self.n_inputs;
@@ -374,6 +412,10 @@ impl OutputFrf {
     }
 
     /// The row `h_j(f_k)`, j over inputs, at grid index `k`.
+    ///
+    /// # Panics
+    ///
+    /// When `k` is not below the number of frequencies.
     pub fn at(&self, k: usize) -> &[C64] {
         &self.values[k * self.n_inputs..(k + 1) * self.n_inputs]
     }
@@ -395,7 +437,11 @@ impl OutputFrf {
 
     /// This FRF multiplied at each grid frequency by a complex factor (a frequency weighting
     /// `W(f_k)`, say), under a new name and unit: `h'_j(f_k) = factors[k]·h_j(f_k)`. The
-    /// response PSD of the result is `|W(f)|²·G_y(f)`. `factors` needs one value per frequency.
+    /// response PSD of the result is `|W(f)|²·G_y(f)`.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::Length`] when `factors` does not have one value per frequency.
     pub fn scaled(&self, name: &str, unit: &str, factors: &[C64]) -> Result<OutputFrf> {
         if factors.len() != self.len() {
             return Err(Error::Length {

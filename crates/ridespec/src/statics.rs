@@ -5,7 +5,15 @@ use crate::model::LinearModel;
 
 /// The static deflection `δ_st = K⁻¹ W` of every DoF, from the unloaded-spring configuration.
 ///
-/// A singular K (a vehicle that is not held by its springs and tyres in every DoF) is an error.
+/// # Errors
+///
+/// [`Error::Singular`](crate::Error::Singular) when K is singular: the vehicle is not held by
+/// its springs and tyres in every DoF (a missing spring, a zero dimension).
+///
+/// # Panics
+///
+/// When K is not square or W's length differs from K's order; a model that passes
+/// [`LinearModel::check`] has neither fault.
 pub fn static_equilibrium(model: &LinearModel) -> Result<Vec<f64>> {
     model.stiffness.solve(
         &model.gravity_load,

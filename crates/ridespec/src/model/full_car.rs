@@ -128,6 +128,11 @@ impl FullCar {
     }
 
     /// A preset by name.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`] (`preset`) for a name that is not a preset; the message lists
+    /// the presets.
     pub fn preset(name: &str) -> Result<Self> {
         match name {
             "paper-ev" => Ok(FullCar::paper_ev()),
@@ -161,7 +166,14 @@ impl FullCar {
         corner.position(self.a_m, self.b_m, self.c_m, self.d_m)
     }
 
-    /// Checks every parameter; the error names the key as written in a vehicle file.
+    /// Checks every parameter.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`] naming the key as written in a vehicle file when a mass,
+    /// inertia, dimension, tyre stiffness or wheel mass is not finite and positive, a spring,
+    /// damper, tyre damping, CG height or battery mass is negative or not finite, or a battery
+    /// coordinate is not finite.
     pub fn validate(&self) -> Result<()> {
         error::positive("body_mass_kg", self.body_mass_kg)?;
         error::positive("roll_inertia_kg_m2", self.roll_inertia_kg_m2)?;
@@ -205,6 +217,10 @@ impl FullCar {
     }
 
     /// Builds `M, C, K, F, W` (docs/conventions.md#model) in the chosen formulation.
+    ///
+    /// # Errors
+    ///
+    /// As [`FullCar::validate`], and as [`LinearModel::check`] for the matrices built.
     pub fn linear_model(&self, formulation: Formulation) -> Result<LinearModel> {
         self.validate()?;
         let Battery {
@@ -474,6 +490,10 @@ pub mod outputs {
     /// motion, the body points (the battery CG first, then `points`), and per corner suspension
     /// travel, tyre deflection, tyre force, load ratio and wheel motion. `static_q` is the static
     /// equilibrium (for the static tyre loads).
+    ///
+    /// # Panics
+    ///
+    /// When `static_q` has fewer than the 7 values of the full car's DoFs.
     pub fn catalogue(car: &FullCar, static_q: &[f64], points: &[BodyPoint]) -> Vec<OutputRow> {
         let mut rows = body_displacements();
         rows.extend(body_rates());

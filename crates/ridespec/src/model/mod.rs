@@ -1,7 +1,7 @@
 //! Vehicle descriptions and the general linear model they build.
 //!
-//! Every vehicle builder (the 7-DoF full car here; quarter car, half car, seats and elastic
-//! battery mounts later) produces one [`LinearModel`]:
+//! Every vehicle builder (the 7-DoF [`FullCar`], the 2-DoF [`QuarterCar`]) produces one
+//! [`LinearModel`]:
 //!
 //! ```text
 //! M q̈ + C q̇ + K q = F_k u + F_c u̇ + W
@@ -200,6 +200,10 @@ impl LinearModel {
     }
 
     /// The displacement of DoF `name` as an output row named `{name}_{unit}`.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`] (`output`) when the model has no DoF called `name`.
     pub fn dof_output(&self, name: &str) -> Result<OutputRow> {
         let i = self
             .dof_index(name)
@@ -217,6 +221,12 @@ impl LinearModel {
 
     /// Checks the structural assumptions every engine relies on: consistent sizes, finite
     /// entries, symmetric M, C, K, and positive definite M.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::Length`] for a matrix or the gravity load of the wrong size;
+    /// [`Error::InvalidParameter`] for a non-finite entry, an unsymmetric M, C or K, or an M that
+    /// is not positive definite.
     pub fn check(&self) -> Result<()> {
         let n = self.n_dofs();
         let m = self.n_inputs();

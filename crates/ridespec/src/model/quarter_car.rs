@@ -27,6 +27,12 @@ pub struct QuarterCar {
 
 impl QuarterCar {
     /// Builds the linear model.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`](crate::Error::InvalidParameter) naming the field when a mass,
+    /// the spring or the tyre stiffness is not finite and positive, or a damping is negative or
+    /// not finite.
     pub fn linear_model(&self) -> Result<LinearModel> {
         let ms = error::positive("sprung_mass_kg", self.sprung_mass_kg)?;
         let mu = error::positive("unsprung_mass_kg", self.unsprung_mass_kg)?;

@@ -38,7 +38,13 @@ pub enum Coherence {
 }
 
 impl Coherence {
-    /// Checks the parameters.
+    /// Checks the parameters; errors name `key` (the coherence's key in a study file).
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`] for a constant outside [−1, 1], an isotropic track spacing or
+    /// waviness that is not positive (or a waviness above 10), or a table that is empty, has
+    /// unequal lengths, frequencies that are negative or not strictly increasing, or a |ρ| above 1.
     pub fn validate(&self, key: &str) -> Result<()> {
         match self {
             Coherence::Independent | Coherence::Identical => Ok(()),
@@ -95,6 +101,11 @@ impl Coherence {
     }
 
     /// ρ(n) at n cycles/m.
+    ///
+    /// # Panics
+    ///
+    /// For a [`Coherence::Table`] that is empty or has fewer ρ values than frequencies (one that
+    /// fails [`Coherence::validate`]).
     pub fn rho(&self, n_cpm: f64) -> C64 {
         match self {
             Coherence::Independent => C64::new(0.0, 0.0),

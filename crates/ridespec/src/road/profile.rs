@@ -23,7 +23,11 @@ pub struct Profile {
 }
 
 impl Profile {
-    /// A two-track profile; the tracks must have equal length ≥ 2 and finite values.
+    /// A two-track profile.
+    ///
+    /// # Errors
+    ///
+    /// As [`Profile::validate`].
     pub fn two_track(dx_m: f64, right_m: Vec<f64>, left_m: Vec<f64>) -> Result<Self> {
         let p = Profile {
             dx_m,
@@ -38,6 +42,10 @@ impl Profile {
     }
 
     /// A single-track profile, used for both sides.
+    ///
+    /// # Errors
+    ///
+    /// As [`Profile::validate`].
     pub fn single_track(dx_m: f64, elevation_m: Vec<f64>) -> Result<Self> {
         let p = Profile {
             dx_m,
@@ -52,6 +60,12 @@ impl Profile {
     }
 
     /// Checks spacing, lengths and values.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`] when `dx_m` is not finite and positive, `start_m` is not
+    /// finite, the tracks differ in length or have fewer than 2 samples, or an elevation is not
+    /// finite.
     pub fn validate(&self) -> Result<()> {
         error::positive("dx_m", self.dx_m)?;
         error::finite("start_m", self.start_m)?;

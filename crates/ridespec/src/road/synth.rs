@@ -72,8 +72,9 @@ pub enum Realisation {
     Exact,
 }
 
-/// Largest N·K accepted by [`SynthesisMethod::SinusoidSum`]: about 3 s on two cores (≈ 1.5 ns
-/// per line and sample, release build).
+/// Largest N·K accepted by [`SynthesisMethod::SinusoidSum`]: the direct sum's work grows as N·K,
+/// and the limit keeps a mistyped length or spacing from running for minutes when the inverse
+/// FFT gives the same profile.
 pub const MAX_SINUSOID_SUM_WORK: f64 = 2e9;
 
 /// Samples per block of the direct sinusoid sum; the phase of every line is recomputed exactly at
@@ -192,7 +193,9 @@ impl SynthesisLines {
     /// Evaluates the lines on the sample grid `x_j = j·dx`, j = 0 … N−1.
     ///
     /// # Errors
-    /// [`SynthesisMethod::SinusoidSum`] with `N·K` above [`MAX_SINUSOID_SUM_WORK`].
+    ///
+    /// [`Error::InvalidParameter`] for [`SynthesisMethod::SinusoidSum`] with `N·K` above
+    /// [`MAX_SINUSOID_SUM_WORK`].
     pub fn to_profile(&self, method: SynthesisMethod) -> Result<Profile> {
         let (right, left) = match method {
             SynthesisMethod::InverseFft => self.inverse_fft(),
@@ -367,8 +370,10 @@ fn complex_gaussian(a: u64, b: u64) -> C64 {
 /// Draws the lines of a synthesis (module documentation) without evaluating them.
 ///
 /// # Errors
-/// Invalid road, non-positive length or spacing, fewer than 4 samples, or no line inside the band
-/// below the Nyquist frequency.
+///
+/// [`Error::InvalidParameter`] for an invalid road, a length or spacing that is not finite and
+/// positive, a sample count outside 4 to 1e10, or no line inside the band below the Nyquist
+/// frequency.
 pub fn synthesis_lines(road: &RoadSpectrum, opts: &SynthesisOptions) -> Result<SynthesisLines> {
     road.validate()?;
     let dx = error::positive("synthesis.dx_m", opts.dx_m)?;
@@ -470,11 +475,19 @@ pub fn synthesis_lines(road: &RoadSpectrum, opts: &SynthesisOptions) -> Result<S
 }
 
 /// Synthesises a two-track profile of `road` (module documentation).
+///
+/// # Errors
+///
+/// As [`synthesis_lines`] and [`SynthesisLines::to_profile`].
 pub fn synthesize(road: &RoadSpectrum, opts: &SynthesisOptions) -> Result<Profile> {
     synthesize_with_lines(road, opts).map(|(p, _)| p)
 }
 
 /// Synthesises a profile and returns its lines too (for exact realised spectra).
+///
+/// # Errors
+///
+/// As [`synthesis_lines`] and [`SynthesisLines::to_profile`].
 pub fn synthesize_with_lines(
     road: &RoadSpectrum,
     opts: &SynthesisOptions,
