@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Peak memory of `ridespec simulate` for a run of T and of 10·T: memory must not grow with the
-# duration (issue 6).
+# duration.
 #   bench/simulate_rss.sh [T_SECONDS]
 # Builds the release binary and runs, for T (default 700 s) and 10·T, at 30 m/s on a
 # synthesised class C road:

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
-# What adding every quantity costs the paper study (issue 4 asks for at most 2x):
+# What adding every quantity costs the paper study (the budget is at most 2x):
 #   bench/study_ratio.sh [RUNS]
-# Runs the library's paper study (`examples/study_once.rs`) with the paper's quantities and
-# with every catalogue quantity, and prints three ratios, all on one thread:
+# Runs the library's paper study (`crates/ridespec/examples/study_once.rs`) with the paper's
+# quantities and with every catalogue quantity, and prints three ratios, all on one thread:
 #   1. instructions, counted by callgrind (deterministic: the figure to compare commits by);
 #   2. CPU time (user + system) and page faults from `perf stat`, median of RUNS interleaved
 #      runs of 20 studies each (default 7);

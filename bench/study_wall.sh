@@ -3,8 +3,8 @@
 #   bench/study_wall.sh [RUNS]
 # Builds the release binary, runs `ridespec study paper --out DIR` RUNS times (default 30) after
 # two warm-up runs, and prints the times. Uses hyperfine when it is installed (both into a fresh
-# directory, as a first run does, and over the previous run's files, which costs the kernel
-# ~20 ms more to free the replaced pages), otherwise a plain loop with nanosecond timestamps.
+# directory, as a first run does, and over the previous run's files, which also costs the kernel
+# the time to free the replaced pages), otherwise a plain loop with nanosecond timestamps.
 set -euo pipefail
 runs=${1:-30}
 cd "$(dirname "$0")/.."

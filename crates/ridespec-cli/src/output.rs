@@ -148,9 +148,9 @@ impl Drop for AtomicStream {
 
 /// Appends a value in the shortest form that reads back to the same single-precision number:
 /// at most 9 significant digits, 7 of them exact (relative rounding below 6·10⁻⁸). Used for the
-/// bulk spectral values (magnitude and phase in frf.csv, densities in psd.csv), where it halves
-/// the formatting time of the study and the files' size; frequencies, RMS and everything else keep
-/// full double precision.
+/// bulk spectral values (magnitude and phase in frf.csv, densities in psd.csv), where it cuts
+/// both the formatting time of the study and the files' size; frequencies, RMS and everything
+/// else keep full double precision.
 fn num7(buf: &mut String, x: f64) {
     // PSDs are exactly zero outside the road's band: skip the float formatter for them.
     if x == 0.0 && x.is_sign_positive() {
@@ -315,7 +315,8 @@ pub fn frf_csv(result: &StudyResult, inputs: &[String]) -> Vec<String> {
         let mut freq = String::new();
         for (k, &f) in result.freqs_hz.iter().enumerate() {
             freq.clear();
-            // Seven significant digits: the column repeats on twelve lines per frequency.
+            // Seven significant digits: the column repeats on every line of the frequency (one
+            // per quantity and input).
             num7(&mut freq, f);
             for (o, out) in c.frf.iter().enumerate() {
                 for (j, h) in out.at(k).iter().enumerate() {

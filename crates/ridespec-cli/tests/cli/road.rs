@@ -1,5 +1,5 @@
-//! `ridespec road …` and studies on profiles (issue 3): synthesis, spectra, IRI, bad profile
-//! files, and a study whose road is a profile.
+//! `ridespec road …` and studies on profiles: synthesis, spectra, IRI, bad profile files, and a
+//! study whose road is a profile.
 
 use crate::{run_fails, run_ok};
 

@@ -1,4 +1,4 @@
-//! The time-domain capability of issue 6 against independent references: the exact step against
+//! The time-domain simulation against independent references: the exact step against
 //! a fine integration, a long constant-speed run against the spectral engine, a single bump at a
 //! changing speed against an adaptive Runge–Kutta integration of the same equations, a speed
 //! ramp against the quasi-stationary spectral estimate, and the front-axle kinematics against

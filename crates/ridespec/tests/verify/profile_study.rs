@@ -1,5 +1,5 @@
-//! Issue 3: a study on a synthesised two-track profile agrees with the same study on the formula
-//! it was synthesised from, within the Welch estimate's own statistical error.
+//! A study on a synthesised two-track profile agrees with the same study on the formula it was
+//! synthesised from, within the Welch estimate's own statistical error.
 
 use ridespec::road::synth::{synthesize, SynthesisOptions};
 use ridespec::road::welch::{welch, WelchOptions};

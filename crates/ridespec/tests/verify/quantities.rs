@@ -1,5 +1,5 @@
-//! Issue 4 response quantities: ISO 2631-1 weighted seat values computed in the frequency
-//! domain, the spectral statistics of the study, and physical limits of the extra quantities
+//! Response quantities: ISO 2631-1 weighted seat values computed in the frequency domain, the
+//! spectral statistics of the study, and physical limits of the extra quantities
 //! (battery point, suspension travel, tyre deflection and force), including a time-domain check
 //! of the dynamic tyre force RMS.
 
