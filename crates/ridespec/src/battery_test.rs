@@ -137,7 +137,7 @@ impl TestProfile {
     ///
     /// # Panics
     ///
-    /// When the table has fewer than two breakpoints.
+    /// When the table has no breakpoints, or one and `f_hz` equals it.
     pub fn psd_at(&self, f_hz: f64) -> Option<f64> {
         let (lo, hi) = self.range_hz();
         if !(f_hz >= lo && f_hz <= hi) {

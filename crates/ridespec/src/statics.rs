@@ -8,7 +8,7 @@ use crate::model::LinearModel;
 /// # Errors
 ///
 /// [`Error::Singular`](crate::Error::Singular) when K is singular: the vehicle is not held by
-/// its springs and tyres in every DoF (a missing spring, a zero dimension).
+/// its springs and tyres in every DoF (both springs of one side missing, say).
 ///
 /// # Panics
 ///

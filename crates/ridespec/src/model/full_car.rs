@@ -170,10 +170,10 @@ impl FullCar {
     ///
     /// # Errors
     ///
-    /// [`Error::InvalidParameter`] naming the key as written in a vehicle file when a mass,
-    /// inertia, dimension, tyre stiffness or wheel mass is not finite and positive, a spring,
-    /// damper, tyre damping, CG height or battery mass is negative or not finite, or a battery
-    /// coordinate is not finite.
+    /// [`Error::InvalidParameter`] naming the key as written in a vehicle file when the body
+    /// mass, an inertia, a dimension (a, b, c, d), a tyre stiffness or a wheel mass is not finite
+    /// and positive; a spring, damper, tyre damping, the CG height or the battery mass is negative
+    /// or not finite; or a battery coordinate is not finite.
     pub fn validate(&self) -> Result<()> {
         error::positive("body_mass_kg", self.body_mass_kg)?;
         error::positive("roll_inertia_kg_m2", self.roll_inertia_kg_m2)?;

@@ -371,9 +371,9 @@ fn complex_gaussian(a: u64, b: u64) -> C64 {
 ///
 /// # Errors
 ///
-/// [`Error::InvalidParameter`] for an invalid road, a length or spacing that is not finite and
-/// positive, a sample count outside 4 to 1e10, or no line inside the band below the Nyquist
-/// frequency.
+/// As [`RoadSpectrum::validate`] for the road; [`Error::InvalidParameter`] for a length or
+/// spacing that is not finite and positive, a sample count outside 4 to 1e10, or no line inside
+/// the band below the Nyquist frequency.
 pub fn synthesis_lines(road: &RoadSpectrum, opts: &SynthesisOptions) -> Result<SynthesisLines> {
     road.validate()?;
     let dx = error::positive("synthesis.dx_m", opts.dx_m)?;
