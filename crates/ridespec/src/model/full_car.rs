@@ -1,4 +1,4 @@
-//! The 7-DoF full-car model with an eccentric battery (SPEC §2, paper §2.1).
+//! The 7-DoF full-car model with an eccentric battery (docs/conventions.md#model, paper §2.1).
 //!
 //! Coordinates `q = [z, φ, θ, z1, z2, z3, z4]` from the unloaded-spring configuration; corner i's
 //! body-side displacement is `t_i·[z, φ, θ]` with `t_i = [1, y_i, −x_i]`.
@@ -12,11 +12,12 @@ use crate::linalg::Matrix;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Formulation {
-    /// SPEC §2 and §5: the battery couples heave to roll and pitch in M, a forward battery
-    /// pitches the nose down, and the input matrix follows `G_xy ∝ E[X·Y*]`.
+    /// docs/conventions.md#model and #input-matrix: the battery couples heave to roll and pitch in
+    /// M, a forward battery pitches the nose down, and the input matrix follows `G_xy ∝ E[X·Y*]`.
     #[default]
     Consistent,
-    /// The paper's printed Eqs. (8), (9) and (15), inconsistencies included (SPEC §9).
+    /// The paper's printed Eqs. (8), (9) and (15), inconsistencies included
+    /// (docs/conventions.md#inconsistencies).
     PaperAsPrinted,
 }
 
@@ -71,7 +72,7 @@ pub struct Battery {
 }
 
 /// Parameters of the 7-DoF full car. Per-corner arrays are in the paper's corner order
-/// `[FR, FL, RR, RL]` (SPEC §1).
+/// `[FR, FL, RR, RL]` (docs/conventions.md#corners).
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct FullCar {
@@ -139,6 +140,11 @@ impl FullCar {
     }
 
     /// A preset by name.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`] (`preset`) for a name that is not a preset; the message lists
+    /// the presets.
     pub fn preset(name: &str) -> Result<Self> {
         match name {
             "paper-ev" => Ok(FullCar::paper_ev()),
@@ -172,7 +178,14 @@ impl FullCar {
         corner.position(self.a_m, self.b_m, self.c_m, self.d_m)
     }
 
-    /// Checks every parameter; the error names the key as written in a vehicle file.
+    /// Checks every parameter.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`] naming the key as written in a vehicle file when the body
+    /// mass, an inertia, a dimension (a, b, c, d), a tyre stiffness or a wheel mass is not finite
+    /// and positive; a spring, damper, tyre damping, the CG height or the battery mass is negative
+    /// or not finite; or a battery coordinate is not finite.
     pub fn validate(&self) -> Result<()> {
         error::positive("body_mass_kg", self.body_mass_kg)?;
         error::positive("roll_inertia_kg_m2", self.roll_inertia_kg_m2)?;
@@ -215,7 +228,11 @@ impl FullCar {
         Ok(())
     }
 
-    /// Builds `M, C, K, F, W` (SPEC §2) in the chosen formulation.
+    /// Builds `M, C, K, F, W` (docs/conventions.md#model) in the chosen formulation.
+    ///
+    /// # Errors
+    ///
+    /// As [`FullCar::validate`], and as [`LinearModel::check`] for the matrices built.
     pub fn linear_model(&self, formulation: Formulation) -> Result<LinearModel> {
         self.validate()?;
         let Battery {
@@ -231,7 +248,7 @@ impl FullCar {
         mass[(2, 1)] = -mb * e * f;
         if formulation == Formulation::Consistent {
             // The battery's vertical displacement is z + f·φ − e·θ, so its kinetic energy
-            // couples heave with roll and pitch (SPEC §9 item 1).
+            // couples heave with roll and pitch (docs/conventions.md#inconsistencies, item 1).
             mass[(0, 1)] = mb * f;
             mass[(1, 0)] = mb * f;
             mass[(0, 2)] = -mb * e;
@@ -251,7 +268,7 @@ impl FullCar {
         }
 
         // Gravity on the battery at (e, f): moment about +x is −Mb·g·f, about +y is +Mb·g·e
-        // (a forward battery pitches the nose down, SPEC §9 item 2).
+        // (a forward battery pitches the nose down, docs/conventions.md#inconsistencies, item 2).
         let pitch_load = match formulation {
             Formulation::Consistent => mb * GRAVITY * e,
             Formulation::PaperAsPrinted => -mb * GRAVITY * e,
@@ -318,8 +335,9 @@ impl FullCar {
     }
 }
 
-/// Standard response quantities of the full car (SPEC §4), each an [`OutputRow`] with a stable
-/// name that carries its unit (`battery_acc_m_s2`, `tyre_force_fl_n`, ...).
+/// Standard response quantities of the full car (docs/conventions.md#frf; names, units and signs in
+/// docs/quantities.md), each an [`OutputRow`] with a stable name that carries its unit
+/// (`battery_acc_m_s2`, `tyre_force_fl_n`, ...).
 pub mod outputs {
     use super::*;
 
@@ -484,6 +502,10 @@ pub mod outputs {
     /// motion, the body points (the battery CG first, then `points`), and per corner suspension
     /// travel, tyre deflection, tyre force, load ratio and wheel motion. `static_q` is the static
     /// equilibrium (for the static tyre loads).
+    ///
+    /// # Panics
+    ///
+    /// When `static_q` has fewer than the 7 values of the full car's DoFs.
     pub fn catalogue(car: &FullCar, static_q: &[f64], points: &[BodyPoint]) -> Vec<OutputRow> {
         let mut rows = body_displacements();
         rows.extend(body_rates());

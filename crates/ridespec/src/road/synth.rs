@@ -1,4 +1,4 @@
-//! Synthesis of two-track road profiles from any [`RoadSpectrum`] (SPEC §7).
+//! Synthesis of two-track road profiles from any [`RoadSpectrum`] (docs/conventions.md#synthesis).
 //!
 //! # The profile
 //!
@@ -12,8 +12,8 @@
 //! over every h with `n_h` inside the road's band and strictly below the Nyquist frequency
 //! `1/(2dx)` (lines above it would alias; the band is clipped there). A line of complex amplitude
 //! `X` has variance `|X|²/2` and one-sided line density `|X|²/(2Δn)`; the realised line
-//! cross-spectrum of two tracks is `X_L·X_R*/(2Δn)` (`G_LR ∝ E[L·R*]`, SPEC §1). The target line
-//! amplitude is `A = √(2·G(n_h)·Δn)`.
+//! cross-spectrum of two tracks is `X_L·X_R*/(2Δn)` (`G_LR ∝ E[L·R*]`,
+//! docs/conventions.md#cross-spectra). The target line amplitude is `A = √(2·G(n_h)·Δn)`.
 //!
 //! # Realisations
 //!
@@ -108,8 +108,9 @@ pub enum Realisation {
     Exact,
 }
 
-/// Largest N·K accepted by [`SynthesisMethod::SinusoidSum`]: about 3 s on two cores (≈ 1.5 ns
-/// per line and sample, release build).
+/// Largest N·K accepted by [`SynthesisMethod::SinusoidSum`]: the direct sum's work grows as N·K,
+/// and the limit keeps a mistyped length or spacing from running for minutes when the inverse
+/// FFT gives the same profile.
 pub const MAX_SINUSOID_SUM_WORK: f64 = 2e9;
 
 /// Samples per block of the direct sinusoid sum; the phase of every line is recomputed exactly at
@@ -228,7 +229,9 @@ impl SynthesisLines {
     /// Evaluates the lines on the sample grid `x_j = j·dx`, j = 0 … N−1.
     ///
     /// # Errors
-    /// [`SynthesisMethod::SinusoidSum`] with `N·K` above [`MAX_SINUSOID_SUM_WORK`].
+    ///
+    /// [`Error::InvalidParameter`] for [`SynthesisMethod::SinusoidSum`] with `N·K` above
+    /// [`MAX_SINUSOID_SUM_WORK`].
     pub fn to_profile(&self, method: SynthesisMethod) -> Result<Profile> {
         let (right, left) = match method {
             SynthesisMethod::InverseFft => self.inverse_fft(),
@@ -403,8 +406,10 @@ fn complex_gaussian(a: u64, b: u64) -> C64 {
 /// Draws the lines of a synthesis (module documentation) without evaluating them.
 ///
 /// # Errors
-/// Invalid road, non-positive length or spacing, fewer than 4 samples, or no line inside the band
-/// below the Nyquist frequency.
+///
+/// As [`RoadSpectrum::validate`] for the road; [`Error::InvalidParameter`] for a length or
+/// spacing that is not finite and positive, a sample count outside 4 to 1e10, or no line inside
+/// the band below the Nyquist frequency.
 pub fn synthesis_lines(road: &RoadSpectrum, opts: &SynthesisOptions) -> Result<SynthesisLines> {
     road.validate()?;
     let dx = error::positive("synthesis.dx_m", opts.dx_m)?;
@@ -506,11 +511,19 @@ pub fn synthesis_lines(road: &RoadSpectrum, opts: &SynthesisOptions) -> Result<S
 }
 
 /// Synthesises a two-track profile of `road` (module documentation).
+///
+/// # Errors
+///
+/// As [`synthesis_lines`] and [`SynthesisLines::to_profile`].
 pub fn synthesize(road: &RoadSpectrum, opts: &SynthesisOptions) -> Result<Profile> {
     synthesize_with_lines(road, opts).map(|(p, _)| p)
 }
 
 /// Synthesises a profile and returns its lines too (for exact realised spectra).
+///
+/// # Errors
+///
+/// As [`synthesis_lines`] and [`SynthesisLines::to_profile`].
 pub fn synthesize_with_lines(
     road: &RoadSpectrum,
     opts: &SynthesisOptions,
