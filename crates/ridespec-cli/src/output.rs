@@ -6,6 +6,7 @@
 use crate::config::StudySource;
 use crate::error::UserError;
 use ridespec::model::full_car::DOF_NAMES;
+use ridespec::model::Unit;
 use ridespec::study::{Study, StudyResult};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -189,31 +190,18 @@ fn line(buf: &mut String, case: usize, xs: &[f64]) {
     buf.push('\n');
 }
 
-/// The suffix a quantity's name carries for its unit, and the one its PSD column carries.
-fn unit_tokens(unit: &str) -> (&'static str, &'static str) {
-    match unit {
-        "m" => ("_m", "_m2"),
-        "rad" => ("_rad", "_rad2"),
-        "m/s" => ("_m_s", "_m2_s2"),
-        "m/s²" => ("_m_s2", "_m2_s4"),
-        "rad/s" => ("_rad_s", "_rad2_s2"),
-        "rad/s²" => ("_rad_s2", "_rad2_s4"),
-        "N" => ("_n", "_n2"),
-        _ => ("", ""),
-    }
-}
-
 /// The name without its unit suffix: `heave_m` → `heave`, `battery_acc_m_s2` → `battery_acc`.
-pub fn base_name(name: &str, unit: &str) -> String {
-    let (suffix, _) = unit_tokens(unit);
-    name.strip_suffix(suffix).unwrap_or(name).to_string()
+pub fn base_name(name: &str, unit: Unit) -> String {
+    unit.strip_from(name).to_string()
 }
 
 /// The PSD column of a quantity: `heave_m` → `heave_m2_per_hz`, `battery_acc_m_s2` →
 /// `battery_acc_m2_s4_per_hz`, `tyre_load_ratio_fr` → `tyre_load_ratio_fr_per_hz`.
-pub fn psd_column(name: &str, unit: &str) -> String {
-    let (_, psd) = unit_tokens(unit);
-    format!("{}{psd}_per_hz", base_name(name, unit))
+pub fn psd_column(name: &str, unit: Unit) -> String {
+    match unit.psd_suffix() {
+        "" => format!("{}_per_hz", base_name(name, unit)),
+        psd => format!("{}_{psd}_per_hz", base_name(name, unit)),
+    }
 }
 
 /// `static.csv`.
@@ -293,11 +281,11 @@ pub fn frf_csv(result: &StudyResult, inputs: &[String]) -> Vec<String> {
     let mut parts = vec![String::from(
         "case,freq_hz,output,input,magnitude,phase_deg,unit\n",
     )];
-    let (bases, units): (Vec<String>, Vec<String>) =
+    let (bases, units): (Vec<String>, Vec<Unit>) =
         result.cases.first().map_or((Vec::new(), Vec::new()), |c| {
             c.frf
                 .iter()
-                .map(|o| (base_name(&o.name, &o.unit), o.unit.clone()))
+                .map(|o| (base_name(&o.name, o.unit), o.unit))
                 .unzip()
         });
     parts.par_extend(result.cases.par_iter().map(|c| {
@@ -340,7 +328,7 @@ pub fn psd_csv(result: &StudyResult) -> Vec<String> {
     use rayon::prelude::*;
     let mut head = String::from("case,speed_mps,freq_hz");
     for (q, u) in result.quantities.iter().zip(&result.units) {
-        let _ = write!(head, ",{}", psd_column(q, u));
+        let _ = write!(head, ",{}", psd_column(q, *u));
     }
     head.push('\n');
     let mut parts = vec![head];
@@ -518,15 +506,12 @@ pub fn stats_csv(result: &StudyResult) -> String {
 /// every aggregation, and every set quantity's aggregated RMS and change.
 pub fn index_csv(result: &StudyResult) -> String {
     let idx = result.index();
-    let unit_of = |q: &str| {
-        result
-            .column(q)
-            .map_or(String::new(), |c| result.units[c].clone())
-    };
+    // A quantity outside the study's columns has no unit suffix to strip.
+    let unit_of = |q: &str| result.column(q).map_or(Unit::One, |c| result.units[c]);
     let bases: Vec<String> = idx
         .quantities
         .iter()
-        .map(|q| base_name(q, &unit_of(q)))
+        .map(|q| base_name(q, unit_of(q)))
         .collect();
     let mut s = String::from("case");
     for b in &bases {
@@ -554,7 +539,7 @@ pub fn index_csv(result: &StudyResult) -> String {
         let q = &result.indices[n].quantities[qi];
         let _ = write!(s, ",{q}_aggregated");
         if !idx.quantities.contains(q) {
-            let _ = write!(s, ",{}_change_pct", base_name(q, &unit_of(q)));
+            let _ = write!(s, ",{}_change_pct", base_name(q, unit_of(q)));
         }
     }
     for other in &result.indices {
@@ -678,7 +663,7 @@ pub fn summary_json(
             for set in &headline_sets {
                 for (qi, q) in set.quantities.iter().enumerate() {
                     agg.insert(q.clone(), serde_json::json!(set.aggregated[c][qi]));
-                    let unit = result.column(q).map_or("", |k| result.units[k].as_str());
+                    let unit = result.column(q).map_or(Unit::One, |k| result.units[k]);
                     change.insert(
                         format!("{}_change_pct", base_name(q, unit)),
                         serde_json::json!(set.change_pct[c][qi]),

@@ -212,7 +212,7 @@ pub fn weighted_frf(
     name: &str,
 ) -> crate::error::Result<crate::frf::OutputFrf> {
     let factors: Vec<C64> = freqs_hz.iter().map(|&f| w.complex(f)).collect();
-    frf.scaled(name, &frf.unit, &factors)
+    frf.scaled(name, frf.unit, &factors)
 }
 
 /// Where a seated person is in contact with the vibration (ISO 2631-1 Figure 1).

@@ -267,7 +267,7 @@ impl Frf {
         }
         Ok(OutputFrf {
             name: row.name.clone(),
-            unit: row.unit.clone(),
+            unit: row.unit,
             n_inputs: m,
             values,
         })
@@ -397,7 +397,7 @@ pub struct OutputFrf {
     /// The quantity's name.
     pub name: String,
     /// Its SI unit (the FRF's unit is this per metre of road).
-    pub unit: String,
+    pub unit: crate::model::Unit,
     n_inputs: usize,
     values: Vec<C64>,
 }
@@ -431,7 +431,12 @@ impl OutputFrf {
     /// This FRF multiplied at each grid frequency by a complex factor (a frequency weighting
     /// `W(f_k)`, say), under a new name and unit: `h'_j(f_k) = factors[k]·h_j(f_k)`. The
     /// response PSD of the result is `|W(f)|²·G_y(f)`. `factors` needs one value per frequency.
-    pub fn scaled(&self, name: &str, unit: &str, factors: &[C64]) -> Result<OutputFrf> {
+    pub fn scaled(
+        &self,
+        name: &str,
+        unit: crate::model::Unit,
+        factors: &[C64],
+    ) -> Result<OutputFrf> {
         if factors.len() != self.len() {
             return Err(Error::Length {
                 what: format!("weighting factors of `{}`", self.name),
@@ -448,7 +453,7 @@ impl OutputFrf {
             .collect();
         Ok(OutputFrf {
             name: name.to_string(),
-            unit: unit.to_string(),
+            unit,
             n_inputs: self.n_inputs,
             values,
         })

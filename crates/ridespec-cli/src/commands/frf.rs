@@ -52,7 +52,7 @@ pub(crate) fn run(a: &FrfArgs) -> Result<(), UserError> {
                 for (j, h) in o.at(k).iter().enumerate() {
                     s.push_str(&format!(
                         "{f},{},{},{},{},{}/m\n",
-                        output::base_name(&row.name, &row.unit),
+                        output::base_name(&row.name, row.unit),
                         model.inputs[j].name,
                         h.norm(),
                         h.arg().to_degrees(),
@@ -89,9 +89,9 @@ pub(crate) fn run(a: &FrfArgs) -> Result<(), UserError> {
         for inp in &model.inputs {
             header.push(format!(
                 "|{}/{}| {}/m",
-                output::base_name(&row.name, &row.unit),
+                output::base_name(&row.name, row.unit),
                 inp.name,
-                if row.unit == "m" { "mm/mm" } else { "deg" }
+                if row.unit.is_length() { "mm/mm" } else { "deg" }
             ));
         }
     }
@@ -107,7 +107,7 @@ pub(crate) fn run(a: &FrfArgs) -> Result<(), UserError> {
         for (o, row) in out_rows.iter().zip(&rows) {
             for h in o.at(k) {
                 let m = h.norm();
-                cells.push(if row.unit == "m" {
+                cells.push(if row.unit.is_length() {
                     format!("{m:.4}")
                 } else {
                     format!("{:.4}", m.to_degrees())

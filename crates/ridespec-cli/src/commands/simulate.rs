@@ -333,7 +333,7 @@ pub(crate) fn run(a: &SimulateArgs) -> Result<(), UserError> {
         let mut s = AtomicStream::create(&dir.path().join("running_rms.csv"))?;
         let mut head = String::from("time_s,distance_m,speed_mps");
         for r in &rows {
-            let (base, suffix) = split_unit(&r.name, &r.unit);
+            let (base, suffix) = split_unit(&r.name, r.unit);
             head.push_str(&format!(
                 ",{base}_running_rms{suffix},{base}_qs_rms{suffix}"
             ));
@@ -658,7 +658,7 @@ fn reason(e: ridespec::Error) -> String {
 }
 
 /// `heave_m` → (`heave`, `_m`); a name without a unit suffix keeps an empty suffix.
-fn split_unit(name: &str, unit: &str) -> (String, String) {
+fn split_unit(name: &str, unit: ridespec::model::Unit) -> (String, String) {
     let base = output::base_name(name, unit);
     let suffix = name[base.len()..].to_string();
     (base, suffix)
@@ -702,7 +702,7 @@ fn summary(
         let q = &st[i];
         let mut cells = vec![
             r.name.clone(),
-            r.unit.clone(),
+            r.unit.to_string(),
             format!("{:.4e}", q.rms),
             format!("{:.4e}", q.peak),
             format!("{:.2}", q.crest_factor),

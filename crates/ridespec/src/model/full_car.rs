@@ -3,7 +3,7 @@
 //! Coordinates `q = [z, φ, θ, z1, z2, z3, z4]` from the unloaded-spring configuration; corner i's
 //! body-side displacement is `t_i·[z, φ, θ]` with `t_i = [1, y_i, −x_i]`.
 
-use super::{Dof, DofKind, LinearModel, OutputRow, RoadInput};
+use super::{BodyDof, Dof, DofKind, LinearModel, OutputRow, QuantityKind, RoadInput, Unit};
 use crate::conventions::{body_point_row, Corner, GRAVITY};
 use crate::error::{self, Error, Result};
 use crate::linalg::Matrix;
@@ -345,8 +345,9 @@ pub mod outputs {
         }
     }
 
-    fn dof_row(i: usize, name: String, unit: &str, order: usize) -> OutputRow {
+    fn dof_row(i: usize, name: String, unit: Unit, order: usize, kind: QuantityKind) -> OutputRow {
         let mut row = OutputRow::displacement(name, unit, vec![0.0; 7], 4);
+        row.kind = kind;
         match order {
             0 => row.dq[i] = 1.0,
             1 => row.dv[i] = 1.0,
@@ -357,25 +358,32 @@ pub mod outputs {
 
     /// Heave, roll and pitch displacement: the paper's outputs, selection `[I₃ 0]`.
     pub fn body_displacements() -> Vec<OutputRow> {
-        ["heave_m", "roll_rad", "pitch_rad"]
+        BodyDof::ALL
             .iter()
-            .enumerate()
-            .map(|(i, name)| dof_row(i, (*name).into(), if i == 0 { "m" } else { "rad" }, 0))
+            .map(|&dof| {
+                let unit = dof.unit();
+                let name = format!("{}_{}", dof.name(), unit.name_suffix());
+                dof_row(
+                    dof.index(),
+                    name,
+                    unit,
+                    0,
+                    QuantityKind::Body { dof, order: 0 },
+                )
+            })
             .collect()
     }
 
     /// Heave, roll, pitch velocity and acceleration.
     pub fn body_rates() -> Vec<OutputRow> {
         let mut rows = Vec::new();
-        for (order, (lin, ang)) in [(1, ("m/s", "rad/s")), (2, ("m/s²", "rad/s²"))] {
+        for order in [1u32, 2] {
             let suffix = if order == 1 { "vel" } else { "acc" };
-            for (i, dof) in ["heave", "roll", "pitch"].iter().enumerate() {
-                let (unit, tag) = if i == 0 {
-                    (lin, if order == 1 { "m_s" } else { "m_s2" })
-                } else {
-                    (ang, if order == 1 { "rad_s" } else { "rad_s2" })
-                };
-                rows.push(dof_row(i, format!("{dof}_{suffix}_{tag}"), unit, order));
+            for dof in BodyDof::ALL {
+                let unit = dof.unit().derivative(order).unwrap_or(Unit::One);
+                let name = format!("{}_{suffix}_{}", dof.name(), unit.name_suffix());
+                let kind = QuantityKind::Body { dof, order };
+                rows.push(dof_row(dof.index(), name, unit, order as usize, kind));
             }
         }
         rows
@@ -386,7 +394,12 @@ pub mod outputs {
         let t = body_point_row(x, y);
         let mut dq = vec![0.0; 7];
         dq[..3].copy_from_slice(&t);
-        OutputRow::displacement(format!("{name}_m"), "m", dq, 4)
+        let mut row = OutputRow::displacement(format!("{name}_m"), Unit::Metre, dq, 4);
+        row.kind = QuantityKind::BodyPoint {
+            point: name.to_string(),
+            order: 0,
+        };
+        row
     }
 
     /// Vertical displacement, velocity and acceleration of a body point.
@@ -394,12 +407,20 @@ pub mod outputs {
         let d = body_point(&p.name, p.x_m, p.y_m);
         let mut v = d.clone();
         v.name = format!("{}_vel_m_s", p.name);
-        v.unit = "m/s".into();
+        v.unit = Unit::MetrePerSecond;
+        v.kind = QuantityKind::BodyPoint {
+            point: p.name.clone(),
+            order: 1,
+        };
         v.dv = std::mem::take(&mut v.dq);
         v.dq = vec![0.0; 7];
         let mut a = d.clone();
         a.name = format!("{}_acc_m_s2", p.name);
-        a.unit = "m/s²".into();
+        a.unit = Unit::MetrePerSecond2;
+        a.kind = QuantityKind::BodyPoint {
+            point: p.name.clone(),
+            order: 2,
+        };
         a.da = std::mem::take(&mut a.dq);
         a.dq = vec![0.0; 7];
         vec![d, v, a]
@@ -413,7 +434,10 @@ pub mod outputs {
         let mut dq = vec![0.0; 7];
         dq[..3].copy_from_slice(&t);
         dq[3 + corner.index()] = -1.0;
-        OutputRow::displacement(format!("suspension_travel_{}_m", corner.tag()), "m", dq, 4)
+        let name = format!("suspension_travel_{}_m", corner.tag());
+        let mut row = OutputRow::displacement(name, Unit::Metre, dq, 4);
+        row.kind = QuantityKind::SuspensionTravel(corner);
+        row
     }
 
     /// Tyre deflection at a corner, `z_i − u_i` (negative when the tyre is compressed further).
@@ -421,10 +445,11 @@ pub mod outputs {
         let i = corner.index();
         let mut row = OutputRow::displacement(
             format!("tyre_deflection_{}_m", corner.tag()),
-            "m",
+            Unit::Metre,
             vec![0.0; 7],
             4,
         );
+        row.kind = QuantityKind::TyreDeflection(corner);
         row.dq[3 + i] = 1.0;
         row.du[i] = -1.0;
         row
@@ -444,7 +469,8 @@ pub mod outputs {
         du_dot[i] = car.tyre_damping_n_s_per_m[i];
         OutputRow {
             name: format!("tyre_force_{}_n", corner.tag()),
-            unit: "N".into(),
+            unit: Unit::Newton,
+            kind: QuantityKind::TyreForce(corner),
             dq,
             dv,
             da: vec![0.0; 7],
@@ -467,16 +493,30 @@ pub mod outputs {
             *v *= s;
         }
         row.name = format!("tyre_load_ratio_{}", corner.tag());
-        row.unit = "1".into();
+        row.unit = Unit::One;
+        row.kind = QuantityKind::TyreLoadRatio(corner);
         row
     }
 
     /// Wheel hop displacement and acceleration at a corner.
     pub fn wheel_motion(corner: Corner) -> Vec<OutputRow> {
         let i = 3 + corner.index();
+        let kind = |order| QuantityKind::Wheel { corner, order };
         vec![
-            dof_row(i, format!("wheel_{}_m", corner.tag()), "m", 0),
-            dof_row(i, format!("wheel_acc_{}_m_s2", corner.tag()), "m/s²", 2),
+            dof_row(
+                i,
+                format!("wheel_{}_m", corner.tag()),
+                Unit::Metre,
+                0,
+                kind(0),
+            ),
+            dof_row(
+                i,
+                format!("wheel_acc_{}_m_s2", corner.tag()),
+                Unit::MetrePerSecond2,
+                2,
+                kind(2),
+            ),
         ]
     }
 

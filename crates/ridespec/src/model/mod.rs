@@ -12,9 +12,11 @@
 //! spectra, time simulation) takes a `LinearModel` and nothing else.
 
 pub mod full_car;
+pub mod quantity;
 pub mod quarter_car;
 
 pub use full_car::{Battery, Formulation, FullCar};
+pub use quantity::{BodyDof, QuantityKind, Unit};
 pub use quarter_car::QuarterCar;
 
 use crate::conventions::Track;
@@ -32,10 +34,10 @@ pub enum DofKind {
 
 impl DofKind {
     /// SI unit of the coordinate.
-    pub fn unit(self) -> &'static str {
+    pub fn unit(self) -> Unit {
         match self {
-            DofKind::Translation => "m",
-            DofKind::Rotation => "rad",
+            DofKind::Translation => Unit::Metre,
+            DofKind::Rotation => Unit::Radian,
         }
     }
 }
@@ -69,7 +71,9 @@ pub struct OutputRow {
     /// Stable name, with its unit (`heave_m`, `tyre_force_fl_n`, ...).
     pub name: String,
     /// SI unit of the quantity.
-    pub unit: String,
+    pub unit: Unit,
+    /// What the quantity measures.
+    pub kind: QuantityKind,
     /// Coefficients on displacement, one per DoF.
     pub dq: Vec<f64>,
     /// Coefficients on velocity, one per DoF.
@@ -83,17 +87,19 @@ pub struct OutputRow {
 }
 
 impl OutputRow {
-    /// A quantity linear in the displacements only.
+    /// A quantity linear in the displacements only, of kind [`QuantityKind::Other`] (set
+    /// [`OutputRow::kind`] to say what it measures).
     pub fn displacement(
         name: impl Into<String>,
-        unit: impl Into<String>,
+        unit: Unit,
         dq: Vec<f64>,
         n_inputs: usize,
     ) -> Self {
         let n = dq.len();
         OutputRow {
             name: name.into(),
-            unit: unit.into(),
+            unit,
+            kind: QuantityKind::Other,
             dq,
             dv: vec![0.0; n],
             da: vec![0.0; n],
@@ -208,7 +214,7 @@ impl LinearModel {
         dq[i] = 1.0;
         let unit = self.dofs[i].kind.unit();
         Ok(OutputRow::displacement(
-            format!("{name}_{unit}"),
+            format!("{name}_{}", unit.name_suffix()),
             unit,
             dq,
             self.n_inputs(),

@@ -573,7 +573,7 @@ fn check_row(row: &OutputRow, n: usize, m: usize) -> Result<()> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::{Formulation, FullCar, QuarterCar};
+    use crate::model::{Formulation, FullCar, QuarterCar, Unit};
     use crate::sim::default_step;
     use crate::C64;
     use std::f64::consts::PI;
@@ -617,8 +617,13 @@ mod tests {
         for i in 0..n {
             let mut e = vec![0.0; n];
             e[i] = 1.0;
-            rows.push(OutputRow::displacement(format!("q{i}"), "", e.clone(), m));
-            let mut r = OutputRow::displacement(format!("qd{i}"), "", vec![0.0; n], m);
+            rows.push(OutputRow::displacement(
+                format!("q{i}"),
+                Unit::One,
+                e.clone(),
+                m,
+            ));
+            let mut r = OutputRow::displacement(format!("qd{i}"), Unit::One, vec![0.0; n], m);
             r.dv = e;
             rows.push(r);
         }
@@ -740,10 +745,12 @@ mod tests {
                 tyre_damping_n_s_per_m: ct,
             };
             let model = qc.linear_model().unwrap();
-            let body = OutputRow::displacement("zs", "m", vec![1.0, 0.0], 1);
-            let mut body_acc = OutputRow::displacement("as", "m/s2", vec![0.0, 0.0], 1);
+            let body = OutputRow::displacement("zs", Unit::Metre, vec![1.0, 0.0], 1);
+            let mut body_acc =
+                OutputRow::displacement("as", Unit::MetrePerSecond2, vec![0.0, 0.0], 1);
             body_acc.da = vec![1.0, 0.0];
-            let mut wheel_vel = OutputRow::displacement("vu", "m/s", vec![0.0, 0.0], 1);
+            let mut wheel_vel =
+                OutputRow::displacement("vu", Unit::MetrePerSecond, vec![0.0, 0.0], 1);
             wheel_vel.dv = vec![0.0, 1.0];
             let rows = [body, body_acc, wheel_vel];
             for f in [1.0, 10.0] {
@@ -799,7 +806,7 @@ mod tests {
             rows.push(outputs::tyre_force(&car, corner));
         }
         rows.push(outputs::suspension_deflection(&car, Corner::RearRight));
-        let mut acc = OutputRow::displacement("heave_acc", "m/s2", vec![0.0; 7], 4);
+        let mut acc = OutputRow::displacement("heave_acc", Unit::MetrePerSecond2, vec![0.0; 7], 4);
         acc.da[0] = 1.0;
         rows.push(acc);
         let u0 = [0.013, -0.004, 0.021, 0.008];
@@ -929,7 +936,7 @@ mod tests {
             sim.set_initial_quasi_static(&[0.0; 5]),
             Err(Error::Length { .. })
         ));
-        let bad = OutputRow::displacement("bad", "m", vec![1.0; 6], 4);
+        let bad = OutputRow::displacement("bad", Unit::Metre, vec![1.0; 6], 4);
         assert!(matches!(
             Simulator::new(&model, 1e-3, &[bad]),
             Err(Error::Length { .. })

@@ -4,10 +4,10 @@
 use super::definition::Case;
 use super::index::{Aggregation, VibrationIndex};
 use crate::comfort::{self, Axis, ComfortCategory};
-use crate::conventions::{Corner, GRAVITY};
+use crate::conventions::GRAVITY;
 use crate::frf::OutputFrf;
 use crate::modal::ModalAnalysis;
-use crate::model::OutputRow;
+use crate::model::{OutputRow, Unit};
 use crate::spectral::SpeedPsds;
 use crate::stats::{self, SpectralStats};
 
@@ -102,17 +102,15 @@ impl QuantityStats {
             spectral.zero_upcrossing_hz,
             STATS_EXPOSURE_S,
         );
-        let tag = q
-            .name
-            .strip_prefix("tyre_force_")
-            .and_then(|t| t.strip_suffix("_n"));
-        let lift_off_probability = Corner::ALL
-            .iter()
-            .position(|c| tag == Some(c.tag()))
-            .and_then(|i| static_tyre_loads_n.get(i))
+        let lift_off_probability = q
+            .kind
+            .tyre_force_corner()
+            .and_then(|c| static_tyre_loads_n.get(c.index()))
             .map(|&load| stats::lift_off_probability(spectral.rms, load));
-        let prob_abs_exceeds_g =
-            (q.unit == "m/s²").then(|| stats::prob_abs_exceeds(spectral.rms, ACC_THRESHOLD_M_S2));
+        let prob_abs_exceeds_g = q
+            .unit
+            .is_linear_acceleration()
+            .then(|| stats::prob_abs_exceeds(spectral.rms, ACC_THRESHOLD_M_S2));
         QuantityStats {
             spectral,
             expected_peak,
@@ -153,7 +151,7 @@ pub struct StudyResult {
     /// Names of the study quantities (with units: `heave_m`, `roll_rad`, ...).
     pub quantities: Vec<String>,
     /// Their SI units (`m`, `rad`, `m/s²`, `N`, `1`).
-    pub units: Vec<String>,
+    pub units: Vec<Unit>,
     /// The speeds, m/s.
     pub speeds_mps: Vec<f64>,
     /// The grid, Hz.

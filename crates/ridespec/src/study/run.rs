@@ -8,6 +8,7 @@ use crate::error::{Error, Result};
 use crate::frf::OutputFrf;
 use crate::modal::modal_analysis;
 use crate::model::full_car::outputs;
+use crate::model::Unit;
 use crate::spectral::{ResponseSweep, RoadSweep, SpeedPsds, WeightedQuantity, Workspace};
 use crate::statics::static_equilibrium;
 use rayon::prelude::*;
@@ -136,7 +137,7 @@ impl Study {
 
         let reference = self.reference_quantities()?;
         let names: Vec<String> = reference.iter().map(|q| q.name.clone()).collect();
-        let units: Vec<String> = reference.iter().map(|q| q.unit.clone()).collect();
+        let units: Vec<Unit> = reference.iter().map(|q| q.unit).collect();
         let mut indices = Vec::new();
         for set in &self.index_sets {
             let cols: Vec<usize> = set

@@ -7,7 +7,9 @@ use proptest::prelude::*;
 use ridespec::conventions::Corner;
 use ridespec::frf::{FrequencyGrid, Frf, Spacing};
 use ridespec::model::full_car::outputs;
-use ridespec::model::{Battery, Formulation, FullCar, LinearModel, OutputRow, QuarterCar};
+use ridespec::model::{
+    Battery, Formulation, FullCar, LinearModel, OutputRow, QuantityKind, QuarterCar, Unit,
+};
 use ridespec::C64;
 use std::f64::consts::PI;
 
@@ -255,7 +257,8 @@ fn output_rows_match_hand_built_combinations() {
     let point = outputs::body_point("seat", x, y);
     let accel = OutputRow {
         name: "seat_acc".into(),
-        unit: "m/s2".into(),
+        unit: Unit::MetrePerSecond2,
+        kind: QuantityKind::Other,
         dq: vec![0.0; 7],
         dv: vec![0.0; 7],
         da: point.dq.clone(),

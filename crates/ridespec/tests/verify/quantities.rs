@@ -164,11 +164,11 @@ fn stats_match_closed_form_moments() {
                 let unit = &r.units[q];
                 match s.prob_abs_exceeds_g {
                     Some(got) => {
-                        assert_eq!(unit, "m/s²");
+                        assert_eq!(unit.symbol(), "m/s²");
                         let p = puruspe::erfc(9.81 / (m0.sqrt() * 2f64.sqrt()));
                         assert!((got - p).abs() <= 1e-12 + 1e-9 * p, "{}", what("P(|a|>g)"));
                     }
-                    None => assert_ne!(unit, "m/s²", "{}", what("P(|a|>g)")),
+                    None => assert_ne!(unit.symbol(), "m/s²", "{}", what("P(|a|>g)")),
                 }
             }
         }

@@ -4,7 +4,7 @@
 
 use crate::multisine;
 use ridespec::frf::{FrequencyGrid, Frf};
-use ridespec::model::{Formulation, FullCar, OutputRow};
+use ridespec::model::{Formulation, FullCar, OutputRow, Unit};
 use ridespec::sim::Simulator;
 use ridespec::C64;
 use std::f64::consts::PI;
@@ -15,7 +15,7 @@ fn dof_rows(n_dofs: usize, n_inputs: usize) -> Vec<OutputRow> {
         .map(|i| {
             let mut dq = vec![0.0; n_dofs];
             dq[i] = 1.0;
-            OutputRow::displacement(format!("q{i}"), "m", dq, n_inputs)
+            OutputRow::displacement(format!("q{i}"), Unit::Metre, dq, n_inputs)
         })
         .collect()
 }
