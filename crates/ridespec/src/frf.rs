@@ -305,7 +305,7 @@ impl Frf {
         }
         Ok(OutputFrf {
             name: row.name.clone(),
-            unit: row.unit.clone(),
+            unit: row.unit,
             n_inputs: m,
             values,
         })
@@ -435,7 +435,7 @@ pub struct OutputFrf {
     /// The quantity's name.
     pub name: String,
     /// Its SI unit (the FRF's unit is this per metre of road).
-    pub unit: String,
+    pub unit: crate::model::Unit,
     n_inputs: usize,
     values: Vec<C64>,
 }
@@ -477,7 +477,12 @@ impl OutputFrf {
     /// # Errors
     ///
     /// [`Error::Length`] when `factors` does not have one value per frequency.
-    pub fn scaled(&self, name: &str, unit: &str, factors: &[C64]) -> Result<OutputFrf> {
+    pub fn scaled(
+        &self,
+        name: &str,
+        unit: crate::model::Unit,
+        factors: &[C64],
+    ) -> Result<OutputFrf> {
         if factors.len() != self.len() {
             return Err(Error::Length {
                 what: format!("weighting factors of `{}`", self.name),
@@ -494,7 +499,7 @@ impl OutputFrf {
             .collect();
         Ok(OutputFrf {
             name: name.to_string(),
-            unit: unit.to_string(),
+            unit,
             n_inputs: self.n_inputs,
             values,
         })
