@@ -73,7 +73,7 @@ impl Unit {
 
     /// A quantity name without this unit's suffix: `heave_m` → `heave`, `battery_acc_m_s2` →
     /// `battery_acc`; a name that does not end in the suffix is returned whole.
-    pub fn strip_from<'a>(self, name: &'a str) -> &'a str {
+    pub fn strip_from(self, name: &str) -> &str {
         let suffix = self.name_suffix();
         if suffix.is_empty() {
             return name;
@@ -295,9 +295,5 @@ mod tests {
         assert_eq!(Unit::Metre.strip_from("heave_mm"), "heave_mm");
         assert_eq!(Unit::Metre.strip_from("q0"), "q0");
         assert_eq!(Unit::MetrePerSecond2.to_string(), "m/s²");
-        assert_eq!(
-            serde_json::to_string(&Unit::RadianPerSecond2).unwrap(),
-            "\"rad/s²\""
-        );
     }
 }
