@@ -162,13 +162,13 @@ pub fn profile_iri(p: &Profile, segment_m: f64) -> Result<ProfileIri> {
 /// `PR = A⁻¹(ST − I)B` for one sample interval `dt = dx_m / v`, v = 80 km/h, as in Sayers'
 /// program: `z_{j+1} = ST·z_j + PR·s_j` with the held profile slope `s_j`.
 ///
-/// ST is a matrix exponential by scaling and squaring with a Taylor series. PR needs no
+/// ST is the crate's one matrix exponential (Padé, scaling and squaring). PR needs no
 /// inverse: the road enters through the tyre only, so `B = −A·e` with `e = [1, 0, 1, 0]ᵀ` (the
 /// whole car displaced with the road is at rest), and since A commutes with ST,
 /// `PR = −A⁻¹(ST − I)A·e = (I − ST)·e`, i.e. `PR_i = e_i − ST_i0 − ST_i2`. This evaluation is
 /// also the exact one in floating point: a constant grade stays an equilibrium of the update
-/// to the last bit. Never panics; a non-finite or negative `dx_m` gives NaN entries (the
-/// public IRI functions reject such spacings first).
+/// to the last bit. Never panics; a non-finite or negative `dx_m`, or one too large for the
+/// exponential, gives NaN entries (the public IRI functions reject such spacings first).
 pub fn golden_car_transition(dx_m: f64) -> ([[f64; 4]; 4], [f64; 4]) {
     let dt = dx_m / SPEED_M_S;
     if !(dt.is_finite() && dt >= 0.0) {
@@ -181,7 +181,10 @@ pub fn golden_car_transition(dx_m: f64) -> ([[f64; 4]; 4], [f64; 4]) {
             m[i][j] = a[i][j] * dt;
         }
     }
-    let st = expm(&m);
+    let Ok(flat) = crate::linalg::expm(m.as_flattened(), 4) else {
+        return ([[f64::NAN; 4]; 4], [f64::NAN; 4]);
+    };
+    let st: [[f64; 4]; 4] = std::array::from_fn(|i| std::array::from_fn(|j| flat[i * 4 + j]));
     let e = [1.0, 0.0, 1.0, 0.0];
     let pr = std::array::from_fn(|i| e[i] - st[i][0] - st[i][2]);
     (st, pr)
@@ -197,62 +200,6 @@ fn golden_car_state_space() -> ([[f64; 4]; 4], [f64; 4]) {
     ];
     let b = [0.0, 0.0, 0.0, K1 / MU];
     (a, b)
-}
-
-/// `e^M` for a small square matrix: scale by 2⁻ˢ until ‖M‖₁ ≤ 1/2, sum the Taylor series until
-/// a term no longer changes the sum (≤ ~20 terms at that norm), square s times.
-fn expm<const N: usize>(m: &[[f64; N]; N]) -> [[f64; N]; N] {
-    let norm = (0..N)
-        .map(|j| (0..N).map(|i| m[i][j].abs()).sum::<f64>())
-        .fold(0.0, f64::max);
-    if !norm.is_finite() {
-        return [[f64::NAN; N]; N];
-    }
-    let mut s = 0;
-    let mut scale = 1.0;
-    while norm * scale > 0.5 && s < 1100 {
-        scale *= 0.5;
-        s += 1;
-    }
-    let x: [[f64; N]; N] = std::array::from_fn(|i| std::array::from_fn(|j| m[i][j] * scale));
-    let identity: [[f64; N]; N] =
-        std::array::from_fn(|i| std::array::from_fn(|j| f64::from(u8::from(i == j))));
-    let mut sum = identity;
-    let mut term = identity;
-    for n in 1..40 {
-        let mut next = matmul(&term, &x);
-        let inv_n = 1.0 / n as f64;
-        let mut changed = false;
-        for i in 0..N {
-            for j in 0..N {
-                next[i][j] *= inv_n;
-                let updated = sum[i][j] + next[i][j];
-                changed |= updated != sum[i][j];
-                sum[i][j] = updated;
-            }
-        }
-        term = next;
-        if !changed {
-            break;
-        }
-    }
-    for _ in 0..s {
-        sum = matmul(&sum, &sum);
-    }
-    sum
-}
-
-fn matmul<const N: usize>(a: &[[f64; N]; N], b: &[[f64; N]; N]) -> [[f64; N]; N] {
-    let mut c = [[0.0; N]; N];
-    for i in 0..N {
-        for k in 0..N {
-            let aik = a[i][k];
-            for j in 0..N {
-                c[i][j] += aik * b[k][j];
-            }
-        }
-    }
-    c
 }
 
 /// Moving-average length in samples for spacing `dx`: `max(1, round(0.25/dx))`.
