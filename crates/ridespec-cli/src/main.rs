@@ -35,8 +35,8 @@ Examples:
   ridespec simulate --road b.erd --speed-profile ramp.csv --distance-m 1500 --out sim
                                               the same while speeding up, with the running RMS
 
-Conventions (SPEC §1): ISO 8855 axes, x forward, y left, z up; roll right side down positive,
-pitch nose down positive; corners 1 FR, 2 FL, 3 RR, 4 RL; one-sided PSDs in Hz.";
+Conventions (docs/conventions.md): ISO 8855 axes, x forward, y left, z up; roll right side down
+positive, pitch nose down positive; corners 1 FR, 2 FL, 3 RR, 4 RL; one-sided PSDs in Hz.";
 
 #[derive(Parser)]
 #[command(

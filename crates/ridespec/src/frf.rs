@@ -133,7 +133,7 @@ pub struct GridSpec {
 }
 
 impl Default for GridSpec {
-    /// SPEC §6: 2048 points, log-spaced, 0.01–200 Hz.
+    /// docs/conventions.md#rms: 2048 points, log-spaced, 0.01–200 Hz.
     fn default() -> Self {
         GridSpec {
             f_min_hz: 0.01,

@@ -1,5 +1,5 @@
-//! Modal analysis (SPEC §3): eigenvalues of the first-order system, natural frequencies, damping
-//! ratios, mode shapes and the characteristic polynomial (paper Eq. 14).
+//! Modal analysis (docs/conventions.md#modes): eigenvalues of the first-order system, natural
+//! frequencies, damping ratios, mode shapes and the characteristic polynomial (paper Eq. 14).
 //!
 //! State form `ẋ = A x`, `x = [q, q̇]`, `A = [[0, I], [−M⁻¹K, −M⁻¹C]]`. For an eigenvalue λ:
 //! natural frequency `|λ|/2π` Hz, damped frequency `Im λ/2π` Hz, damping ratio `−Re λ/|λ|`.

@@ -1,4 +1,5 @@
-//! `ridespec road …`: read, analyse and synthesise two-track road profiles (SPEC §7).
+//! `ridespec road …`: read, analyse and synthesise two-track road profiles
+//! (docs/conventions.md#profiles).
 
 use super::emit;
 use crate::args::{closed, from_str, ChannelArgs, DefaultDir, OutDirArg, Quiet};

@@ -23,7 +23,8 @@ Examples:
   ridespec study paper --out results --compare-formulations   report both formulations
   ridespec study paper --out results --no-figures             tables and report only, faster
 
-STUDY is `paper` (the embedded study of SPEC §6) or a TOML file (see `ridespec init`).
+STUDY is `paper` (the embedded study, docs/conventions.md#paper-study) or a TOML file (see
+`ridespec init`).
 Files written to --out: static.csv modes.csv mode_shapes.csv charpoly.csv frf.csv psd.csv
 rms.csv index.csv comfort.csv stats.csv summary.json, and battery_test.csv with --battery-test;
 report.html (self-contained: tables and every figure inline) and figures/*.svg, figures/*.png:

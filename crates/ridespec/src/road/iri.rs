@@ -1,4 +1,4 @@
-//! International Roughness Index (SPEC §7): ASTM E1926, Sayers' Golden Car.
+//! International Roughness Index (docs/conventions.md#iri): ASTM E1926, Sayers' Golden Car.
 //!
 //! # The algorithm
 //!

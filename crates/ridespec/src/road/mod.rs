@@ -1,9 +1,9 @@
-//! Road input (SPEC §5): track spectra, the spatial band, left/right coherence.
+//! Road input (docs/conventions.md#road): track spectra, the spatial band, left/right coherence.
 //!
 //! A road is two parallel tracks, right and left. [`RoadSpectrum`] gives, at spatial frequency
 //! n [cycles/m], the one-sided spatial auto-spectra `Gd_RR(n)`, `Gd_LL(n)` \[m³\] and the complex
-//! cross-spectrum `Gd_LR(n) = ρ(n)·√(Gd_LL·Gd_RR)`, with `Gd_LR ∝ E[L·R*]` (SPEC §1). At speed v
-//! the temporal spectra are `G(f) = Gd(f/v)/v`.
+//! cross-spectrum `Gd_LR(n) = ρ(n)·√(Gd_LL·Gd_RR)`, with `Gd_LR ∝ E[L·R*]`
+//! (docs/conventions.md#cross-spectra). At speed v the temporal spectra are `G(f) = Gd(f/v)/v`.
 
 pub mod coherence;
 mod from_profile;

@@ -3,7 +3,8 @@
 use super::TwoTrackSpectra;
 
 /// What is known about a road's spectra at every frequency and speed. Each property lets terms
-/// of the quadratic form merge (SPEC §5 is the general form; these are exact special cases).
+/// of the quadratic form merge (docs/conventions.md#input-matrix is the general form; these are
+/// exact special cases).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct RoadSymmetry {
     /// `G_RR = G_LL` everywhere (both tracks have the same PSD).

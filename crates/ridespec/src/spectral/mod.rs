@@ -1,4 +1,5 @@
-//! Input spectral matrix, response PSD and RMS (SPEC §5–6, paper Eqs. 12, 15, 20).
+//! Input spectral matrix, response PSD and RMS (docs/conventions.md#input-matrix and #rms, paper
+//! Eqs. 12, 15, 20).
 //!
 //! For a response quantity with FRF row `h` (one entry per road input) the response PSD is the
 //! quadratic form
@@ -7,10 +8,10 @@
 //! G_y(f) = h(f) · G_uu(f) · h(f)ᴴ          (one-sided, Hz; cross-spectra G_xy ∝ E[X·Y*])
 //! ```
 //!
-//! with the `m × m` input spectral matrix of SPEC §5,
+//! with the `m × m` input spectral matrix of docs/conventions.md#input-matrix,
 //! `G_uu[i][j] = G_{track(i),track(j)}(f) · e^{−j2πf·lag_ij/v}`. The lag of a pair is a distance:
 //! `lag_ij = x_j − x_i` for the consistent form, so a front input i and a rear input j (x_j − x_i =
-//! −L) carry `e^{+j2πfL/v}`, as SPEC §5 requires.
+//! −L) carry `e^{+j2πfL/v}`, as docs/conventions.md#input-matrix requires.
 //!
 //! The engine never forms `G_uu`. It groups the terms of the quadratic form by (cross-spectrum,
 //! lag) into a few [`CrossTerm`]s `g`. Per vehicle and grid it stores, for each output and group,
