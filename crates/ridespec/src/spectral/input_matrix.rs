@@ -1,5 +1,6 @@
-//! The structure of the input spectral matrix `G_uu` (docs/conventions.md): which spectrum and
-//! which lag each entry carries, grouped into the few [`CrossTerm`]s the engine evaluates.
+//! The structure of the input spectral matrix `G_uu` (docs/conventions.md#input-matrix): which
+//! spectrum and which lag each entry carries, grouped into the few [`CrossTerm`]s the engine
+//! evaluates.
 
 use crate::conventions::Track;
 use crate::error::{Error, Result};
@@ -82,13 +83,20 @@ pub struct InputMatrix {
 impl InputMatrix {
     /// The layout for `inputs` in the chosen formulation, valid for any road.
     ///
-    /// - `Consistent`: `G_uu[i][j] = G_{track(i),track(j)}·e^{−j2πf(x_j − x_i)/v}` (SPEC §5).
-    ///   The matrix is Hermitian, so only i ≤ j is kept, the i < j terms with weight 2.
+    /// - `Consistent`: `G_uu[i][j] = G_{track(i),track(j)}·e^{−j2πf(x_j − x_i)/v}`
+    ///   (docs/conventions.md#input-matrix). The matrix is Hermitian, so only i ≤ j is kept, the
+    ///   i < j terms with weight 2.
     /// - `PaperAsPrinted`: the printed Eq. 15 for the four inputs FR, FL, RR, RL. It uses `S_LR`
     ///   where `S_RL` belongs, and it puts `e^{−jωσ}` on the (front, rear) entries, i.e. lag
-    ///   `x_i − x_j` (SPEC §9 item 3). All 16 entries are kept and the real part of the form is
-    ///   taken. Eq. 15's L/R letters are read through the paper's own Eqs. 16–17, which compute
-    ///   "S_LL" from u1 (the front-right input): each input keeps its own track's auto-spectrum.
+    ///   `x_i − x_j` (docs/conventions.md#inconsistencies, item 3). All 16 entries are kept and
+    ///   the real part of the form is taken. Eq. 15's L/R letters are read through the paper's
+    ///   own Eqs. 16–17, which compute "S_LL" from u1 (the front-right input): each input keeps
+    ///   its own track's auto-spectrum.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`] (`formulation`) for `PaperAsPrinted` with other than four
+    /// inputs.
     pub fn new(inputs: &[RoadInput], formulation: Formulation) -> Result<Self> {
         let m = inputs.len();
         let mut entries: Vec<(SpectrumKind, f64, (usize, usize, f64))> = Vec::new();
@@ -127,6 +135,10 @@ impl InputMatrix {
 
     /// The layout for `inputs` with the terms merged that are equal for `road` (see
     /// [`InputMatrix::simplified`]). Use it only with factors of that road.
+    ///
+    /// # Errors
+    ///
+    /// As [`InputMatrix::new`].
     pub fn for_road(
         inputs: &[RoadInput],
         formulation: Formulation,

@@ -66,6 +66,11 @@ pub(crate) enum KernelRow<'a> {
 impl SpectralKernel {
     /// Builds the coefficients for each output FRF (all on the same grid, with the layout's
     /// number of inputs).
+    ///
+    /// # Errors
+    ///
+    /// [`Error::Length`] when an FRF has another number of inputs than the layout, or another
+    /// number of frequencies than the first FRF.
     pub fn new(layout: &InputMatrix, outputs: &[OutputFrf]) -> Result<Self> {
         let rows: Vec<KernelRow> = outputs.iter().map(KernelRow::Frf).collect();
         Self::from_rows(layout, &rows)
@@ -180,6 +185,11 @@ impl SpectralKernel {
     }
 
     /// Response PSD `G_y(f)` of output `o` on the grid, written into `psd`.
+    ///
+    /// # Panics
+    ///
+    /// When `o` is not below [`SpectralKernel::n_outputs`], `psd` is shorter than the grid, or
+    /// `road` was built for another layout or grid.
     pub fn psd(&self, road: &InputSpectra, o: usize, psd: &mut [f64]) {
         debug_assert_eq!(psd.len(), self.n_freqs);
         debug_assert_eq!(road.stride, self.stride);
@@ -190,6 +200,10 @@ impl SpectralKernel {
 
     /// Response PSD of output `o` on the road's band only ([`InputSpectra::support`]); it is
     /// zero outside.
+    ///
+    /// # Panics
+    ///
+    /// As [`SpectralKernel::psd`].
     pub fn psd_on_band(&self, road: &InputSpectra, o: usize) -> Vec<f64> {
         let (k0, k1) = road.support;
         let s = self.stride.max(1);
@@ -201,6 +215,10 @@ impl SpectralKernel {
     }
 
     /// Mean square `∫ G_y df` of output `o`, with the quadrature weights `road` was built with.
+    ///
+    /// # Panics
+    ///
+    /// As [`SpectralKernel::psd`].
     pub fn mean_square(&self, road: &InputSpectra, o: usize) -> f64 {
         debug_assert_eq!(road.stride, self.stride);
         let (k0, k1) = road.support;

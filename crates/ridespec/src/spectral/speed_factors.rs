@@ -77,6 +77,11 @@ impl InputSpectra {
 
     /// The factors at speed `v` for a road described by spectra, with quadrature weights
     /// `quad_weights` (see [`trapezoid_weights`](super::trapezoid_weights)) for the mean square.
+    ///
+    /// # Errors
+    ///
+    /// As [`InputSpectra::from_spectra`]: a speed that is not positive, a road without a
+    /// property the layout was simplified for, or weights of another length than the grid.
     pub fn new(
         layout: &InputMatrix,
         road: &RoadSpectrum,
@@ -94,8 +99,13 @@ impl InputSpectra {
     }
 
     /// The factors from temporal two-track spectra given per grid frequency (m²/Hz; or line
-    /// powers in m² with unit quadrature weights, for a discrete spectrum). Fails when the
-    /// spectra lack a property the layout was simplified for, or the lengths differ.
+    /// powers in m² with unit quadrature weights, for a discrete spectrum).
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`] for a speed that is not positive or spectra that lack a
+    /// property the layout was simplified for ([`InputMatrix::for_road`]); [`Error::Length`]
+    /// when `spectra` or `quad_weights` do not have one value per frequency.
     pub fn from_spectra(
         layout: &InputMatrix,
         freqs_hz: &[f64],

@@ -60,6 +60,10 @@ impl Workspace {
 
     /// The FRF of `model` on `grid`, stored in the workspace's FRF buffer
     /// ([`Frf::compute_in`]); give it back with [`Workspace::recycle_frf`].
+    ///
+    /// # Errors
+    ///
+    /// As [`Frf::compute`]: a singular dynamic stiffness.
     pub fn frf(&mut self, model: &LinearModel, grid: &FrequencyGrid) -> Result<Frf> {
         Frf::compute_in(model, grid, std::mem::take(&mut self.frf))
     }

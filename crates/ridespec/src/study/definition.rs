@@ -109,8 +109,9 @@ pub fn paper_cases() -> Vec<Case> {
 pub const DEFAULT_REPORT_SPEEDS_MPS: [f64; 5] = [3.0, 10.0, 18.0, 27.0, 40.0];
 
 impl Study {
-    /// The paper's study (SPEC §6) on the embedded default road: `paper-ev`, nine cases,
-    /// 1…46 m/s, ISO 8608 class A with isotropic coherence, 2048 log-spaced points 0.01–200 Hz.
+    /// The paper's study (docs/conventions.md#paper-study) on the embedded default road:
+    /// `paper-ev`, nine cases, 1…46 m/s, ISO 8608 class A with isotropic coherence, 2048
+    /// log-spaced points 0.01–200 Hz.
     pub fn paper() -> Self {
         let vehicle = FullCar::paper_ev();
         let road = RoadSpectrum::paper_default(vehicle.track_width_m())
@@ -135,6 +136,11 @@ impl Study {
 
     /// The quantities the study reports for one case (the battery point moves with the case,
     /// and load ratios use the case's static tyre loads), in catalogue order.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`] (`outputs[i]`) for a name in [`Study::outputs`] that is not in
+    /// the catalogue.
     pub fn quantities(&self, car: &FullCar, static_q: &[f64]) -> Result<Vec<OutputRow>> {
         let all = outputs::catalogue(car, static_q, &self.points);
         match &self.outputs {
@@ -163,6 +169,11 @@ impl Study {
 
     /// The quantities the study reports, for its vehicle as given (names and units are the same
     /// for every case).
+    ///
+    /// # Errors
+    ///
+    /// The vehicle's ([`FullCar::linear_model`], a singular stiffness in the static
+    /// equilibrium) and those of [`Study::quantities`].
     pub fn reference_quantities(&self) -> Result<Vec<OutputRow>> {
         let model = self.vehicle.linear_model(self.formulation)?;
         let q = static_equilibrium(&model)?;
@@ -170,6 +181,10 @@ impl Study {
     }
 
     /// The names of the quantities the study reports, in order.
+    ///
+    /// # Errors
+    ///
+    /// As [`Study::reference_quantities`].
     pub fn quantity_names(&self) -> Result<Vec<String>> {
         Ok(self
             .reference_quantities()?
@@ -178,7 +193,16 @@ impl Study {
             .collect())
     }
 
-    /// Checks the study; errors name the study-file key.
+    /// Checks the study.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`] naming the study-file key (`vehicle.…`, `cases[i].e_m`,
+    /// `speeds.list_mps[i]`, `speeds.report_mps[i]`, `index.speed_weights`, `points[i].…`,
+    /// `index.sets[i].…`, `road.…`, `grid.…`, `integration.band_hz`) of the first value that is
+    /// not usable: an empty or non-positive speed list, a report speed outside the sweep, bad
+    /// speed weights, an unknown quantity, an invalid road, grid or band, or more work than one
+    /// run takes.
     pub fn validate(&self) -> Result<()> {
         self.vehicle.validate().map_err(|e| prefix("vehicle", e))?;
         if self.cases.is_empty() {

@@ -1,5 +1,5 @@
 //! Studies: battery cases × speeds on one vehicle and road, and the compound vibration index
-//! (SPEC §6, paper §3 and Fig. 10).
+//! (docs/conventions.md#paper-study and #vibration-index, paper §3 and Fig. 10).
 //!
 //! Per case the vehicle is built, its static equilibrium and modes found, and its FRF computed
 //! once on the grid. The road's speed-dependent input factors are computed once per speed and
@@ -7,7 +7,10 @@
 //! an acceleration of a displacement, a tyre force of a tyre deflection) reuses that row's
 //! quadratic form; the mean squares of every quantity at every speed are then one blocked
 //! matrix product per case. The PSDs kept at the report speeds are stored compactly
-//! ([`SpeedPsds`]).//!
+//! ([`SpeedPsds`]). The spectral work itself is the door's, [`crate::spectral::ResponseSweep`].
+//!
+//! # Layout
+//!
 //! - `definition`: [`Study`], [`Case`], [`GridSpec`], [`IndexSet`], the paper's study and its
 //!   checks;
 //! - `run`: [`Study::run`], orchestration over [`crate::spectral::ResponseSweep`];

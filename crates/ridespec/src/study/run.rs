@@ -24,6 +24,12 @@ pub enum PsdSpeeds {
 impl Study {
     /// Runs the study. `progress` is called once per finished case with the number finished so
     /// far; it may be called from several threads.
+    ///
+    /// # Errors
+    ///
+    /// Those of [`Study::validate`]; for a case (key `cases[i]`), a vehicle that cannot be built,
+    /// a tyre whose static load is not positive (the wheel lifts off), or a singular stiffness
+    /// or dynamic stiffness.
     pub fn run(
         &self,
         psd_speeds: PsdSpeeds,
