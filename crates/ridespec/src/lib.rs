@@ -29,6 +29,7 @@ pub mod battery_test;
 pub mod comfort;
 pub mod conventions;
 mod cpu;
+pub mod description;
 pub mod error;
 pub(crate) mod linalg;
 pub mod model;

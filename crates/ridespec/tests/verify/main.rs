@@ -13,6 +13,7 @@
 #![allow(clippy::needless_range_loop)]
 
 mod coherence;
+mod description;
 mod drive;
 mod frf;
 mod modal;

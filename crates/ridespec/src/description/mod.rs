@@ -1,0 +1,49 @@
+//! Descriptions: what a user writes to define a vehicle, a road and a study, before it is
+//! resolved into the values the engines run on.
+//!
+//! A description is plain data with serde derives: any self-describing format loads it the same
+//! way (a TOML file, a JSON document, a Python dict), and unknown keys are refused. Keys are
+//! SI-named as in a study file (`body_mass_kg`, `band_cpm`, `list_mps`); every one is optional,
+//! and resolving fills in the defaults (a vehicle preset, the paper's cases, speeds and road).
+//!
+//! Resolving checks every value and returns [`Error::InvalidParameter`](crate::Error) with the
+//! dotted key of the offending value (`road.segment_m`, `vehicle.spring_n_per_m[2]`,
+//! `cases[2].e_m`), so that a front end can point at it in whatever the user wrote.
+//!
+//! Descriptions never read files: a road measured on a profile names its file, and the caller
+//! loads it and hands the [`Profile`](crate::road::Profile) in ([`MeasuredProfile`]).
+//!
+//! - `vehicle`: [`VehicleDescription`], a preset and overrides, resolved into a
+//!   [`FullCar`](crate::model::FullCar);
+//! - `road`: [`RoadDescription`], a formula or a measured profile, resolved into a
+//!   [`RoadSpectrum`](crate::road::RoadSpectrum);
+//! - `study`: [`StudyDescription`], resolved into a [`Study`](crate::study::Study).
+
+mod road;
+mod study;
+mod vehicle;
+
+pub use road::{CoherenceDescription, MeasuredProfile, ProfileSource, RoadDescription};
+pub use study::{IndexDescription, IntegrationDescription, SpeedsDescription, StudyDescription};
+pub use vehicle::{BatteryDescription, VehicleDescription};
+
+use crate::error::Error;
+
+/// The reason of an error, without its key: what a re-keyed error says.
+fn reason_of(e: Error) -> String {
+    match e {
+        Error::InvalidParameter { reason, .. } => reason,
+        other => other.to_string(),
+    }
+}
+
+/// `e` with its key placed inside the table `table` (`spring_n_per_m` → `vehicle.spring_n_per_m`).
+fn within(table: &str, e: Error) -> Error {
+    match e {
+        Error::InvalidParameter { key, reason } => Error::InvalidParameter {
+            key: format!("{table}.{key}"),
+            reason,
+        },
+        other => other,
+    }
+}
