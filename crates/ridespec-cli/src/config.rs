@@ -1,9 +1,10 @@
 //! Study and vehicle files: TOML in, library values out.
 //!
-//! Parsing ("what the user typed") is kept apart from resolving ("the objects we build"). Every
-//! error names the file, the key, and its line and column: serde errors carry a span; errors
-//! from validation carry a key path (`vehicle.spring_n_per_m[2]`) that [`Located`] resolves to
-//! the span of that key in the document, or of its nearest parent that is present.
+//! A file is parsed into the library's description ([`ridespec::description`]), which resolves
+//! it; this module only reads files (the study, a measured road's profile) and places errors.
+//! Every error names the file, the key, and its line and column: serde errors carry a span;
+//! errors from resolving carry a key path (`vehicle.spring_n_per_m[2]`) that [`Located`]
+//! resolves to the span of that key in the document, or of its nearest parent that is present.
 
 use crate::error::UserError;
 use crate::road_file::Channels;

@@ -10,8 +10,23 @@
 //! dotted key of the offending value (`road.segment_m`, `vehicle.spring_n_per_m[2]`,
 //! `cases[2].e_m`), so that a front end can point at it in whatever the user wrote.
 //!
+//! serde's type errors name a description in the file's vocabulary ("invalid type: integer
+//! `3`, expected struct VehicleFile", the `expecting` of each type), which a front end shows as
+//! it is.
+//!
 //! Descriptions never read files: a road measured on a profile names its file, and the caller
 //! loads it and hands the [`Profile`](crate::road::Profile) in ([`MeasuredProfile`]).
+//!
+//! ```
+//! use ridespec::description::StudyDescription;
+//!
+//! // The paper study on a class C road, as a JSON document or a Python dict would give it.
+//! let text = r#"{"name": "class C", "road": {"iso8608_class": "C"}}"#;
+//! let description: StudyDescription = serde_json::from_str(text)?;
+//! let (study, _) = description.resolve("study", None)?;
+//! assert_eq!((study.name.as_str(), study.cases.len()), ("class C", 9));
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 //!
 //! - `vehicle`: [`VehicleDescription`], a preset and overrides, resolved into a
 //!   [`FullCar`](crate::model::FullCar);

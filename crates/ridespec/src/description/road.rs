@@ -15,7 +15,7 @@ use crate::road::{
 /// `phi_omega0_m3`, or a measured `profile`; with none of them the road is ISO 8608 class A.
 /// Both tracks get the same PSD.
 #[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]
-#[serde(rename = "RoadFile", deny_unknown_fields)]
+#[serde(expecting = "struct RoadFile", deny_unknown_fields)]
 pub struct RoadDescription {
     /// ISO 8608 class, `A` … `H`.
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -70,7 +70,10 @@ pub struct RoadDescription {
 /// The left/right coherence as written: a model's name (`independent`, `identical`,
 /// `isotropic`) or a constant ρ in [−1, 1].
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
-#[serde(rename = "CoherenceFile", untagged)]
+#[serde(
+    untagged,
+    expecting = "data did not match any variant of untagged enum CoherenceFile"
+)]
 pub enum CoherenceDescription {
     /// A coherence model by name.
     Named(String),

@@ -17,7 +17,7 @@ use crate::study::{
 /// nine battery cases, 1…46 m/s, ISO 8608 class A, the default grid, the paper and
 /// battery-comfort indices, the seat point.
 #[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]
-#[serde(rename = "StudyFile", deny_unknown_fields)]
+#[serde(expecting = "struct StudyFile", deny_unknown_fields)]
 pub struct StudyDescription {
     /// A name for reports (the caller's default when not given).
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -59,7 +59,7 @@ pub struct StudyDescription {
 /// `step_mps` (default 1); and the report speeds (default those of 3, 10, 18, 27, 40 m/s that
 /// are in the sweep).
 #[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]
-#[serde(rename = "SpeedsFile", deny_unknown_fields)]
+#[serde(expecting = "struct SpeedsFile", deny_unknown_fields)]
 pub struct SpeedsDescription {
     /// First speed of a range, m/s.
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -80,7 +80,7 @@ pub struct SpeedsDescription {
 
 /// The `[integration]` table.
 #[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]
-#[serde(rename = "IntegrationFile", deny_unknown_fields)]
+#[serde(expecting = "struct IntegrationFile", deny_unknown_fields)]
 pub struct IntegrationDescription {
     /// RMS integration band `[f_lo, f_hi]`, Hz (default the whole grid).
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -89,7 +89,7 @@ pub struct IntegrationDescription {
 
 /// The `[index]` table.
 #[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]
-#[serde(rename = "IndexFile", deny_unknown_fields)]
+#[serde(expecting = "struct IndexFile", deny_unknown_fields)]
 pub struct IndexDescription {
     /// The aggregation over speeds that defines the headline index.
     #[serde(skip_serializing_if = "Option::is_none")]

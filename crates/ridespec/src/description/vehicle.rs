@@ -7,10 +7,8 @@ use crate::model::{Battery, Formulation, FullCar};
 /// A full-car vehicle: an optional `preset` (`paper-ev`) and any [`FullCar`] parameter, by the
 /// same SI-named key. Without a preset every parameter must be given, except `cg_height_m` and
 /// `tyre_damping_n_s_per_m` (zero) and the battery (none).
-// The serde name is the one serde's type errors show ("expected struct VehicleFile"), which a
-// front end prints to the user; it is kept so those messages read as they always have.
 #[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]
-#[serde(rename = "VehicleFile", deny_unknown_fields)]
+#[serde(expecting = "struct VehicleFile", deny_unknown_fields)]
 pub struct VehicleDescription {
     /// The preset the other keys override.
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -62,7 +60,7 @@ pub struct VehicleDescription {
 /// The battery of a [`VehicleDescription`]: its mass (the preset's when not given, else none)
 /// and its position (at the CG when not given).
 #[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]
-#[serde(rename = "BatteryFile", deny_unknown_fields)]
+#[serde(expecting = "struct BatteryFile", deny_unknown_fields)]
 pub struct BatteryDescription {
     /// Battery mass, kg.
     #[serde(skip_serializing_if = "Option::is_none")]
