@@ -195,7 +195,7 @@ impl StudyDescription {
     }
 
     /// The vehicle, then the sweep and report speeds: what is resolved before the road.
-    fn vehicle_and_speeds(&self) -> Result<(FullCar, (Vec<f64>, Vec<f64>))> {
+    fn vehicle_and_speeds(&self) -> Result<(FullCar, Speeds)> {
         let vehicle = match &self.vehicle {
             Some(v) => v.resolve().map_err(|e| within("vehicle", e))?,
             None => FullCar::paper_ev(),
@@ -211,9 +211,12 @@ impl StudyDescription {
     }
 }
 
+/// The speeds of a sweep and the report speeds, m/s.
+type Speeds = (Vec<f64>, Vec<f64>);
+
 impl SpeedsDescription {
     /// The sweep and the report speeds.
-    fn resolve(&self) -> Result<(Vec<f64>, Vec<f64>)> {
+    fn resolve(&self) -> Result<Speeds> {
         let list = match (&self.list_mps, self.from_mps, self.to_mps, self.step_mps) {
             (Some(l), None, None, None) => l.clone(),
             (None, Some(a), Some(b), step) => speed_range(a, b, step.unwrap_or(1.0))?,
