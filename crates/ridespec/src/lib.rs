@@ -196,6 +196,7 @@ pub mod battery_test;
 pub mod comfort;
 pub mod conventions;
 mod cpu;
+pub mod description;
 pub mod error;
 pub mod frf;
 pub(crate) mod linalg;

@@ -14,6 +14,7 @@
 
 mod closed_sets;
 mod coherence;
+mod description;
 mod drive;
 mod frf;
 mod modal;
