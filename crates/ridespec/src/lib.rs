@@ -208,6 +208,8 @@ pub mod spectral;
 pub mod statics;
 pub mod stats;
 pub mod study;
+#[cfg(test)]
+mod testing;
 
 pub use error::{Error, Result};
 pub use linalg::{Matrix, C64};

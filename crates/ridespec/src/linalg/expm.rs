@@ -150,22 +150,7 @@ mod tests {
     use super::*;
     use crate::linalg::Matrix;
 
-    /// SplitMix64: a deterministic generator, so the tests need no extra dependency.
-    struct Rng(u64);
-    impl Rng {
-        fn next_f64(&mut self) -> f64 {
-            self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-            let mut z = self.0;
-            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-            z ^= z >> 31;
-            (z >> 11) as f64 / (1u64 << 53) as f64
-        }
-        /// Uniform on [−1, 1).
-        fn sym(&mut self) -> f64 {
-            2.0 * self.next_f64() - 1.0
-        }
-    }
+    use crate::testing::Rng;
 
     fn max_diff(a: &[f64], b: &[f64]) -> f64 {
         a.iter()
