@@ -33,13 +33,9 @@ pub fn write(
     opts: Options,
 ) -> Result<Vec<String>, UserError> {
     let other = if opts.compare {
-        let mut s = study.clone();
-        s.formulation = match study.formulation {
-            Formulation::Consistent => Formulation::PaperAsPrinted,
-            Formulation::PaperAsPrinted => Formulation::Consistent,
-        };
         Some(
-            s.run(ridespec::study::PsdSpeeds::Report, &|_| {})
+            study
+                .run_other_formulation(ridespec::study::PsdSpeeds::Report, &|_| {})
                 .map_err(|e| UserError(format!("--compare-formulations: {e}")))?,
         )
     } else {

@@ -48,6 +48,14 @@ impl std::str::FromStr for Formulation {
 impl Formulation {
     /// Every formulation, the default first.
     pub const ALL: [Formulation; 2] = [Formulation::Consistent, Formulation::PaperAsPrinted];
+
+    /// The other formulation: what a side-by-side comparison runs beside this one.
+    pub fn other(self) -> Formulation {
+        match self {
+            Formulation::Consistent => Formulation::PaperAsPrinted,
+            Formulation::PaperAsPrinted => Formulation::Consistent,
+        }
+    }
 }
 
 /// Writes [`Formulation::name`], which [`FromStr`](std::str::FromStr) reads back.

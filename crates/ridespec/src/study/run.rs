@@ -23,6 +23,25 @@ pub enum PsdSpeeds {
 }
 
 impl Study {
+    /// Runs the same study under the other formulation
+    /// ([`Formulation::other`](crate::model::Formulation::other)), for a
+    /// side-by-side comparison of what the corrections of the paper's equations change.
+    ///
+    /// # Errors
+    ///
+    /// As [`Study::run`].
+    pub fn run_other_formulation(
+        &self,
+        psd_speeds: PsdSpeeds,
+        progress: &(dyn Fn(usize) + Sync),
+    ) -> Result<StudyResult> {
+        let other = Study {
+            formulation: self.formulation.other(),
+            ..self.clone()
+        };
+        other.run(psd_speeds, progress)
+    }
+
     /// Runs the study. `progress` is called once per finished case with the number finished so
     /// far; it may be called from several threads.
     ///

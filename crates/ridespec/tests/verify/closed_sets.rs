@@ -90,3 +90,13 @@ fn a_coherence_is_a_name_or_a_number() {
     );
     assert!(road.is_err());
 }
+
+/// The comparison runs the one formulation that is not the study's.
+#[test]
+fn the_other_formulation_is_the_remaining_one() {
+    for f in Formulation::ALL {
+        let rest: Vec<Formulation> = Formulation::ALL.into_iter().filter(|&g| g != f).collect();
+        assert_eq!(rest, vec![f.other()]);
+        assert_eq!(f.other().other(), f);
+    }
+}
