@@ -92,24 +92,11 @@ macro_rules! multiversion {
     ) => {
         $(#[$meta])*
         $vis fn $name($($arg: $ty),*) $(-> $ret)? {
-            #[inline(always)]
-            fn body($($arg: $ty),*) $(-> $ret)? $body
-            #[cfg(target_arch = "x86_64")]
-            {
-                /// The body compiled for AVX2.
-                ///
-                /// # Safety
-                /// The CPU must support AVX2 and FMA.
-                #[target_feature(enable = "avx2,fma")]
-                unsafe fn wide($($arg: $ty),*) $(-> $ret)? {
-                    body($($arg),*)
-                }
-                if $crate::cpu::has_avx2_fma() {
-                    // SAFETY: the CPU reports AVX2 and FMA, all that `wide` requires.
-                    return unsafe { wide($($arg),*) };
-                }
+            $crate::cpu::multiversion! {
+                #[inline(always)]
+                fn dispatch[simd]($($arg: $ty),*) $(-> $ret)? $body
             }
-            body($($arg),*)
+            dispatch($crate::cpu::Avx2Fma::detect(), $($arg),*)
         }
     };
 }
