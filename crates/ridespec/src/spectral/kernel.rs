@@ -167,6 +167,66 @@ impl SpectralKernel {
         })
     }
 
+    /// The coefficients of cross terms: for each pair `(a, b)` of FRF rows (frequency-major,
+    /// `n_inputs` values per frequency, on `n_freqs` frequencies) the coefficients
+    /// `C_g = Σ_{(i,j,w)∈g} w·(a_i b_j* + b_i a_j*)/2`, so that `Σ_g Re(C_g·Q_g)` is the
+    /// symmetric cross form `Re(a G_uu bᴴ + b G_uu aᴴ)/2` of the layout (`G_y` itself when
+    /// `a = b`), and its frequency integral is the derivative of a mean square when `a = ∂h`,
+    /// `b = h` (times 2).
+    ///
+    /// # Errors
+    ///
+    /// [`Error::Length`] when a row does not have `n_freqs · n_inputs` values.
+    pub(crate) fn from_cross_pairs(
+        layout: &InputMatrix,
+        n_freqs: usize,
+        pairs: &[(&[crate::linalg::C64], &[crate::linalg::C64])],
+    ) -> Result<Self> {
+        let stride = layout.columns().max(1);
+        let m = layout.n_inputs;
+        let mut c = vec![0.0; pairs.len() * n_freqs * stride];
+        for (r, (&(a, b), row)) in pairs
+            .iter()
+            .zip(c.chunks_exact_mut((n_freqs * stride).max(1)))
+            .enumerate()
+        {
+            for (what, x) in [("a", a), ("b", b)] {
+                if x.len() != n_freqs * m {
+                    return Err(Error::Length {
+                        what: format!("cross pair {r} row {what}"),
+                        expected: n_freqs * m,
+                        found: x.len(),
+                    });
+                }
+            }
+            let mut col = 0;
+            for t in &layout.terms {
+                for &(i, j, w) in &t.pairs {
+                    let half = 0.5 * w;
+                    for ((slot, a), b) in row
+                        .chunks_exact_mut(stride)
+                        .zip(a.chunks_exact(m.max(1)))
+                        .zip(b.chunks_exact(m.max(1)))
+                    {
+                        let p = a[i] * b[j].conj() + b[i] * a[j].conj();
+                        slot[col] += half * p.re;
+                        if !t.real {
+                            slot[col + 1] += half * p.im;
+                        }
+                    }
+                }
+                col += t.width();
+            }
+        }
+        Ok(SpectralKernel {
+            n_freqs,
+            stride,
+            n_outputs: pairs.len(),
+            c,
+            at: (0..pairs.len()).map(|r| (r, 1.0)).collect(),
+        })
+    }
+
     /// The coefficient storage, for reuse by [`Self::from_rows_in`].
     pub(crate) fn into_buffer(self) -> Vec<f64> {
         self.c

@@ -188,6 +188,29 @@ impl RoadSweep {
     pub fn quad_weights(&self) -> &[f64] {
         &self.weights
     }
+
+    /// The inputs' layout of the quadratic form (what the road factors were built for).
+    pub fn layout(&self) -> &InputMatrix {
+        &self.layout
+    }
+
+    /// Cross mean squares of pairs of FRF rows, `[speed][pair]`:
+    /// `∫ Re(a G_uu bᴴ + b G_uu aᴴ)/2 df` over the integration band, with each row given
+    /// frequency-major on this road side's grid (`h_j(f_k)` at `k·n_inputs + j`). For `a = b`
+    /// it is the mean square of that row; for `a = ∂h/∂p`, `b = h` twice it is `∂(∫G_y df)/∂p`
+    /// at fixed road factors (docs/conventions.md#rms). One matrix product, as
+    /// [`ResponseSweep::mean_squares`].
+    ///
+    /// # Errors
+    /// [`Error::Length`] when a row does not have one value per grid frequency and input.
+    pub fn cross_mean_squares(
+        &self,
+        pairs: &[(&[crate::linalg::C64], &[crate::linalg::C64])],
+    ) -> Result<Vec<Vec<f64>>> {
+        let kernel =
+            SpectralKernel::from_cross_pairs(&self.layout, self.grid.freqs_hz().len(), pairs)?;
+        Ok(kernel.mean_squares(&self.sweep))
+    }
 }
 
 /// The response spectra of one vehicle's quantities over a speed sweep on one road:

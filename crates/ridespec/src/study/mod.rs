@@ -15,12 +15,17 @@
 //!   checks;
 //! - `run`: [`Study::run`], orchestration over [`crate::spectral::ResponseSweep`];
 //! - `index`: the compound [`VibrationIndex`] and its [`Aggregation`];
+//! - `sensitivity`: [`Study::sensitivities`], analytic derivatives of aggregated RMS and
+//!   indices with respect to every vehicle [`Parameter`];
+//! - `ranking`: [`Study::rank_stability`], how often each case keeps its rank;
 //! - `results`: [`StudyResult`], [`CaseResult`], [`ComfortRow`], [`QuantityStats`].
 
 mod definition;
 mod index;
+mod ranking;
 mod results;
 mod run;
+mod sensitivity;
 
 pub use crate::frf::GridSpec;
 pub use crate::spectral::SpeedPsds;
@@ -29,8 +34,10 @@ pub use definition::{
     DEFAULT_REPORT_SPEEDS_MPS,
 };
 pub use index::{Aggregation, VibrationIndex};
+pub use ranking::{CaseStability, RankStability, RankingOptions, SetStability};
 pub use results::{
     CaseResult, ComfortRow, QuantityStats, StudyResult, ACC_THRESHOLD_M_S2, COMFORT_COLUMNS,
     STATS_EXPOSURE_S,
 };
 pub use run::PsdSpeeds;
+pub use sensitivity::{Parameter, ParameterValue, Sensitivities};
