@@ -7,7 +7,7 @@ use ridespec::frf::Frf;
 use ridespec::model::full_car::outputs;
 use ridespec::model::{Formulation, FullCar};
 use ridespec::spectral::{trapezoid_weights, InputMatrix, InputSpectra, RoadSweep, SpectralKernel};
-use ridespec::study::{PsdSpeeds, Study};
+use ridespec::study::{PsdSpeeds, RankingOptions, Study};
 
 fn main() {
     divan::main();
@@ -148,4 +148,25 @@ fn study_scaling_cases(bencher: divan::Bencher, cases: usize) {
     let base = study.cases.clone();
     study.cases = (0..cases).map(|i| base[i % base.len()].clone()).collect();
     bencher.bench(|| study.run(PsdSpeeds::Report, &|_| {}).unwrap());
+}
+
+/// Analytic sensitivities of one case of the paper study (case 2, front right): the derivatives
+/// of the 5 index-set quantities' mean RMS and of both indices with respect to 30 parameters,
+/// 46 speeds × 2048 frequencies, with case 1 as the baseline. Compare with
+/// `whole_paper_study` (one run of 9 cases), the unit of a finite difference, which needs two
+/// runs per parameter.
+#[divan::bench(sample_count = 10)]
+fn sensitivities_one_case(bencher: divan::Bencher) {
+    let study = Study::paper();
+    bencher.bench(|| study.sensitivities(divan::black_box(1)).unwrap());
+}
+
+/// Rank stability of the paper study's 9 cases and 2 index sets: leave-one-out, 7 band
+/// edges, classes A–D and 200 Monte Carlo vehicles (the defaults), 46 speeds × 2048
+/// frequencies, on the machine's threads.
+#[divan::bench(sample_count = 3, sample_size = 1)]
+fn rank_stability_paper_200_draws(bencher: divan::Bencher) {
+    let study = Study::paper();
+    let options = RankingOptions::default();
+    bencher.bench(|| study.rank_stability(divan::black_box(&options)).unwrap());
 }

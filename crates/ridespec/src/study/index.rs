@@ -177,3 +177,63 @@ impl VibrationIndex {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use crate::study::{GridSpec, PsdSpeeds, Study};
+
+    /// The baseline-normalised index is 1 + the mean percent change against case 1 over the
+    /// set's quantities, is 1 at case 1, and is the same for every case that remains when a
+    /// case is dropped from the study (the min–max index of the remaining cases changes).
+    #[test]
+    fn baseline_index_does_not_depend_on_the_other_cases() {
+        let mut study = Study::paper();
+        study.speeds_mps = vec![5.0, 20.0, 35.0];
+        study.report_speeds_mps = vec![];
+        study.grid = GridSpec {
+            points: 256,
+            ..GridSpec::default()
+        };
+        let full = study.run(PsdSpeeds::Report, &|_| {}).unwrap();
+        let mut fewer = study.clone();
+        fewer.cases.remove(5); // case 6, the most forward battery
+        let part = fewer.run(PsdSpeeds::Report, &|_| {}).unwrap();
+        for set in ["paper", "battery-comfort"] {
+            let a = full.index_of(set).unwrap();
+            let b = part.index_of(set).unwrap();
+            assert_eq!(a.baseline_index[0], 1.0);
+            for (c, &x) in a.baseline_index.iter().enumerate() {
+                let mean_change: f64 =
+                    a.change_pct[c].iter().sum::<f64>() / a.quantities.len() as f64;
+                assert!((x - (1.0 + mean_change / 100.0)).abs() < 1e-12, "{set} {c}");
+            }
+            let kept: Vec<f64> = (0..9)
+                .filter(|&c| c != 5)
+                .map(|c| a.baseline_index[c])
+                .collect();
+            for (x, y) in kept.iter().zip(&b.baseline_index) {
+                assert!((x - y).abs() <= 1e-14 * x, "{set}: {x} vs {y}");
+            }
+            let ranks: Vec<usize> = {
+                let mut order: Vec<usize> = (0..8).collect();
+                order.sort_by(|&i, &j| kept[i].total_cmp(&kept[j]));
+                let mut r = vec![0; 8];
+                for (pos, &i) in order.iter().enumerate() {
+                    r[i] = pos + 1;
+                }
+                r
+            };
+            // No ties among these cases except mirror pairs, which share the lower rank.
+            for (c, (&got, &want)) in b.baseline_rank.iter().zip(&ranks).enumerate() {
+                assert!(got <= want, "{set} case {c}: {got} vs {want}");
+            }
+            // Case 6 holds an extreme of the paper set's quantities: without it the min–max
+            // index of the remaining cases moves.
+            let moved = (0..9)
+                .filter(|&c| c != 5)
+                .zip(&b.index)
+                .any(|(c, y)| (a.index[c] - y).abs() > 1e-6);
+            assert!(moved || set != "paper", "{set}");
+        }
+    }
+}

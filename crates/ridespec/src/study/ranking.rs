@@ -448,3 +448,172 @@ fn perturbed_vehicle(vehicle: &FullCar, seed: u64, draw: u64, spread: f64) -> Fu
     }
     car
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::study::{paper_index, Case, GridSpec};
+
+    /// Four cases of two quantities, ranked by hand. Full set, q1 over [0, 2], q2 over [1, 4]:
+    /// P = (1, 2) → 0.5 + 1/3, Q = (2, 1) → 1, R = (0, 1.5) → 1/6, S = (1.5, 4) → 1.75, so
+    /// R 1, P 2, Q 3, S 4. Without S, q2 spans [1, 2]: P → 1.5, Q → 1, R → 0.5, so Q (2) now
+    /// beats P (3): both lose their expected ranks (P 2, Q 3). Without R (q1 over [1, 2]):
+    /// P 1/3, Q 1, S 1.5 → 1, 2, 3 as expected; without P: R, Q, S → 1, 2, 3 as expected;
+    /// without Q (q1 over [0, 1.5], q2 over [1.5, 4]): P 0.867, R 0, S 2 → 2, 1, 3 as expected.
+    /// So P and Q keep their rank in 2 of 3, R and S in 3 of 3. The baseline-normalised index
+    /// never depends on the other cases: every case keeps its rank in 3 of 3.
+    #[test]
+    fn leave_one_out_flips_a_near_tie_of_the_min_max_index() {
+        let agg = vec![
+            vec![1.0, 2.0],
+            vec![2.0, 1.0],
+            vec![0.0, 1.5],
+            vec![1.5, 4.0],
+        ];
+        assert_eq!(competition_rank(&min_max_index(&agg).1), vec![2, 3, 1, 4]);
+        let kept = leave_one_out_kept(&agg, &|a| min_max_index(a).1);
+        let want = [2.0 / 3.0, 2.0 / 3.0, 1.0, 1.0];
+        for (k, w) in kept.iter().zip(want) {
+            assert!((k - w).abs() < 1e-15, "{kept:?}");
+        }
+        let reference = agg[0].clone();
+        let base = leave_one_out_kept(&agg, &|a| baseline_index(a, &reference));
+        assert_eq!(base, vec![1.0; 4]);
+    }
+
+    /// A small paper-like study: the symmetric paper car, the paper index, a concentric case,
+    /// a mirror-image pair (0.3, ±0.2) and a rear case, 3 speeds, 256 frequencies.
+    fn small_study() -> Study {
+        let mut s = Study::paper();
+        s.cases = [(0.0, 0.0), (0.3, 0.2), (0.3, -0.2), (-0.3, 0.0)]
+            .iter()
+            .map(|&(e, f)| Case {
+                name: String::new(),
+                e_m: e,
+                f_m: f,
+            })
+            .collect();
+        s.speeds_mps = vec![6.0, 15.0, 30.0];
+        s.report_speeds_mps = vec![];
+        s.grid = GridSpec {
+            points: 256,
+            ..GridSpec::default()
+        };
+        s.index_sets = vec![paper_index()];
+        s
+    }
+
+    fn options(draws: usize) -> RankingOptions {
+        RankingOptions {
+            draws,
+            seed: 7,
+            ..RankingOptions::default()
+        }
+    }
+
+    /// The same seed gives the same result twice, and on pools of 1 and 2 threads; another
+    /// seed draws other vehicles.
+    #[test]
+    fn rank_stability_is_reproducible_for_a_seed_whatever_the_pool() {
+        let study = small_study();
+        let opts = options(12);
+        let pool = |n| {
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(n)
+                .build()
+                .unwrap()
+        };
+        let one = pool(1).install(|| study.rank_stability(&opts).unwrap());
+        let two = pool(2).install(|| study.rank_stability(&opts).unwrap());
+        let again = pool(2).install(|| study.rank_stability(&opts).unwrap());
+        assert_eq!(one, two);
+        assert_eq!(two, again);
+        let a = perturbed_vehicle(&study.vehicle, 7, 3, 0.1);
+        assert_eq!(a, perturbed_vehicle(&study.vehicle, 7, 3, 0.1));
+        assert_ne!(a, perturbed_vehicle(&study.vehicle, 8, 3, 0.1));
+        assert_ne!(a, perturbed_vehicle(&study.vehicle, 7, 4, 0.1));
+        // Every factor within ±10 %, and not all the same.
+        let factors: Vec<f64> = Parameter::vehicle()
+            .iter()
+            .filter(|p| p.value(&study.vehicle) != 0.0)
+            .map(|p| p.value(&a) / p.value(&study.vehicle))
+            .collect();
+        assert!(factors.iter().all(|f| (0.9..=1.1).contains(f)));
+        assert!(factors.iter().any(|&f| (f - factors[0]).abs() > 1e-3));
+    }
+
+    /// On the symmetric car the mirror-image pair (0.3, ±0.2) ties exactly and shares a rank.
+    /// A random vehicle is asymmetric, which breaks the tie: in each draw at most one of the
+    /// pair keeps the shared rank, so their kept fractions sum to at most 1 and at least one of
+    /// them is not stable. A road class only scales the ISO 8608 class-A PSD (by 4, 16, 64), so
+    /// every aggregated RMS scales by its square root and every rank is kept; the band edge
+    /// keeps the car and road symmetric, so the pair stays tied.
+    #[test]
+    fn a_mirror_pair_flips_under_random_vehicles_and_classes_keep_every_rank() {
+        let study = small_study();
+        let result = study.rank_stability(&options(20)).unwrap();
+        let set = &result.sets[0];
+        for index in [&set.min_max, &set.baseline] {
+            assert_eq!(index[1].rank, index[2].rank, "{index:?}");
+            assert!(index[1].vehicle + index[2].vehicle <= 1.0, "{index:?}");
+            assert!(!index[1].stable || !index[2].stable);
+            for c in index {
+                assert_eq!(c.road_class, 1.0, "{index:?}");
+            }
+            assert_eq!(index[1].band_edge, 1.0);
+            assert_eq!(index[2].band_edge, 1.0);
+        }
+        // The baseline index does not depend on the other cases.
+        assert!(set.baseline.iter().all(|c| c.leave_one_out == 1.0));
+
+        // The invariance itself: class B's aggregated RMS is twice class A's.
+        let grid = study.grid.build().unwrap();
+        let names = study.index_quantity_names();
+        let frfs = study.vehicle_frfs(&study.vehicle, &grid, &names).unwrap();
+        let at = |class| {
+            let road = RoadSpectrum {
+                right: TrackPsd::iso8608(class, ClassBound::Mean),
+                left: TrackPsd::iso8608(class, ClassBound::Mean),
+                ..study.road.clone()
+            };
+            let sweep = study.road_sweep(&study.vehicle, &road, &grid).unwrap();
+            study.aggregates(&frfs, &sweep).unwrap()
+        };
+        let (a, b) = (at(IsoClass::A), at(IsoClass::B));
+        for (ra, rb) in a.iter().flatten().zip(b.iter().flatten()) {
+            assert!((rb / ra - 2.0).abs() < 1e-12, "{rb} / {ra}");
+        }
+    }
+
+    /// Options out of range are refused with their key.
+    #[test]
+    fn bad_options_are_refused() {
+        let study = small_study();
+        let bad = |o: RankingOptions, key: &str| match study.rank_stability(&o) {
+            Err(Error::InvalidParameter { key: k, .. }) => assert!(k.starts_with(key), "{k}"),
+            other => panic!("{other:?}"),
+        };
+        let base = options(0);
+        bad(
+            RankingOptions {
+                band_lower_edges_cpm: vec![0.01, 5.0],
+                ..base.clone()
+            },
+            "ranking.band_lower_edges_cpm[1]",
+        );
+        bad(
+            RankingOptions {
+                spread: 1.5,
+                ..base.clone()
+            },
+            "ranking.spread",
+        );
+        bad(
+            RankingOptions {
+                stable_fraction: f64::NAN,
+                ..base
+            },
+            "ranking.stable_fraction",
+        );
+    }
+}
