@@ -47,7 +47,7 @@ pub struct VibrationIndex {
     pub rank: Vec<usize>,
     /// `[case][quantity]` change of the aggregated RMS against case 1, percent.
     pub change_pct: Vec<Vec<f64>>,
-    /// `[case]` the baseline-normalised index `(1/n_q) Σ_q A_q(case) / A_q(case 1)` (SPEC §11;
+    /// `[case]` the baseline-normalised index `(1/n_q) Σ_q A_q(case) / A_q(case 1)` (issue 12;
     /// a quantity whose case-1 value is 0 adds 0). It does not depend on which other cases are
     /// in the set; case 1 has 1.
     pub baseline_index: Vec<f64>,

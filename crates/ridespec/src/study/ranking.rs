@@ -1,5 +1,5 @@
 //! Rank stability: how often each case of a study keeps its rank when the case set, the road or
-//! the vehicle change a little (SPEC §11, issue 12 part 5).
+//! the vehicle change a little (issue 12).
 //!
 //! For each index set, under the study's [`Aggregation`], both the paper's min–max index and
 //! the baseline-normalised index are ranked (competition ranking, as [`VibrationIndex`](super::VibrationIndex)) and
@@ -200,12 +200,11 @@ impl Study {
 
         let vehicle_ranks: Vec<Ranks> = (0..options.draws)
             .into_par_iter()
-            .map(|d| {
+            .map_init(Workspace::new, |ws, d| {
                 let car = perturbed_vehicle(&self.vehicle, options.seed, d as u64, options.spread);
-                let run = || -> Result<Ranks> {
-                    let frfs = self.vehicle_frfs(&car, &grid, &names)?;
+                let mut run = || -> Result<Ranks> {
                     let sweep = self.road_sweep(&car, &self.road, &grid)?;
-                    Ok(self.ranks(&self.aggregates(&frfs, &sweep)?, &names))
+                    Ok(self.ranks(&self.vehicle_aggregates(&car, &sweep, &names, ws)?, &names))
                 };
                 run().map_err(|e| super::definition::prefix(&format!("ranking.draw[{d}]"), e))
             })
@@ -298,6 +297,40 @@ impl Study {
         )
     }
 
+    /// The model of `vehicle` with its battery at case `i`'s position and the quantities
+    /// `names` (in that order) of that case.
+    fn case_model(
+        &self,
+        vehicle: &FullCar,
+        i: usize,
+        names: &[String],
+    ) -> Result<(crate::model::LinearModel, Vec<OutputRow>)> {
+        let case = &self.cases[i];
+        let car = vehicle.with_battery_at(case.e_m, case.f_m);
+        let model = car.linear_model(self.formulation)?;
+        let static_q = static_equilibrium(&model)?;
+        if let Some(c) = (0..4).find(|&c| car.tyre_stiffness_n_per_m[c] * static_q[3 + c] >= 0.0) {
+            return Err(Error::invalid(
+                format!("cases[{i}]"),
+                format!(
+                    "the static load on tyre {} is not positive: the wheel lifts off",
+                    c + 1
+                ),
+            ));
+        }
+        let all = self.quantities(&car, &static_q)?;
+        let rows = names
+            .iter()
+            .map(|n| {
+                all.iter()
+                    .find(|q| &q.name == n)
+                    .cloned()
+                    .ok_or_else(|| Error::invalid("index.sets", format!("unknown quantity `{n}`")))
+            })
+            .collect::<Result<Vec<_>>>()?;
+        Ok((model, rows))
+    }
+
     /// Per case the quantities `names` (in that order) and the FRF of `vehicle` with its
     /// battery at the case's position.
     fn vehicle_frfs(
@@ -308,34 +341,35 @@ impl Study {
     ) -> Result<VehicleFrfs> {
         let mut quantities = Vec::with_capacity(self.cases.len());
         let mut frfs = Vec::with_capacity(self.cases.len());
-        for (i, case) in self.cases.iter().enumerate() {
-            let car = vehicle.with_battery_at(case.e_m, case.f_m);
-            let model = car.linear_model(self.formulation)?;
-            let static_q = static_equilibrium(&model)?;
-            if let Some(c) =
-                (0..4).find(|&c| car.tyre_stiffness_n_per_m[c] * static_q[3 + c] >= 0.0)
-            {
-                return Err(Error::invalid(
-                    format!("cases[{i}]"),
-                    format!(
-                        "the static load on tyre {} is not positive: the wheel lifts off",
-                        c + 1
-                    ),
-                ));
-            }
-            let all = self.quantities(&car, &static_q)?;
-            let rows = names
-                .iter()
-                .map(|n| {
-                    all.iter().find(|q| &q.name == n).cloned().ok_or_else(|| {
-                        Error::invalid("index.sets", format!("unknown quantity `{n}`"))
-                    })
-                })
-                .collect::<Result<Vec<_>>>()?;
+        for i in 0..self.cases.len() {
+            let (model, rows) = self.case_model(vehicle, i, names)?;
             quantities.push(rows);
             frfs.push(Frf::compute(&model, grid)?);
         }
         Ok(VehicleFrfs { quantities, frfs })
+    }
+
+    /// The aggregated RMS `[case][quantity]` of `vehicle` on a road side, one case at a time
+    /// in the workspace `ws` (nothing kept).
+    fn vehicle_aggregates(
+        &self,
+        vehicle: &FullCar,
+        road: &RoadSweep,
+        names: &[String],
+        ws: &mut Workspace,
+    ) -> Result<Vec<Vec<f64>>> {
+        let weights = self.speed_weights.as_deref();
+        (0..self.cases.len())
+            .map(|i| {
+                let (model, rows) = self.case_model(vehicle, i, names)?;
+                let sweep = ResponseSweep::new_in(road, &model, &rows, &[], ws)?;
+                let rms = sweep.rms();
+                sweep.recycle(ws);
+                Ok((0..rows.len())
+                    .map(|q| aggregate(&rms, q, self.aggregation, weights))
+                    .collect())
+            })
+            .collect()
     }
 
     /// The aggregated RMS `[case][quantity]` of the vehicle's FRFs on a road side.

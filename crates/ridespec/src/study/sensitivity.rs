@@ -1,5 +1,5 @@
 //! Analytic sensitivities of a study's aggregated RMS values and baseline-normalised indices to
-//! every vehicle parameter (docs/conventions.md#sensitivities, SPEC §11).
+//! every vehicle parameter (issue 12; the formulas are stated here).
 //!
 //! With `D(ω) = K + jωC − ω²M` and `H = D⁻¹F`, `F = F_k + jωF_c`,
 //!
@@ -774,36 +774,49 @@ impl Study {
         let d_h: Vec<Vec<C64>> = derivs
             .par_iter()
             .map(|d| {
+                // ∂D and ∂F are sparse: visit their nonzero entries only, and only the rows of
+                // Z = ∂F − ∂D·H that can be nonzero.
+                let dd_nz: Vec<(usize, usize, f64, f64, f64)> = (0..N * N)
+                    .filter(|&e| d.dk[e] != 0.0 || d.dc[e] != 0.0 || d.dm[e] != 0.0)
+                    .map(|e| (e / N, e % N, d.dk[e], d.dc[e], d.dm[e]))
+                    .collect();
+                let df_nz: Vec<(usize, f64, f64)> = (0..N * M)
+                    .filter(|&e| d.dfk[e] != 0.0 || d.dfc[e] != 0.0)
+                    .map(|e| (e, d.dfk[e], d.dfc[e]))
+                    .collect();
+                let mut rows: Vec<usize> = dd_nz
+                    .iter()
+                    .map(|e| e.0)
+                    .chain(df_nz.iter().map(|e| e.0 / M))
+                    .collect();
+                rows.sort_unstable();
+                rows.dedup();
                 let mut out = vec![C64::new(0.0, 0.0); nf * N * M];
                 let mut z = [C64::new(0.0, 0.0); N * M];
                 for k in 0..nf {
                     let w = 2.0 * PI * freqs[k];
                     let hk = &h[k * N * M..(k + 1) * N * M];
-                    for i in 0..N {
+                    z.fill(C64::new(0.0, 0.0));
+                    for &(e, fk, fc) in &df_nz {
+                        z[e] = C64::new(fk, w * fc);
+                    }
+                    for &(i, l, dk, dc, dm) in &dd_nz {
+                        let dd = C64::new(dk - w * w * dm, w * dc);
                         for j in 0..M {
-                            let mut acc = C64::new(d.dfk[i * M + j], w * d.dfc[i * M + j]);
-                            for l in 0..N {
-                                let dd = C64::new(
-                                    d.dk[i * N + l] - w * w * d.dm[i * N + l],
-                                    w * d.dc[i * N + l],
-                                );
-                                if dd.re != 0.0 || dd.im != 0.0 {
-                                    acc -= dd * hk[l * M + j];
-                                }
-                            }
-                            z[i * M + j] = acc;
+                            z[i * M + j] -= dd * hk[l * M + j];
                         }
                     }
                     let di = &dinv[k * N * N..(k + 1) * N * N];
                     let o = &mut out[k * N * M..(k + 1) * N * M];
                     for i in 0..N {
-                        for j in 0..M {
-                            let mut acc = C64::new(0.0, 0.0);
-                            for l in 0..N {
-                                acc += di[i * N + l] * z[l * M + j];
+                        let mut acc = [C64::new(0.0, 0.0); M];
+                        for &l in &rows {
+                            let a = di[i * N + l];
+                            for j in 0..M {
+                                acc[j] += a * z[l * M + j];
                             }
-                            o[i * M + j] = acc;
                         }
+                        o[i * M..(i + 1) * M].copy_from_slice(&acc);
                     }
                 }
                 out
@@ -832,6 +845,18 @@ impl Study {
                         .zip(&d_static)
                         .map(|(&p, ds)| row_derivative(row, car, &static_q, ds, p))
                         .collect::<Result<_>>()?;
+                    // The DoFs a row touches, and the parameters that move its coefficients.
+                    let touches = |r: &OutputRow| -> Vec<usize> {
+                        (0..N)
+                            .filter(|&i| r.dq[i] != 0.0 || r.dv[i] != 0.0 || r.da[i] != 0.0)
+                            .collect()
+                    };
+                    let used = touches(row);
+                    let d_used: Vec<Vec<usize>> = drows.iter().map(touches).collect();
+                    let d_direct: Vec<bool> = drows
+                        .iter()
+                        .map(|r| r.du.iter().chain(&r.du_dot).any(|&x| x != 0.0))
+                        .collect();
                     let mut y = vec![C64::new(0.0, 0.0); nf * M];
                     let mut dys = vec![vec![C64::new(0.0, 0.0); nf * M]; np];
                     for k in 0..nf {
@@ -841,21 +866,31 @@ impl Study {
                         let yk = &mut y[k * M..(k + 1) * M];
                         for j in 0..M {
                             let mut acc = dd[j];
-                            for i in 0..N {
+                            for &i in &used {
                                 acc += r[i] * hk[i * M + j];
                             }
                             yk[j] = acc;
                         }
                         for p in 0..np {
-                            let (dr, ddd) = row_at(&drows[p], w);
                             let dh = &d_h[p][k * N * M..(k + 1) * N * M];
-                            for j in 0..M {
-                                let mut acc = ddd[j];
-                                for i in 0..N {
-                                    acc += r[i] * dh[i * M + j] + dr[i] * hk[i * M + j];
+                            let mut acc = [C64::new(0.0, 0.0); M];
+                            for &i in &used {
+                                for j in 0..M {
+                                    acc[j] += r[i] * dh[i * M + j];
                                 }
-                                dys[p][k * M + j] = acc;
                             }
+                            if !d_used[p].is_empty() || d_direct[p] {
+                                let (dr, ddd) = row_at(&drows[p], w);
+                                for j in 0..M {
+                                    acc[j] += ddd[j];
+                                }
+                                for &i in &d_used[p] {
+                                    for j in 0..M {
+                                        acc[j] += dr[i] * hk[i * M + j];
+                                    }
+                                }
+                            }
+                            dys[p][k * M..(k + 1) * M].copy_from_slice(&acc);
                         }
                     }
                     let lag_rows: Vec<Vec<C64>> = lagged
@@ -1000,11 +1035,31 @@ mod tests {
     /// Analytic derivatives of every quantity's aggregated RMS and of every baseline-normalised
     /// index equal central finite differences of the whole pipeline (the study rebuilt with the
     /// parameter at p(1 ± h), [`Study::run`], aggregated), for every parameter and the three
-    /// aggregations, to 1e-6 relative (of the derivative, or of `RMS/|p|` for a derivative
-    /// that is nearly zero).
+    /// aggregations, to 1e-6 relative (of the derivative, or of `10⁻³·RMS/|p|`, an elasticity
+    /// of 10⁻³, for a derivative that is nearly zero). The worst error is printed.
     #[test]
     fn analytic_sensitivities_match_finite_differences_of_the_pipeline() {
-        let study = small_study();
+        check_against_finite_differences(&small_study(), &Parameter::all());
+    }
+
+    /// The same for the paper-as-printed formulation (its mass matrix, pitch load and input
+    /// matrix differ) and the parameters whose derivatives depend on the formulation.
+    #[test]
+    fn paper_as_printed_sensitivities_match_finite_differences() {
+        let mut study = small_study();
+        study.formulation = Formulation::PaperAsPrinted;
+        let params = [
+            Parameter::BatteryMass,
+            Parameter::E,
+            Parameter::F,
+            Parameter::A,
+            Parameter::B,
+            Parameter::TyreDamping(Corner::RearLeft),
+        ];
+        check_against_finite_differences(&study, &params);
+    }
+
+    fn check_against_finite_differences(study: &Study, params: &[Parameter]) {
         let w = study.speed_weights.clone().unwrap();
         let aggs = [
             Aggregation::Mean,
@@ -1039,7 +1094,8 @@ mod tests {
                 / set.quantities.len() as f64
         };
         let mut worst = (0.0_f64, String::new());
-        for (pi, p) in Parameter::all().into_iter().enumerate() {
+        for &p in params {
+            let pi = Parameter::all().iter().position(|&x| x == p).unwrap();
             let run_at = |scale: f64| {
                 let mut s = study.clone();
                 let car = s.vehicle.with_battery_at(s.cases[1].e_m, s.cases[1].f_m);
