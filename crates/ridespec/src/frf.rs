@@ -251,8 +251,30 @@ impl Frf {
         self.h
     }
 
+    /// An FRF from values in this type's own layout (`Re H[i][j](f_k)` at
+    /// `(i·n_inputs + j)·n_freqs + k`, then every `Im H` at the same place in the second half):
+    /// the map engine's rank-one updates of a base FRF.
+    ///
+    /// # Panics
+    ///
+    /// When `h` does not hold `2·n_dofs·n_inputs·freqs_hz.len()` values.
+    pub(crate) fn from_parts(
+        freqs_hz: Vec<f64>,
+        n_dofs: usize,
+        n_inputs: usize,
+        h: Vec<f64>,
+    ) -> Self {
+        assert_eq!(h.len(), 2 * n_dofs * n_inputs * freqs_hz.len());
+        Frf {
+            freqs_hz,
+            n_dofs,
+            n_inputs,
+            h,
+        }
+    }
+
     /// `Re H` and `Im H`, each `[entry][k]`.
-    fn parts(&self) -> (&[f64], &[f64]) {
+    pub(crate) fn parts(&self) -> (&[f64], &[f64]) {
         self.h.split_at(self.h.len() / 2)
     }
 

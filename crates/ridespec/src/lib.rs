@@ -46,6 +46,7 @@
 //!                     spectral                          simulator, drives, time statistics
 //!   5    modal        model, sim (the state matrix)     modes, characteristic polynomial
 //!   6    study        the modules above                 cases × speeds, vibration index
+//!   7    map          study, spectral, statics, frf     battery-position maps, optima
 //! ```
 //!
 //! Dense linear algebra (`linalg`, the only user of faer) and the SIMD dispatch (`cpu`) are
@@ -200,6 +201,7 @@ pub mod description;
 pub mod error;
 pub mod frf;
 pub(crate) mod linalg;
+pub mod map;
 pub mod modal;
 pub mod model;
 pub mod road;

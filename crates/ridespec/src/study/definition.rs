@@ -341,7 +341,7 @@ impl Study {
     /// The seat-surface comfort quantities of ISO 2631-1, unweighted: the seat point's
     /// vertical acceleration, roll and pitch angular acceleration, in
     /// [`COMFORT_COLUMNS`](super::COMFORT_COLUMNS) order.
-    pub(super) fn comfort_rows(&self) -> Result<Vec<OutputRow>> {
+    pub(crate) fn comfort_rows(&self) -> Result<Vec<OutputRow>> {
         let seat_acc = outputs::body_point_motion(&self.seat_point()).swap_remove(2);
         let rates = outputs::body_rates();
         let find = |name: &str| {
@@ -360,7 +360,7 @@ impl Study {
 
     /// `|W(f)|²` of the comfort weightings (Wk vertical, We roll and pitch) on the grid, once
     /// per study: the PSD of a weighted quantity is `|W|²` times the unweighted one's.
-    pub(super) fn comfort_factors(&self, freqs: &[f64]) -> Result<Vec<Vec<f64>>> {
+    pub(crate) fn comfort_factors(&self, freqs: &[f64]) -> Result<Vec<Vec<f64>>> {
         [Axis::Z, Axis::Roll, Axis::Pitch]
             .iter()
             .map(|&axis| {

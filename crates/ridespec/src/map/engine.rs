@@ -1,0 +1,560 @@
+//! The map engine: a study evaluated at every battery position of a grid.
+
+use super::grid::{Footprint, MapGrid};
+use super::optimum::{self, Optimum};
+use super::rank_one::{RankOneBase, RankOneScratch};
+use super::weights::{over_speeds, RoadMix};
+use crate::error::{Error, Result};
+use crate::frf::FrequencyGrid;
+use crate::model::full_car::outputs;
+use crate::model::{FullCar, OutputRow, Unit};
+use crate::spectral::{ResponseSweep, RoadSweep, WeightedQuantity, Workspace};
+use crate::statics::static_equilibrium;
+use crate::study::{ComfortRow, Study};
+use rayon::prelude::*;
+use std::sync::Mutex;
+use std::time::Instant;
+
+/// What to map besides the study: the positions, the roads and the quantities.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MapSpec {
+    /// The grid of battery positions.
+    pub grid: MapGrid,
+    /// Cells outside this polygon are not evaluated (`None`: every cell is).
+    pub footprint: Option<Footprint>,
+    /// Roads with occurrence weights (`None`: the study's road alone).
+    pub roads: Option<RoadMix>,
+    /// The quantities, by the names of `rms.csv` (`None`: the quantities of the study's index
+    /// sets). They are reported in the catalogue order of [`outputs::catalogue`].
+    pub quantities: Option<Vec<String>>,
+    /// Whether to compute the ISO 2631-1 seat comfort total value.
+    pub comfort: bool,
+}
+
+impl MapSpec {
+    /// The grid with every cell, the study's road, the index sets' quantities and the comfort
+    /// value.
+    pub fn new(grid: MapGrid) -> Self {
+        MapSpec {
+            grid,
+            footprint: None,
+            roads: None,
+            quantities: None,
+            comfort: true,
+        }
+    }
+}
+
+/// One battery position of a map.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MapRow {
+    /// The grid cell `(i_e, i_f)`, or `None` for a position off the grid
+    /// ([`MapEngine::evaluate`]).
+    pub cell: Option<(usize, usize)>,
+    /// Battery longitudinal offset e, m.
+    pub e_m: f64,
+    /// Battery lateral offset f, m.
+    pub f_m: f64,
+    /// Aggregated RMS of each quantity ([`MapEngine::quantities`] order), in its SI unit.
+    pub rms: Vec<f64>,
+    /// Aggregated mean square of each quantity, in its unit squared.
+    pub mean_square: Vec<f64>,
+    /// The baseline-normalised index of each index set ([`MapEngine::index_sets`] order):
+    /// `Σ_q RMS_q / RMS_q(baseline) / n_q`, the baseline being the study's first case.
+    pub index: Vec<f64>,
+    /// The aggregated ISO 2631-1 seat comfort vibration total value, m/s² (`None` when the spec
+    /// leaves comfort out).
+    pub comfort_total_m_s2: Option<f64>,
+}
+
+/// Wall-clock times of a map run, s.
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
+pub struct MapTimings {
+    /// Building the engine: the battery-free FRF, the road factors, the baseline.
+    pub setup_s: f64,
+    /// Evaluating every position.
+    pub positions_s: f64,
+    /// The continuous optima.
+    pub optimum_s: f64,
+}
+
+/// What a map run returns beside its rows.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MapSummary {
+    /// Positions evaluated (cells inside the footprint).
+    pub positions: usize,
+    /// Cells masked by the footprint.
+    pub masked: usize,
+    /// The optimum of each index set.
+    pub optima: Vec<Optimum>,
+    /// The timings.
+    pub timings: MapTimings,
+}
+
+/// Per-worker buffers.
+#[derive(Debug, Default)]
+struct Worker {
+    ws: Workspace,
+    scratch: RankOneScratch,
+    frf: Vec<f64>,
+}
+
+/// A study evaluated over the battery positions of a map (SPEC §11).
+///
+/// Built once per map from a [`Study`] (vehicle, road, speeds, frequency grid, integration band,
+/// aggregation and speed weights, body points, index sets) and a [`MapSpec`]. The work that does
+/// not depend on the battery position is done here once: the FRF `H₀` of the car without the
+/// battery's mass and the body columns of `G = D₀⁻¹`, the road factors of every speed and road,
+/// the comfort weightings. Each position then costs a Sherman–Morrison update of `H₀` (the
+/// battery is the rank-one mass change `Mb·v·vᵀ`, v = (1, f, −e)), its static equilibrium and
+/// position-dependent rows (the battery point, the tyre load ratios), and the response-spectra
+/// kernel of [`crate::spectral`].
+///
+/// Aggregation: each quantity's RMS over the speeds by the study's [`Study::aggregation`]
+/// (with [`Study::speed_weights`] for the weighted mean), on each road, then the
+/// occurrence-weighted mean over the roads of the mix. The mean square is aggregated the same
+/// way (its own mean, max or weighted mean over speeds). The comfort total value is computed per
+/// speed from the three weighted seat RMS values and aggregated like an RMS.
+#[derive(Debug)]
+pub struct MapEngine<'s> {
+    study: &'s Study,
+    spec: MapSpec,
+    grid: FrequencyGrid,
+    base: RankOneBase,
+    roads: Vec<RoadSweep>,
+    fractions: Vec<f64>,
+    comfort: Vec<WeightedQuantity>,
+    names: Vec<String>,
+    units: Vec<Unit>,
+    sets: Vec<(String, Vec<usize>)>,
+    baseline_rms: Vec<f64>,
+    cells: Vec<(usize, usize, f64, f64)>,
+    masked: usize,
+    pool: Mutex<Vec<Worker>>,
+    setup_s: f64,
+}
+
+/// Positions per parallel task.
+const BLOCK: usize = 8;
+
+/// Tasks per wave: results are handed to the sink a wave at a time, in order.
+const WAVE_BLOCKS: usize = 64;
+
+impl<'s> MapEngine<'s> {
+    /// The engine for `study` over `spec`.
+    ///
+    /// # Errors
+    ///
+    /// Those of [`Study::validate`]; [`Error::InvalidParameter`] naming `formulation` for
+    /// `paper-as-printed` (its printed mass matrix, without the heave couplings, makes the
+    /// battery a rank-two change the engine does not update), `map.quantities[i]` for an unknown quantity,
+    /// `map.footprint_m` when no cell is inside the footprint, `index.sets[i]` when a quantity
+    /// of an index set has a zero aggregated RMS at the baseline (the study's first case), and
+    /// the baseline's own errors; [`Error::Singular`] for a singular dynamic stiffness.
+    pub fn new(study: &'s Study, spec: &MapSpec) -> Result<Self> {
+        let t0 = Instant::now();
+        study.validate()?;
+        let grid = study.grid.build()?;
+        let car = &study.vehicle;
+        let model = car.linear_model(study.formulation)?;
+        let static_q = static_equilibrium(&model)?;
+        let catalogue = outputs::catalogue(car, &static_q, &study.points);
+        let wanted: Vec<String> = match &spec.quantities {
+            Some(names) => {
+                for (i, n) in names.iter().enumerate() {
+                    if !catalogue.iter().any(|q| &q.name == n) {
+                        let known: Vec<&str> = catalogue.iter().map(|q| q.name.as_str()).collect();
+                        return Err(Error::invalid(
+                            format!("map.quantities[{i}]"),
+                            format!("unknown quantity `{n}`; known: {}", known.join(", ")),
+                        ));
+                    }
+                }
+                names.clone()
+            }
+            None => Vec::new(),
+        };
+        let mut wanted: Vec<&str> = wanted.iter().map(String::as_str).collect();
+        for set in &study.index_sets {
+            wanted.extend(set.quantities.iter().map(String::as_str));
+        }
+        let rows: Vec<&OutputRow> = catalogue
+            .iter()
+            .filter(|q| wanted.contains(&q.name.as_str()))
+            .collect();
+        let names: Vec<String> = rows.iter().map(|q| q.name.clone()).collect();
+        let units: Vec<Unit> = rows.iter().map(|q| q.unit).collect();
+        let comfort_rows = if spec.comfort {
+            study.comfort_rows()?
+        } else {
+            Vec::new()
+        };
+        let comfort: Vec<WeightedQuantity> = if spec.comfort {
+            comfort_rows
+                .iter()
+                .cloned()
+                .zip(study.comfort_factors(grid.freqs_hz())?)
+                .map(|(quantity, gain_sq)| WeightedQuantity { quantity, gain_sq })
+                .collect()
+        } else {
+            Vec::new()
+        };
+        // The DoFs any row reads: the battery's rows read the body, which is always updated.
+        let used: Vec<usize> = rows
+            .iter()
+            .copied()
+            .chain(comfort_rows.iter())
+            .flat_map(|r| {
+                (0..r.dq.len()).filter(|&i| r.dq[i] != 0.0 || r.dv[i] != 0.0 || r.da[i] != 0.0)
+            })
+            .collect();
+        let base = RankOneBase::new(car, study.formulation, &grid, &used)?;
+        let mix = match &spec.roads {
+            Some(m) => m.clone(),
+            None => RoadMix::single("study", study.road.clone()),
+        };
+        let roads = mix
+            .roads()
+            .iter()
+            .map(|r| {
+                RoadSweep::new(
+                    &model.inputs,
+                    study.formulation,
+                    &r.road,
+                    &grid,
+                    &study.speeds_mps,
+                    study.integration_band_hz,
+                )
+            })
+            .collect::<Result<Vec<_>>>()?;
+        let sets: Vec<(String, Vec<usize>)> = study
+            .index_sets
+            .iter()
+            .map(|s| {
+                let cols = s
+                    .quantities
+                    .iter()
+                    .filter_map(|q| names.iter().position(|n| n == q))
+                    .collect();
+                (s.name.clone(), cols)
+            })
+            .collect();
+        let footprint = spec.footprint.as_ref();
+        let (es, fs) = (spec.grid.e.values(), spec.grid.f.values());
+        let mut cells = Vec::new();
+        for (ie, &e) in es.iter().enumerate() {
+            for (jf, &f) in fs.iter().enumerate() {
+                if footprint.is_none_or(|p| p.contains(e, f)) {
+                    cells.push((ie, jf, e, f));
+                }
+            }
+        }
+        let masked = spec.grid.len() - cells.len();
+        if cells.is_empty() {
+            return Err(Error::invalid(
+                "map.footprint_m",
+                "no cell of the grid is inside the footprint",
+            ));
+        }
+        let mut engine = MapEngine {
+            study,
+            spec: spec.clone(),
+            grid,
+            base,
+            roads,
+            fractions: mix.fractions(),
+            comfort,
+            names,
+            units,
+            sets,
+            baseline_rms: Vec::new(),
+            cells,
+            masked,
+            pool: Mutex::new(Vec::new()),
+            setup_s: 0.0,
+        };
+        let first = &study.cases[0];
+        let mut w = Worker::default();
+        let (rms, _, _) = engine.aggregates(first.e_m, first.f_m, &mut w)?;
+        engine.give_back(w);
+        for (i, (set, cols)) in engine.sets.iter().enumerate() {
+            if let Some(&q) = cols.iter().find(|&&q| rms[q].is_nan() || rms[q] <= 0.0) {
+                return Err(Error::invalid(
+                    format!("index.sets[{i}]"),
+                    format!(
+                        "`{}` of index set `{set}` has zero aggregated RMS at the baseline (the \
+                         first case, e = {} m, f = {} m): the baseline-normalised index is undefined",
+                        engine.names[q], first.e_m, first.f_m
+                    ),
+                ));
+            }
+        }
+        engine.baseline_rms = rms;
+        engine.setup_s = t0.elapsed().as_secs_f64();
+        Ok(engine)
+    }
+
+    /// The quantities' names, as in `rms.csv` (`heave_m`, …): the order of [`MapRow::rms`].
+    pub fn quantities(&self) -> &[String] {
+        &self.names
+    }
+
+    /// The quantities' SI units.
+    pub fn units(&self) -> &[Unit] {
+        &self.units
+    }
+
+    /// The index sets' names: the order of [`MapRow::index`].
+    pub fn index_sets(&self) -> Vec<&str> {
+        self.sets.iter().map(|(n, _)| n.as_str()).collect()
+    }
+
+    /// The aggregated RMS of each quantity at the baseline (the study's first case).
+    pub fn baseline_rms(&self) -> &[f64] {
+        &self.baseline_rms
+    }
+
+    /// The spec the engine was built with.
+    pub fn spec(&self) -> &MapSpec {
+        &self.spec
+    }
+
+    /// The study.
+    pub fn study(&self) -> &Study {
+        self.study
+    }
+
+    /// The positions evaluated, `(e, f)` in row order (e-major, cells outside the footprint
+    /// left out).
+    pub fn positions(&self) -> impl Iterator<Item = (f64, f64)> + '_ {
+        self.cells.iter().map(|&(_, _, e, f)| (e, f))
+    }
+
+    /// Number of positions evaluated.
+    pub fn n_positions(&self) -> usize {
+        self.cells.len()
+    }
+
+    /// Number of cells masked by the footprint.
+    pub fn n_masked(&self) -> usize {
+        self.masked
+    }
+
+    /// The domain of the continuous optimum: the footprint, else the grid's rectangle.
+    pub fn domain(&self) -> Footprint {
+        self.spec
+            .footprint
+            .clone()
+            .unwrap_or_else(|| self.spec.grid.rectangle())
+    }
+
+    /// The row of one battery position (anywhere, on the grid or not; the footprint is not
+    /// checked).
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`] (`map.position`) for a coordinate that is not finite or a
+    /// position at which a tyre's static load is not positive; the vehicle's errors;
+    /// [`Error::Singular`] for a singular dynamic stiffness.
+    pub fn evaluate(&self, e_m: f64, f_m: f64) -> Result<MapRow> {
+        let mut w = self.take_worker();
+        let row = self.row(None, e_m, f_m, &mut w);
+        self.give_back(w);
+        row
+    }
+
+    /// Evaluates every position, handing each row to `sink` in row order (e-major), a block at
+    /// a time; `progress(done, total)` is called on the caller's thread after each block of
+    /// rows. Then the continuous optimum of each index set ([`MapEngine::optimum`]).
+    ///
+    /// Positions are evaluated in parallel; the rows kept at any time are one wave's (a few
+    /// hundred), whatever the number of positions.
+    ///
+    /// # Errors
+    ///
+    /// The first error of a position ([`MapEngine::evaluate`]), of `sink`, or of an optimum.
+    pub fn run(
+        &self,
+        mut sink: impl FnMut(&MapRow) -> Result<()>,
+        mut progress: impl FnMut(usize, usize),
+    ) -> Result<MapSummary> {
+        let t0 = Instant::now();
+        let total = self.cells.len();
+        let nsets = self.sets.len();
+        // Per index set: (value, e, f) of the best cell so far (the first in row order wins).
+        let mut best: Vec<Option<(f64, f64, f64)>> = vec![None; nsets];
+        let wave = BLOCK * WAVE_BLOCKS;
+        let mut done = 0;
+        for chunk in self.cells.chunks(wave) {
+            let blocks: Vec<Vec<MapRow>> = chunk
+                .par_chunks(BLOCK)
+                .map(|block| {
+                    let mut w = self.take_worker();
+                    let rows = block
+                        .iter()
+                        .map(|&(ie, jf, e, f)| self.row(Some((ie, jf)), e, f, &mut w))
+                        .collect::<Result<Vec<_>>>();
+                    self.give_back(w);
+                    rows
+                })
+                .collect::<Result<_>>()?;
+            for row in blocks.iter().flatten() {
+                for (s, b) in best.iter_mut().enumerate() {
+                    let x = row.index[s];
+                    if b.is_none_or(|(v, _, _)| x < v) {
+                        *b = Some((x, row.e_m, row.f_m));
+                    }
+                }
+                sink(row)?;
+            }
+            done += chunk.len();
+            progress(done, total);
+        }
+        let positions_s = t0.elapsed().as_secs_f64();
+        let t1 = Instant::now();
+        let optima = best
+            .iter()
+            .enumerate()
+            .map(|(s, b)| {
+                let (v, e, f) = b.unwrap_or((f64::NAN, 0.0, 0.0));
+                self.optimum(s, (e, f), v)
+            })
+            .collect::<Result<Vec<_>>>()?;
+        Ok(MapSummary {
+            positions: total,
+            masked: self.masked,
+            optima,
+            timings: MapTimings {
+                setup_s: self.setup_s,
+                positions_s,
+                optimum_s: t1.elapsed().as_secs_f64(),
+            },
+        })
+    }
+
+    /// The continuous optimum of index set `set` inside [`MapEngine::domain`], by Nelder–Mead
+    /// from the cell `start` (e, f) whose index is `start_value`, with the gradient at the
+    /// optimum by central differences of the engine.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`] (`map.optimum`) for a set index past the sets; the errors of
+    /// [`MapEngine::evaluate`].
+    pub fn optimum(&self, set: usize, start: (f64, f64), start_value: f64) -> Result<Optimum> {
+        optimum::optimum(self, set, start, start_value)
+    }
+
+    /// Index `set` at (e, f).
+    pub(crate) fn index_at(&self, set: usize, e: f64, f: f64) -> Result<f64> {
+        Ok(self.evaluate(e, f)?.index[set])
+    }
+
+    fn take_worker(&self) -> Worker {
+        self.pool
+            .lock()
+            .ok()
+            .and_then(|mut p| p.pop())
+            .unwrap_or_default()
+    }
+
+    fn give_back(&self, w: Worker) {
+        if let Ok(mut p) = self.pool.lock() {
+            p.push(w);
+        }
+    }
+
+    /// The full row at (e, f).
+    fn row(&self, cell: Option<(usize, usize)>, e: f64, f: f64, w: &mut Worker) -> Result<MapRow> {
+        let (rms, mean_square, comfort) = self.aggregates(e, f, w)?;
+        let index = self
+            .sets
+            .iter()
+            .map(|(_, cols)| {
+                cols.iter()
+                    .map(|&q| rms[q] / self.baseline_rms[q])
+                    .sum::<f64>()
+                    / cols.len() as f64
+            })
+            .collect();
+        Ok(MapRow {
+            cell,
+            e_m: e,
+            f_m: f,
+            rms,
+            mean_square,
+            index,
+            comfort_total_m_s2: comfort,
+        })
+    }
+
+    /// The car with the battery at (e, f), checked, and its quantities.
+    fn rows_at(&self, e: f64, f: f64) -> Result<(FullCar, Vec<OutputRow>)> {
+        crate::error::finite("map.position", e)?;
+        crate::error::finite("map.position", f)?;
+        let car = self.study.vehicle.with_battery_at(e, f);
+        let model = car.linear_model(self.study.formulation)?;
+        let static_q = static_equilibrium(&model)?;
+        for c in 0..4 {
+            if -car.tyre_stiffness_n_per_m[c] * static_q[3 + c] <= 0.0 {
+                return Err(Error::invalid(
+                    "map.position",
+                    format!(
+                        "with the battery at (e = {e} m, f = {f} m) the static load on tyre {} \
+                         is not positive: the wheel lifts off",
+                        c + 1
+                    ),
+                ));
+            }
+        }
+        let rows = outputs::catalogue(&car, &static_q, &self.study.points)
+            .into_iter()
+            .filter(|q| self.names.contains(&q.name))
+            .collect();
+        Ok((car, rows))
+    }
+
+    /// Aggregated RMS and mean square per quantity, and the aggregated comfort total, at (e, f).
+    fn aggregates(
+        &self,
+        e: f64,
+        f: f64,
+        w: &mut Worker,
+    ) -> Result<(Vec<f64>, Vec<f64>, Option<f64>)> {
+        let (_, rows) = self.rows_at(e, f)?;
+        let frf = self
+            .base
+            .update_into(e, f, &mut w.scratch, std::mem::take(&mut w.frf))?;
+        let study = self.study;
+        let nq = rows.len();
+        let agg = study.aggregation;
+        let weights = study.speed_weights.as_deref();
+        let mut rms = vec![0.0; nq];
+        let mut ms = vec![0.0; nq];
+        let mut comfort = self.spec.comfort.then_some(0.0);
+        for (road, &share) in self.roads.iter().zip(&self.fractions) {
+            let sweep = ResponseSweep::from_frf_in(road, &frf, &rows, &self.comfort, &mut w.ws)?;
+            let table = sweep.mean_squares(); // [speed][quantity, then comfort]
+            sweep.recycle(&mut w.ws);
+            for q in 0..nq {
+                let r = over_speeds(agg, table.iter().map(|s| s[q].max(0.0).sqrt()), weights);
+                let m = over_speeds(agg, table.iter().map(|s| s[q]), weights);
+                rms[q] += share * r;
+                ms[q] += share * m;
+            }
+            if let Some(c) = comfort.as_mut() {
+                let totals = table.iter().zip(&study.speeds_mps).map(|(s, &v)| {
+                    let root = |i: usize| s[nq + i].max(0.0).sqrt();
+                    ComfortRow::new(v, root(0), root(1), root(2)).vibration_total_value_m_s2
+                });
+                *c += share * over_speeds(agg, totals, weights);
+            }
+        }
+        w.frf = frf.into_buffer();
+        Ok((rms, ms, comfort))
+    }
+
+    /// The frequency grid.
+    pub fn freqs_hz(&self) -> &[f64] {
+        self.grid.freqs_hz()
+    }
+}
