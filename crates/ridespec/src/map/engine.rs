@@ -4,11 +4,13 @@ use super::grid::{Footprint, MapGrid};
 use super::optimum::{self, Optimum};
 use super::rank_one::{RankOneBase, RankOneScratch};
 use super::weights::{over_speeds, RoadMix};
+use crate::conventions::{Corner, GRAVITY};
 use crate::error::{Error, Result};
 use crate::frf::FrequencyGrid;
 use crate::model::full_car::outputs;
-use crate::model::{FullCar, OutputRow, Unit};
-use crate::spectral::{ResponseSweep, RoadSweep, WeightedQuantity, Workspace};
+use crate::model::full_car::outputs::BodyPoint;
+use crate::model::{OutputRow, QuantityKind, Unit};
+use crate::spectral::{RoadSweep, SweepBlock, WeightedQuantity, Workspace};
 use crate::statics::static_equilibrium;
 use crate::study::{ComfortRow, Study};
 use rayon::prelude::*;
@@ -91,12 +93,56 @@ pub struct MapSummary {
     pub timings: MapTimings,
 }
 
+/// What [`MapEngine::scan`] returns beside its rows.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MapScan {
+    /// Positions evaluated.
+    pub positions: usize,
+    /// Cells masked by the footprint.
+    pub masked: usize,
+    /// Per index set, the best cell `(e, f, index)` (the first in row order among equals).
+    pub best_cells: Vec<(f64, f64, f64)>,
+    /// Wall-clock time of the scan, s.
+    pub positions_s: f64,
+}
+
 /// Per-worker buffers.
 #[derive(Debug, Default)]
 struct Worker {
-    ws: Workspace,
+    /// One per road of the mix.
+    ws: Vec<Workspace>,
     scratch: RankOneScratch,
     frf: Vec<f64>,
+}
+
+/// How a quantity's row follows the battery.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Follows {
+    /// Not at all.
+    Fixed,
+    /// The battery point's motion, of this time derivative.
+    Battery(usize),
+    /// A tyre load ratio: the static load moves with the battery.
+    LoadRatio(Corner),
+}
+
+/// The static equilibrium as a function of the battery position: `K` does not depend on it and
+/// the gravity load is `W₀ + Mb·g·(−1, −f, e, 0, …)` (consistent formulation), so
+/// `δ = K⁻¹W₀ + Mb·g·(−k₀ − f·k₁ + e·k₂)` with `k_c = K⁻¹ e_c`.
+#[derive(Debug, Clone)]
+struct Statics {
+    bare: Vec<f64>,
+    k: [Vec<f64>; 3],
+    mb_g: f64,
+}
+
+impl Statics {
+    fn at(&self, e: f64, f: f64) -> Vec<f64> {
+        let c = [-self.mb_g, -self.mb_g * f, self.mb_g * e];
+        (0..self.bare.len())
+            .map(|i| self.bare[i] + c[0] * self.k[0][i] + c[1] * self.k[1][i] + c[2] * self.k[2][i])
+            .collect()
+    }
 }
 
 /// A study evaluated over the battery positions of a map (SPEC §11).
@@ -126,6 +172,8 @@ pub struct MapEngine<'s> {
     comfort: Vec<WeightedQuantity>,
     names: Vec<String>,
     units: Vec<Unit>,
+    templates: Vec<(OutputRow, Follows)>,
+    statics: Statics,
     sets: Vec<(String, Vec<usize>)>,
     baseline_rms: Vec<f64>,
     cells: Vec<(usize, usize, f64, f64)>,
@@ -135,7 +183,7 @@ pub struct MapEngine<'s> {
 }
 
 /// Positions per parallel task.
-const BLOCK: usize = 8;
+const BLOCK: usize = 16;
 
 /// Tasks per wave: results are handed to the sink a wave at a time, in order.
 const WAVE_BLOCKS: usize = 64;
@@ -184,6 +232,36 @@ impl<'s> MapEngine<'s> {
             .collect();
         let names: Vec<String> = rows.iter().map(|q| q.name.clone()).collect();
         let units: Vec<Unit> = rows.iter().map(|q| q.unit).collect();
+        let templates: Vec<(OutputRow, Follows)> = rows
+            .iter()
+            .map(|&q| {
+                let follows = match &q.kind {
+                    QuantityKind::BodyPoint { point, order } if point == "battery" => {
+                        Follows::Battery(*order as usize)
+                    }
+                    QuantityKind::TyreLoadRatio(c) => Follows::LoadRatio(*c),
+                    _ => Follows::Fixed,
+                };
+                (q.clone(), follows)
+            })
+            .collect();
+        let statics = {
+            let mut bare = car.clone();
+            bare.battery.mass_kg = 0.0;
+            let mut m = bare.linear_model(study.formulation)?;
+            let w0 = static_equilibrium(&m)?;
+            let mut unit = |c: usize| -> Result<Vec<f64>> {
+                m.gravity_load = (0..m.n_dofs())
+                    .map(|i| f64::from(u8::from(i == c)))
+                    .collect();
+                static_equilibrium(&m)
+            };
+            Statics {
+                bare: w0,
+                k: [unit(0)?, unit(1)?, unit(2)?],
+                mb_g: car.battery.mass_kg * GRAVITY,
+            }
+        };
         let comfort_rows = if spec.comfort {
             study.comfort_rows()?
         } else {
@@ -266,6 +344,8 @@ impl<'s> MapEngine<'s> {
             comfort,
             names,
             units,
+            templates,
+            statics,
             sets,
             baseline_rms: Vec::new(),
             cells,
@@ -274,8 +354,10 @@ impl<'s> MapEngine<'s> {
             setup_s: 0.0,
         };
         let first = &study.cases[0];
-        let mut w = Worker::default();
-        let (rms, _, _) = engine.aggregates(first.e_m, first.f_m, &mut w)?;
+        let mut w = engine.take_worker();
+        let (rms, _, _) = engine
+            .aggregates(&[(first.e_m, first.f_m)], &mut w)?
+            .remove(0);
         engine.give_back(w);
         for (i, (set, cols)) in engine.sets.iter().enumerate() {
             if let Some(&q) = cols.iter().find(|&&q| rms[q].is_nan() || rms[q] <= 0.0) {
@@ -312,6 +394,11 @@ impl<'s> MapEngine<'s> {
     /// The aggregated RMS of each quantity at the baseline (the study's first case).
     pub fn baseline_rms(&self) -> &[f64] {
         &self.baseline_rms
+    }
+
+    /// Wall-clock time of [`MapEngine::new`], s.
+    pub fn setup_s(&self) -> f64 {
+        self.setup_s
     }
 
     /// The spec the engine was built with.
@@ -358,30 +445,62 @@ impl<'s> MapEngine<'s> {
     /// [`Error::Singular`] for a singular dynamic stiffness.
     pub fn evaluate(&self, e_m: f64, f_m: f64) -> Result<MapRow> {
         let mut w = self.take_worker();
-        let row = self.row(None, e_m, f_m, &mut w);
+        let rows = self.rows(&[(None, e_m, f_m)], &mut w);
         self.give_back(w);
-        row
+        Ok(rows?.remove(0))
     }
 
     /// Evaluates every position, handing each row to `sink` in row order (e-major), a block at
-    /// a time; `progress(done, total)` is called on the caller's thread after each block of
+    /// a time; `progress(done, total)` is called on the caller's thread after each wave of
     /// rows. Then the continuous optimum of each index set ([`MapEngine::optimum`]).
-    ///
-    /// Positions are evaluated in parallel; the rows kept at any time are one wave's (a few
-    /// hundred), whatever the number of positions.
     ///
     /// # Errors
     ///
-    /// The first error of a position ([`MapEngine::evaluate`]), of `sink`, or of an optimum.
+    /// As [`MapEngine::scan`] and [`MapEngine::optimum`].
     pub fn run(
+        &self,
+        sink: impl FnMut(&MapRow) -> Result<()>,
+        progress: impl FnMut(usize, usize),
+    ) -> Result<MapSummary> {
+        let scan = self.scan(sink, progress)?;
+        let t1 = Instant::now();
+        let optima = scan
+            .best_cells
+            .iter()
+            .enumerate()
+            .map(|(s, &(e, f, v))| self.optimum(s, (e, f), v))
+            .collect::<Result<Vec<_>>>()?;
+        Ok(MapSummary {
+            positions: scan.positions,
+            masked: scan.masked,
+            optima,
+            timings: MapTimings {
+                setup_s: self.setup_s,
+                positions_s: scan.positions_s,
+                optimum_s: t1.elapsed().as_secs_f64(),
+            },
+        })
+    }
+
+    /// Evaluates every position (the first part of [`MapEngine::run`], without the optima):
+    /// rows to `sink` in row order, `progress(done, total)` after each wave.
+    ///
+    /// Positions are evaluated in parallel, a block at a time (one matrix product per block and
+    /// road); the rows held at any time are one wave's (about a thousand), whatever the number
+    /// of positions.
+    ///
+    /// # Errors
+    ///
+    /// The first error of a position ([`MapEngine::evaluate`]) or of `sink`.
+    pub fn scan(
         &self,
         mut sink: impl FnMut(&MapRow) -> Result<()>,
         mut progress: impl FnMut(usize, usize),
-    ) -> Result<MapSummary> {
+    ) -> Result<MapScan> {
         let t0 = Instant::now();
         let total = self.cells.len();
         let nsets = self.sets.len();
-        // Per index set: (value, e, f) of the best cell so far (the first in row order wins).
+        // Per index set: (e, f, value) of the best cell so far (the first in row order wins).
         let mut best: Vec<Option<(f64, f64, f64)>> = vec![None; nsets];
         let wave = BLOCK * WAVE_BLOCKS;
         let mut done = 0;
@@ -390,10 +509,11 @@ impl<'s> MapEngine<'s> {
                 .par_chunks(BLOCK)
                 .map(|block| {
                     let mut w = self.take_worker();
-                    let rows = block
+                    let at: Vec<_> = block
                         .iter()
-                        .map(|&(ie, jf, e, f)| self.row(Some((ie, jf)), e, f, &mut w))
-                        .collect::<Result<Vec<_>>>();
+                        .map(|&(ie, jf, e, f)| (Some((ie, jf)), e, f))
+                        .collect();
+                    let rows = self.rows(&at, &mut w);
                     self.give_back(w);
                     rows
                 })
@@ -401,8 +521,8 @@ impl<'s> MapEngine<'s> {
             for row in blocks.iter().flatten() {
                 for (s, b) in best.iter_mut().enumerate() {
                     let x = row.index[s];
-                    if b.is_none_or(|(v, _, _)| x < v) {
-                        *b = Some((x, row.e_m, row.f_m));
+                    if b.is_none_or(|(_, _, v)| x < v) {
+                        *b = Some((row.e_m, row.f_m, x));
                     }
                 }
                 sink(row)?;
@@ -410,25 +530,14 @@ impl<'s> MapEngine<'s> {
             done += chunk.len();
             progress(done, total);
         }
-        let positions_s = t0.elapsed().as_secs_f64();
-        let t1 = Instant::now();
-        let optima = best
-            .iter()
-            .enumerate()
-            .map(|(s, b)| {
-                let (v, e, f) = b.unwrap_or((f64::NAN, 0.0, 0.0));
-                self.optimum(s, (e, f), v)
-            })
-            .collect::<Result<Vec<_>>>()?;
-        Ok(MapSummary {
+        Ok(MapScan {
             positions: total,
             masked: self.masked,
-            optima,
-            timings: MapTimings {
-                setup_s: self.setup_s,
-                positions_s,
-                optimum_s: t1.elapsed().as_secs_f64(),
-            },
+            best_cells: best
+                .into_iter()
+                .map(|b| b.unwrap_or((f64::NAN, f64::NAN, f64::NAN)))
+                .collect(),
+            positions_s: t0.elapsed().as_secs_f64(),
         })
     }
 
@@ -454,7 +563,10 @@ impl<'s> MapEngine<'s> {
             .lock()
             .ok()
             .and_then(|mut p| p.pop())
-            .unwrap_or_default()
+            .unwrap_or_else(|| Worker {
+                ws: self.roads.iter().map(|_| Workspace::new()).collect(),
+                ..Worker::default()
+            })
     }
 
     fn give_back(&self, w: Worker) {
@@ -463,94 +575,147 @@ impl<'s> MapEngine<'s> {
         }
     }
 
-    /// The full row at (e, f).
-    fn row(&self, cell: Option<(usize, usize)>, e: f64, f: f64, w: &mut Worker) -> Result<MapRow> {
-        let (rms, mean_square, comfort) = self.aggregates(e, f, w)?;
-        let index = self
-            .sets
+    /// The rows of a block of positions `(cell, e, f)`.
+    #[allow(clippy::type_complexity)]
+    fn rows(
+        &self,
+        at: &[(Option<(usize, usize)>, f64, f64)],
+        w: &mut Worker,
+    ) -> Result<Vec<MapRow>> {
+        let positions: Vec<(f64, f64)> = at.iter().map(|&(_, e, f)| (e, f)).collect();
+        let aggregates = self.aggregates(&positions, w)?;
+        Ok(at
             .iter()
-            .map(|(_, cols)| {
-                cols.iter()
-                    .map(|&q| rms[q] / self.baseline_rms[q])
-                    .sum::<f64>()
-                    / cols.len() as f64
+            .zip(aggregates)
+            .map(|(&(cell, e, f), (rms, mean_square, comfort))| {
+                let index = self
+                    .sets
+                    .iter()
+                    .map(|(_, cols)| {
+                        cols.iter()
+                            .map(|&q| rms[q] / self.baseline_rms[q])
+                            .sum::<f64>()
+                            / cols.len() as f64
+                    })
+                    .collect();
+                MapRow {
+                    cell,
+                    e_m: e,
+                    f_m: f,
+                    rms,
+                    mean_square,
+                    index,
+                    comfort_total_m_s2: comfort,
+                }
             })
-            .collect();
-        Ok(MapRow {
-            cell,
-            e_m: e,
-            f_m: f,
-            rms,
-            mean_square,
-            index,
-            comfort_total_m_s2: comfort,
-        })
+            .collect())
     }
 
-    /// The car with the battery at (e, f), checked, and its quantities.
-    fn rows_at(&self, e: f64, f: f64) -> Result<(FullCar, Vec<OutputRow>)> {
+    /// The quantities' rows with the battery at (e, f): the fixed ones as they are, the battery
+    /// point's at (e, f), the load ratios with the static loads there.
+    fn rows_at(&self, e: f64, f: f64) -> Result<Vec<OutputRow>> {
         crate::error::finite("map.position", e)?;
         crate::error::finite("map.position", f)?;
-        let car = self.study.vehicle.with_battery_at(e, f);
-        let model = car.linear_model(self.study.formulation)?;
-        let static_q = static_equilibrium(&model)?;
-        for c in 0..4 {
-            if -car.tyre_stiffness_n_per_m[c] * static_q[3 + c] <= 0.0 {
-                return Err(Error::invalid(
-                    "map.position",
-                    format!(
-                        "with the battery at (e = {e} m, f = {f} m) the static load on tyre {} \
-                         is not positive: the wheel lifts off",
-                        c + 1
-                    ),
-                ));
-            }
-        }
-        let rows = outputs::catalogue(&car, &static_q, &self.study.points)
-            .into_iter()
-            .filter(|q| self.names.contains(&q.name))
+        let car = &self.study.vehicle;
+        let static_q = self.statics.at(e, f);
+        let loads: Vec<f64> = (0..4)
+            .map(|c| -car.tyre_stiffness_n_per_m[c] * static_q[3 + c])
             .collect();
-        Ok((car, rows))
+        if let Some(c) = loads.iter().position(|&l| l.is_nan() || l <= 0.0) {
+            return Err(Error::invalid(
+                "map.position",
+                format!(
+                    "with the battery at (e = {e} m, f = {f} m) the static load on tyre {} is \
+                     not positive: the wheel lifts off",
+                    c + 1
+                ),
+            ));
+        }
+        let battery = BodyPoint {
+            name: "battery".into(),
+            x_m: e,
+            y_m: f,
+        };
+        let mut motion: Option<Vec<OutputRow>> = None;
+        Ok(self
+            .templates
+            .iter()
+            .map(|(row, follows)| match *follows {
+                Follows::Fixed => row.clone(),
+                Follows::Battery(order) => motion
+                    .get_or_insert_with(|| outputs::body_point_motion(&battery))
+                    .get(order)
+                    .cloned()
+                    .unwrap_or_else(|| row.clone()),
+                Follows::LoadRatio(c) => outputs::tyre_load_ratio(car, c, loads[c.index()]),
+            })
+            .collect())
     }
 
-    /// Aggregated RMS and mean square per quantity, and the aggregated comfort total, at (e, f).
+    /// Aggregated RMS and mean square per quantity, and the aggregated comfort total, at each
+    /// position of a block: the positions' kernels appended to one block per road, then one
+    /// product per road.
+    #[allow(clippy::type_complexity)]
     fn aggregates(
         &self,
-        e: f64,
-        f: f64,
+        positions: &[(f64, f64)],
         w: &mut Worker,
-    ) -> Result<(Vec<f64>, Vec<f64>, Option<f64>)> {
-        let (_, rows) = self.rows_at(e, f)?;
-        let frf = self
-            .base
-            .update_into(e, f, &mut w.scratch, std::mem::take(&mut w.frf))?;
+    ) -> Result<Vec<(Vec<f64>, Vec<f64>, Option<f64>)>> {
+        let mut blocks: Vec<SweepBlock> = self
+            .roads
+            .iter()
+            .zip(w.ws.iter_mut())
+            .map(|(road, ws)| SweepBlock::new(road, ws))
+            .collect();
+        let mut nq = 0;
+        let filled = positions.iter().try_for_each(|&(e, f)| -> Result<()> {
+            let rows = self.rows_at(e, f)?;
+            nq = rows.len();
+            let frf = self
+                .base
+                .update_into(e, f, &mut w.scratch, std::mem::take(&mut w.frf))?;
+            let pushed = blocks
+                .iter_mut()
+                .try_for_each(|b| b.push(&frf, &rows, &self.comfort));
+            w.frf = frf.into_buffer();
+            pushed
+        });
+        let tables: Vec<Vec<Vec<Vec<f64>>>> = match filled {
+            Ok(()) => blocks.iter().map(SweepBlock::mean_squares).collect(),
+            Err(_) => Vec::new(),
+        };
+        for (b, ws) in blocks.into_iter().zip(w.ws.iter_mut()) {
+            b.recycle(ws);
+        }
+        filled?;
         let study = self.study;
-        let nq = rows.len();
         let agg = study.aggregation;
         let weights = study.speed_weights.as_deref();
-        let mut rms = vec![0.0; nq];
-        let mut ms = vec![0.0; nq];
-        let mut comfort = self.spec.comfort.then_some(0.0);
-        for (road, &share) in self.roads.iter().zip(&self.fractions) {
-            let sweep = ResponseSweep::from_frf_in(road, &frf, &rows, &self.comfort, &mut w.ws)?;
-            let table = sweep.mean_squares(); // [speed][quantity, then comfort]
-            sweep.recycle(&mut w.ws);
-            for q in 0..nq {
-                let r = over_speeds(agg, table.iter().map(|s| s[q].max(0.0).sqrt()), weights);
-                let m = over_speeds(agg, table.iter().map(|s| s[q]), weights);
-                rms[q] += share * r;
-                ms[q] += share * m;
-            }
-            if let Some(c) = comfort.as_mut() {
-                let totals = table.iter().zip(&study.speeds_mps).map(|(s, &v)| {
-                    let root = |i: usize| s[nq + i].max(0.0).sqrt();
-                    ComfortRow::new(v, root(0), root(1), root(2)).vibration_total_value_m_s2
-                });
-                *c += share * over_speeds(agg, totals, weights);
-            }
-        }
-        w.frf = frf.into_buffer();
-        Ok((rms, ms, comfort))
+        Ok((0..positions.len())
+            .map(|p| {
+                let mut rms = vec![0.0; nq];
+                let mut ms = vec![0.0; nq];
+                let mut comfort = self.spec.comfort.then_some(0.0);
+                for (per_road, &share) in tables.iter().zip(&self.fractions) {
+                    let table = &per_road[p]; // [speed][quantity, then comfort]
+                    for q in 0..nq {
+                        let r =
+                            over_speeds(agg, table.iter().map(|s| s[q].max(0.0).sqrt()), weights);
+                        let m = over_speeds(agg, table.iter().map(|s| s[q]), weights);
+                        rms[q] += share * r;
+                        ms[q] += share * m;
+                    }
+                    if let Some(c) = comfort.as_mut() {
+                        let totals = table.iter().zip(&study.speeds_mps).map(|(s, &v)| {
+                            let root = |i: usize| s[nq + i].max(0.0).sqrt();
+                            ComfortRow::new(v, root(0), root(1), root(2)).vibration_total_value_m_s2
+                        });
+                        *c += share * over_speeds(agg, totals, weights);
+                    }
+                }
+                (rms, ms, comfort)
+            })
+            .collect())
     }
 
     /// The frequency grid.

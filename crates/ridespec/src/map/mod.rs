@@ -48,7 +48,7 @@ pub mod weights;
 #[cfg(test)]
 mod tests;
 
-pub use engine::{MapEngine, MapRow, MapSpec, MapSummary, MapTimings};
+pub use engine::{MapEngine, MapRow, MapScan, MapSpec, MapSummary, MapTimings};
 pub use grid::{AxisRange, Footprint, MapGrid};
 pub use optimum::{Optimum, GRADIENT_STEP_M, MAX_ITERATIONS};
 pub use weights::{speed_weights_from_drive_cycle, speed_weights_from_histogram, MixRoad, RoadMix};

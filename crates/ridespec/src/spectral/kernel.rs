@@ -90,19 +90,56 @@ impl SpectralKernel {
         rows: &[KernelRow],
         mut buffer: Vec<f64>,
     ) -> Result<Self> {
-        let n_freqs = rows.first().map_or(0, |r| match r {
-            KernelRow::Frf(o) => o.len(),
-            KernelRow::Response { frf, .. } => frf.freqs_hz().len(),
-            KernelRow::Scaled { factors, .. } => factors.len(),
-            KernelRow::Multiple { .. } => 0,
-        });
-        let stride = layout.columns();
-        let row = n_freqs * stride;
-        // Rows are appended in order, so nothing is zeroed first.
         buffer.clear();
-        buffer.reserve(rows.len() * row);
-        let mut c = buffer;
-        let mut at: Vec<(usize, f64)> = Vec::with_capacity(rows.len());
+        let mut kernel = SpectralKernel {
+            n_freqs: 0,
+            stride: layout.columns(),
+            n_outputs: 0,
+            c: buffer,
+            at: Vec::new(),
+        };
+        kernel.append_rows(layout, rows)?;
+        Ok(kernel)
+    }
+
+    /// An empty kernel for `layout` whose rows are appended group by group
+    /// ([`Self::append_rows`]), storing the coefficients in `buffer`'s allocation.
+    pub(crate) fn empty_in(layout: &InputMatrix, mut buffer: Vec<f64>) -> Self {
+        buffer.clear();
+        SpectralKernel {
+            n_freqs: 0,
+            stride: layout.columns(),
+            n_outputs: 0,
+            c: buffer,
+            at: Vec::new(),
+        }
+    }
+
+    /// Appends a group of rows (one vehicle's) after the rows already there. The `of` of a
+    /// [`KernelRow::Scaled`] or [`KernelRow::Multiple`] counts from the group's first row. The
+    /// grid is the first row's when the kernel is empty, else must be the kernel's.
+    ///
+    /// # Errors
+    ///
+    /// As [`Self::new`]; a row that refers to a row that is not an earlier one of its group.
+    pub(crate) fn append_rows(&mut self, layout: &InputMatrix, rows: &[KernelRow]) -> Result<()> {
+        if self.n_outputs == 0 {
+            self.n_freqs = rows.first().map_or(0, |r| match r {
+                KernelRow::Frf(o) => o.len(),
+                KernelRow::Response { frf, .. } => frf.freqs_hz().len(),
+                KernelRow::Scaled { factors, .. } => factors.len(),
+                KernelRow::Multiple { .. } => 0,
+            });
+        }
+        let n_freqs = self.n_freqs;
+        let stride = layout.columns();
+        debug_assert_eq!(stride, self.stride);
+        let row = n_freqs * stride;
+        let group = self.at.len();
+        // Rows are appended in order, so nothing is zeroed first.
+        self.c.reserve(rows.len() * row);
+        let c = &mut self.c;
+        let at = &mut self.at;
         let earlier = |r: usize, of: usize| -> Result<()> {
             if of >= r {
                 return Err(Error::invalid(
@@ -123,7 +160,7 @@ impl SpectralKernel {
                             found: out.n_inputs() * out.len(),
                         });
                     }
-                    append_coefficients(layout, out, &mut c);
+                    append_coefficients(layout, out, c);
                     at.push((stored, 1.0));
                 }
                 KernelRow::Response { frf, row: q } => {
@@ -135,12 +172,12 @@ impl SpectralKernel {
                         });
                     }
                     let comb = frf.combination(q)?;
-                    append_response_coefficients(layout, frf, &comb, n_freqs, &mut c);
+                    append_response_coefficients(layout, frf, &comb, n_freqs, c);
                     at.push((stored, 1.0));
                 }
                 KernelRow::Multiple { of, scale } => {
                     earlier(r, of)?;
-                    let (base, s) = at[of];
+                    let (base, s) = at[group + of];
                     at.push((base, s * scale));
                 }
                 KernelRow::Scaled { of, factors } => {
@@ -152,19 +189,14 @@ impl SpectralKernel {
                             found: factors.len(),
                         });
                     }
-                    let (base, s) = at[of];
-                    append_scaled(&mut c, base * row, stride, factors, s);
+                    let (base, s) = at[group + of];
+                    append_scaled(c, base * row, stride, factors, s);
                     at.push((stored, 1.0));
                 }
             }
         }
-        Ok(SpectralKernel {
-            n_freqs,
-            stride,
-            n_outputs: rows.len(),
-            c,
-            at,
-        })
+        self.n_outputs = self.at.len();
+        Ok(())
     }
 
     /// The coefficient storage, for reuse by [`Self::from_rows_in`].

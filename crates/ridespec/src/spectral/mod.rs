@@ -33,6 +33,7 @@
 //!
 //! - [`sweep`]: the door, [`ResponseSweep`] (PSD, mean square, RMS and spectral statistics of a
 //!   vehicle's quantities over a speed sweep), its road side [`RoadSweep`] and [`Workspace`],
+//!   [`SweepBlock`] (the mean squares of many vehicles as one product),
 //!   and the verbs [`response_psd`] and [`response_rms`];
 //! - `input_matrix`: the structure of `G_uu` ([`InputMatrix`], [`CrossTerm`], [`SpectrumKind`]);
 //! - `speed_factors`: the road factors `Q_g` at one speed ([`InputSpectra`]) or a sweep of them;
@@ -56,5 +57,5 @@ pub use psds::SpeedPsds;
 pub use quadrature::{rms, trapezoid_weights};
 pub use speed_factors::InputSpectra;
 pub use sweep::{
-    response_psd, response_rms, ResponseSweep, RoadSweep, WeightedQuantity, Workspace,
+    response_psd, response_rms, ResponseSweep, RoadSweep, SweepBlock, WeightedQuantity, Workspace,
 };

@@ -268,21 +268,7 @@ impl<'r> ResponseSweep<'r> {
         weighted: &[WeightedQuantity],
         ws: &mut Workspace,
     ) -> Result<Self> {
-        if frf.freqs_hz() != road.freqs_hz() {
-            return Err(Error::invalid(
-                "frf",
-                "the FRF is not on the road sweep's frequency grid",
-            ));
-        }
-        for (i, w) in weighted.iter().enumerate() {
-            if w.gain_sq.len() != road.freqs_hz().len() {
-                return Err(Error::Length {
-                    what: format!("gain_sq of weighted quantity {i}"),
-                    expected: road.freqs_hz().len(),
-                    found: w.gain_sq.len(),
-                });
-            }
-        }
+        check_sweep_inputs(&road, frf, weighted)?;
         let omega: Vec<f64> = road
             .freqs_hz()
             .iter()
@@ -394,6 +380,124 @@ impl<'r> ResponseSweep<'r> {
         self.plan
             .spectral_stats(psds, self.road.freqs_hz(), &self.road.weights)
     }
+}
+
+/// The mean squares of many vehicles on one road side at once: each vehicle's kernel rows are
+/// appended ([`SweepBlock::push`]), then one matrix product gives every vehicle's mean squares
+/// at every speed ([`SweepBlock::mean_squares`]). The numbers are those of
+/// [`ResponseSweep::mean_squares`] for each vehicle alone; a map of battery positions uses it a
+/// block of positions at a time, so the product is large enough to run at the kernel's speed.
+#[derive(Debug)]
+pub struct SweepBlock<'r> {
+    road: &'r RoadSweep,
+    omega: Vec<f64>,
+    kernel: SpectralKernel,
+    /// Per vehicle: (first kernel output, outputs, quantities, weighted quantities).
+    vehicles: Vec<(usize, usize, usize, usize)>,
+}
+
+impl<'r> SweepBlock<'r> {
+    /// An empty block on `road`, storing its coefficients in `ws` (give them back with
+    /// [`SweepBlock::recycle`]).
+    pub fn new(road: &'r RoadSweep, ws: &mut Workspace) -> Self {
+        let omega = road
+            .freqs_hz()
+            .iter()
+            .map(|f| 2.0 * std::f64::consts::PI * f)
+            .collect();
+        SweepBlock {
+            road,
+            omega,
+            kernel: SpectralKernel::empty_in(&road.layout, std::mem::take(&mut ws.coefficients)),
+            vehicles: Vec::new(),
+        }
+    }
+
+    /// Adds a vehicle: its system FRF on the road side's grid, its quantities and weighted
+    /// quantities (as [`ResponseSweep::from_frf_in`]).
+    ///
+    /// # Errors
+    /// As [`ResponseSweep::from_frf_in`].
+    pub fn push(
+        &mut self,
+        frf: &Frf,
+        quantities: &[OutputRow],
+        weighted: &[WeightedQuantity],
+    ) -> Result<()> {
+        check_sweep_inputs(self.road, frf, weighted)?;
+        let plan = RowPlan::new(quantities, weighted, &self.omega);
+        let first = self.kernel.n_outputs();
+        self.kernel
+            .append_rows(&self.road.layout, &plan.kernel_rows(frf))?;
+        self.vehicles
+            .push((first, plan.len(), quantities.len(), weighted.len()));
+        Ok(())
+    }
+
+    /// Number of vehicles in the block.
+    pub fn len(&self) -> usize {
+        self.vehicles.len()
+    }
+
+    /// Whether the block has no vehicle.
+    pub fn is_empty(&self) -> bool {
+        self.vehicles.is_empty()
+    }
+
+    /// Mean squares `[vehicle][speed][quantity]` (each vehicle's quantities, then its weighted
+    /// quantities), as one matrix product.
+    pub fn mean_squares(&self) -> Vec<Vec<Vec<f64>>> {
+        let all = self.kernel.mean_squares(&self.road.sweep);
+        self.vehicles
+            .iter()
+            .map(|&(first, len, nq, nw)| {
+                all.iter()
+                    .map(|row| {
+                        let mut out = Vec::with_capacity(nq + nw);
+                        out.extend_from_slice(&row[first..first + nq]);
+                        out.extend_from_slice(&row[first + len - nw..first + len]);
+                        out
+                    })
+                    .collect()
+            })
+            .collect()
+    }
+
+    /// Empties the block, keeping its storage.
+    pub fn clear(&mut self) {
+        let buffer = std::mem::replace(
+            &mut self.kernel,
+            SpectralKernel::empty_in(&self.road.layout, Vec::new()),
+        )
+        .into_buffer();
+        self.kernel = SpectralKernel::empty_in(&self.road.layout, buffer);
+        self.vehicles.clear();
+    }
+
+    /// Gives the kernel's storage back to `ws`.
+    pub fn recycle(self, ws: &mut Workspace) {
+        ws.coefficients = self.kernel.into_buffer();
+    }
+}
+
+/// The checks of a vehicle's FRF and weighted quantities against a road side.
+fn check_sweep_inputs(road: &RoadSweep, frf: &Frf, weighted: &[WeightedQuantity]) -> Result<()> {
+    if frf.freqs_hz() != road.freqs_hz() {
+        return Err(Error::invalid(
+            "frf",
+            "the FRF is not on the road sweep's frequency grid",
+        ));
+    }
+    for (i, w) in weighted.iter().enumerate() {
+        if w.gain_sq.len() != road.freqs_hz().len() {
+            return Err(Error::Length {
+                what: format!("gain_sq of weighted quantity {i}"),
+                expected: road.freqs_hz().len(),
+                found: w.gain_sq.len(),
+            });
+        }
+    }
+    Ok(())
 }
 
 /// The response PSD of `quantity` of `model` on `road` at `speed_mps`, on `grid` (one-sided,
