@@ -546,6 +546,46 @@ pub mod outputs {
         ]
     }
 
+    /// The catalogue quantities called `names`, in the order given: what a front end that takes
+    /// quantity names (a Python `outputs=[...]` list) hands to the engines.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`] with key `outputs[i]` for a name that is not in
+    /// [`catalogue`]`(car, static_q, points)`, listing the known names; `outputs` when
+    /// `static_q` does not hold the 7 values of the full car's DoFs.
+    pub fn select(
+        car: &FullCar,
+        static_q: &[f64],
+        points: &[BodyPoint],
+        names: &[&str],
+    ) -> Result<Vec<OutputRow>> {
+        if static_q.len() != DOF_NAMES.len() {
+            return Err(Error::invalid(
+                "outputs",
+                format!(
+                    "the static equilibrium has {} values, the full car {} DoFs",
+                    static_q.len(),
+                    DOF_NAMES.len()
+                ),
+            ));
+        }
+        let all = catalogue(car, static_q, points);
+        names
+            .iter()
+            .enumerate()
+            .map(|(i, &name)| {
+                all.iter().find(|q| q.name == name).cloned().ok_or_else(|| {
+                    let known: Vec<&str> = all.iter().map(|q| q.name.as_str()).collect();
+                    Error::invalid(
+                        format!("outputs[{i}]"),
+                        format!("unknown quantity `{name}`; known: {}", known.join(", ")),
+                    )
+                })
+            })
+            .collect()
+    }
+
     /// Every standard quantity of the car with its battery where it is, in a stable order: body
     /// motion, the body points (the battery CG first, then `points`), and per corner suspension
     /// travel, tyre deflection, tyre force, load ratio and wheel motion. `static_q` is the static
@@ -583,5 +623,39 @@ pub mod outputs {
             rows.extend(wheel_motion(c));
         }
         rows
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::outputs::{self, select};
+    use super::*;
+
+    #[test]
+    fn select_returns_the_named_rows_in_the_order_asked_and_names_an_unknown_one() {
+        let car = FullCar::paper_ev().with_battery_at(0.3, -0.2);
+        let q = [0.0; 7];
+        let points = [outputs::default_seat()];
+        let rows = select(
+            &car,
+            &q,
+            &points,
+            &["pitch_rad", "seat_acc_m_s2", "heave_m"],
+        )
+        .unwrap();
+        let names: Vec<&str> = rows.iter().map(|r| r.name.as_str()).collect();
+        assert_eq!(names, ["pitch_rad", "seat_acc_m_s2", "heave_m"]);
+        // Pitch is the third DoF; the seat's acceleration reads z̈ + y·φ̈ − x·θ̈.
+        assert_eq!(rows[0].dq, [0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0]);
+        assert_eq!(&rows[1].da[..3], &[1.0, 0.37, -0.1]);
+        let e = select(&car, &q, &points, &["heave_m", "nope"]).unwrap_err();
+        assert_eq!(e.key(), Some("outputs[1]"));
+        assert!(e.to_string().contains("unknown quantity `nope`"));
+        assert_eq!(
+            select(&car, &q[..3], &points, &["heave_m"])
+                .unwrap_err()
+                .key(),
+            Some("outputs")
+        );
     }
 }

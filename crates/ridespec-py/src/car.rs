@@ -1,0 +1,433 @@
+//! The vehicle: `FullCar`, its matrices and static equilibrium, `modes` and `frf`.
+
+use crate::arrays::{self, cube, mat, vec1, F64Arg};
+use crate::{err, lib_err, user_err};
+use numpy::{Complex64, PyArray1, PyArray2};
+use pyo3::prelude::*;
+use ridespec::description::VehicleDescription;
+use ridespec::frf::{FrequencyGrid, Frf};
+use ridespec::model::full_car::outputs;
+use ridespec::model::{Formulation, FullCar, LinearModel, OutputRow};
+use std::path::Path;
+
+/// The paper's outputs, the default of `frf`, `response_psd` and `simulate`.
+pub const BODY_DISPLACEMENTS: [&str; 3] = ["heave_m", "roll_rad", "pitch_rad"];
+
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<PyFullCar>()?;
+    m.add_class::<PyModes>()?;
+    m.add_function(wrap_pyfunction!(modes, m)?)?;
+    m.add_function(wrap_pyfunction!(frf, m)?)?;
+    Ok(())
+}
+
+/// `formulation=` parsed, the error naming the argument.
+pub fn formulation(name: &str) -> PyResult<Formulation> {
+    name.parse().map_err(lib_err)
+}
+
+/// An error whose key starts with `from` re-keyed to start with `to` (`grid[3]` → `freq_hz[3]`).
+pub fn rekey(e: ridespec::Error, from: &str, to: &str) -> ridespec::Error {
+    match e {
+        ridespec::Error::InvalidParameter { key, reason } if key.starts_with(from) => {
+            ridespec::Error::InvalidParameter {
+                key: format!("{to}{}", &key[from.len()..]),
+                reason,
+            }
+        }
+        other => other,
+    }
+}
+
+/// A frequency grid from a `freq_hz=` argument.
+pub fn grid(freq_hz: &[f64]) -> ridespec::Result<FrequencyGrid> {
+    FrequencyGrid::from_values(freq_hz.to_vec()).map_err(|e| rekey(e, "grid", "freq_hz"))
+}
+
+/// The linear model of `car` and the catalogue rows called `names` (the default seat point
+/// included), from the static equilibrium of that model.
+pub fn model_and_rows(
+    car: &FullCar,
+    formulation: Formulation,
+    names: &[String],
+) -> ridespec::Result<(LinearModel, Vec<OutputRow>)> {
+    let model = car.linear_model(formulation)?;
+    let q = ridespec::statics::static_equilibrium(&model)?;
+    let names: Vec<&str> = names.iter().map(String::as_str).collect();
+    let rows = outputs::select(car, &q, &[outputs::default_seat()], &names)?;
+    Ok((model, rows))
+}
+
+/// `battery=(e, f)`, m.
+fn with_battery(car: FullCar, battery: Option<(f64, f64)>) -> PyResult<FullCar> {
+    let car = match battery {
+        Some((e, f)) => car.with_battery_at(e, f),
+        None => car,
+    };
+    car.validate().map_err(lib_err)?;
+    Ok(car)
+}
+
+/// A Python dict (or anything `json.dumps` takes) as JSON text.
+pub fn to_json(obj: &Bound<'_, PyAny>) -> PyResult<String> {
+    let json = obj.py().import("json")?;
+    json.getattr("dumps")?.call1((obj,))?.extract()
+}
+
+/// JSON text as a Python object.
+pub fn from_json<'py>(py: Python<'py>, text: &str) -> PyResult<Bound<'py, PyAny>> {
+    py.import("json")?.getattr("loads")?.call1((text,))
+}
+
+/// The 7-DoF full car of docs/conventions.md#model: body heave, roll and pitch, four wheel
+/// hops, a battery as a point mass at (e, f) on the body, corners FR, FL, RR, RL.
+///
+/// Make one with `FullCar.paper_ev(battery=(e, f))`, `FullCar.preset(name)`,
+/// `FullCar.from_toml(path)` or `FullCar.from_dict({...})`; it is immutable
+/// (`car.with_battery(e, f)` returns a moved copy).
+#[pyclass(module = "ridespec", name = "FullCar", frozen)]
+#[derive(Clone)]
+pub struct PyFullCar {
+    pub car: FullCar,
+}
+
+#[pymethods]
+impl PyFullCar {
+    /// The paper's car (`paper-ev`, Table 2), battery at `battery=(e, f)` m from the body CG
+    /// (e forward, f left; default at the CG).
+    #[staticmethod]
+    #[pyo3(signature = (battery=None))]
+    fn paper_ev(battery: Option<(f64, f64)>) -> PyResult<Self> {
+        Ok(PyFullCar {
+            car: with_battery(FullCar::paper_ev(), battery)?,
+        })
+    }
+
+    /// An embedded preset by name (`paper-ev`), battery at `battery=(e, f)` m.
+    #[staticmethod]
+    #[pyo3(signature = (name, battery=None))]
+    fn preset(name: &str, battery: Option<(f64, f64)>) -> PyResult<Self> {
+        let car = FullCar::preset(name).map_err(|e| lib_err(rekey(e, "vehicle", "name")))?;
+        Ok(PyFullCar {
+            car: with_battery(car, battery)?,
+        })
+    }
+
+    /// The vehicle of a TOML file: the `[vehicle]` table of a study file (resolved as the study
+    /// resolves it) or a vehicle file (a bare vehicle table or one with a `[vehicle]` table).
+    /// Errors name the file, line, column and key, as the command line's do.
+    #[staticmethod]
+    fn from_toml(py: Python<'_>, path: std::path::PathBuf) -> PyResult<Self> {
+        let car = py
+            .detach(|| load_vehicle_or_study(&path))
+            .map_err(user_err)?;
+        Ok(PyFullCar { car })
+    }
+
+    /// The vehicle of a dict with the keys of a study file's `[vehicle]` table
+    /// (`{"preset": "paper-ev", "body_mass_kg": 1600, "battery": {"e_m": 0.3}}`).
+    #[staticmethod]
+    fn from_dict(description: &Bound<'_, PyAny>) -> PyResult<Self> {
+        let text = to_json(description)?;
+        let d: VehicleDescription =
+            serde_json::from_str(&text).map_err(|e| err(format!("vehicle: {e}")))?;
+        Ok(PyFullCar {
+            car: d.resolve().map_err(lib_err)?,
+        })
+    }
+
+    /// Every parameter, by the keys of a vehicle file (SI units in the names).
+    fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let text = serde_json::to_string(&self.car).map_err(|e| err(e.to_string()))?;
+        from_json(py, &text)
+    }
+
+    /// The same car with its battery at (e_m, f_m), m.
+    fn with_battery(&self, e_m: f64, f_m: f64) -> PyResult<Self> {
+        Ok(PyFullCar {
+            car: with_battery(self.car.clone(), Some((e_m, f_m)))?,
+        })
+    }
+
+    /// The battery position (e, f), m.
+    #[getter]
+    fn battery(&self) -> (f64, f64) {
+        (self.car.battery.e_m, self.car.battery.f_m)
+    }
+
+    /// The battery mass, kg.
+    #[getter]
+    fn battery_mass_kg(&self) -> f64 {
+        self.car.battery.mass_kg
+    }
+
+    /// Wheelbase a + b, m.
+    #[getter]
+    fn wheelbase_m(&self) -> f64 {
+        self.car.wheelbase_m()
+    }
+
+    /// Track width c + d, m.
+    #[getter]
+    fn track_width_m(&self) -> f64 {
+        self.car.track_width_m()
+    }
+
+    /// The generalized coordinates, in the order of the matrices' rows.
+    #[getter]
+    fn dofs(&self) -> Vec<&'static str> {
+        ridespec::model::full_car::DOF_NAMES.to_vec()
+    }
+
+    /// The road inputs, in the order of F's columns and of `u`'s columns (FR, FL, RR, RL).
+    #[getter]
+    fn inputs(&self) -> PyResult<Vec<String>> {
+        let model = self
+            .car
+            .linear_model(Formulation::Consistent)
+            .map_err(lib_err)?;
+        Ok(model.inputs.into_iter().map(|i| i.name).collect())
+    }
+
+    /// Every output quantity `outputs=` accepts, with its unit in the name (docs/quantities.md).
+    #[getter]
+    fn outputs(&self, py: Python<'_>) -> PyResult<Vec<String>> {
+        let car = &self.car;
+        py.detach(|| {
+            let model = car.linear_model(Formulation::Consistent)?;
+            let q = ridespec::statics::static_equilibrium(&model)?;
+            Ok(outputs::catalogue(car, &q, &[outputs::default_seat()])
+                .into_iter()
+                .map(|r| r.name)
+                .collect())
+        })
+        .map_err(lib_err)
+    }
+
+    /// `(M, C, K, F)`: mass, damping and stiffness (7×7) and input stiffness (7×4) of
+    /// `M q̈ + C q̇ + K q = F u`, SI units, rows in the order of `dofs`, F's columns in the order
+    /// of `inputs`. `formulation` is `"consistent"` (default) or `"paper-as-printed"`.
+    #[pyo3(signature = (formulation="consistent"))]
+    #[allow(clippy::type_complexity)]
+    fn matrices<'py>(
+        &self,
+        py: Python<'py>,
+        formulation: &str,
+    ) -> PyResult<(
+        Bound<'py, PyArray2<f64>>,
+        Bound<'py, PyArray2<f64>>,
+        Bound<'py, PyArray2<f64>>,
+        Bound<'py, PyArray2<f64>>,
+    )> {
+        let model = self
+            .car
+            .linear_model(self::formulation(formulation)?)
+            .map_err(lib_err)?;
+        let m = |x: &ridespec::Matrix| mat(py, x.as_slice().to_vec(), x.rows(), x.cols());
+        Ok((
+            m(&model.mass)?,
+            m(&model.damping)?,
+            m(&model.stiffness)?,
+            m(&model.input_stiffness)?,
+        ))
+    }
+
+    /// The gravity load W (7), N and N·m, of `M q̈ + C q̇ + K q = F u + W`.
+    #[pyo3(signature = (formulation="consistent"))]
+    fn gravity_load<'py>(
+        &self,
+        py: Python<'py>,
+        formulation: &str,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let model = self
+            .car
+            .linear_model(self::formulation(formulation)?)
+            .map_err(lib_err)?;
+        Ok(vec1(py, model.gravity_load))
+    }
+
+    /// The static equilibrium δ_st = K⁻¹W (7), m and rad, from the unloaded springs.
+    #[pyo3(signature = (formulation="consistent"))]
+    fn static_equilibrium<'py>(
+        &self,
+        py: Python<'py>,
+        formulation: &str,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let model = self
+            .car
+            .linear_model(self::formulation(formulation)?)
+            .map_err(lib_err)?;
+        let q = ridespec::statics::static_equilibrium(&model).map_err(lib_err)?;
+        Ok(vec1(py, q))
+    }
+
+    fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
+        other
+            .cast::<PyFullCar>()
+            .is_ok_and(|o| o.get().car == self.car)
+    }
+
+    fn __repr__(&self) -> String {
+        let c = &self.car;
+        format!(
+            "FullCar(body_mass_kg={}, battery_mass_kg={}, battery=({}, {}), wheelbase_m={}, track_width_m={})",
+            c.body_mass_kg,
+            c.battery.mass_kg,
+            c.battery.e_m,
+            c.battery.f_m,
+            c.wheelbase_m(),
+            c.track_width_m()
+        )
+    }
+}
+
+/// A vehicle file, or the vehicle of a study file (a document with keys besides `vehicle`).
+fn load_vehicle_or_study(path: &Path) -> Result<FullCar, crate::error::UserError> {
+    let text = crate::config::read_text(path)?;
+    let is_study = toml::from_str::<toml::Table>(&text)
+        .is_ok_and(|t| t.contains_key("vehicle") && t.len() > 1);
+    if is_study {
+        let (study, _) = crate::config::study_from_str(path, &text)?;
+        Ok(study.vehicle)
+    } else {
+        crate::config::load_vehicle(path)
+    }
+}
+
+/// The modes of a car: one entry per mode, sorted by natural frequency.
+#[pyclass(module = "ridespec", name = "Modes", frozen)]
+pub struct PyModes {
+    /// Undamped natural frequencies |λ|/2π, Hz.
+    #[pyo3(get)]
+    freq_hz: Py<PyArray1<f64>>,
+    /// Undamped natural angular frequencies |λ|, rad/s.
+    #[pyo3(get)]
+    omega_rad_s: Py<PyArray1<f64>>,
+    /// Damped natural frequencies Im λ/2π, Hz (0 for an overdamped mode).
+    #[pyo3(get)]
+    damped_freq_hz: Py<PyArray1<f64>>,
+    /// Damping ratios −Re λ/|λ|.
+    #[pyo3(get)]
+    damping_ratio: Py<PyArray1<f64>>,
+    /// The DoF holding the largest share of each mode's kinetic energy (`heave`, `wheel_fr`, ...).
+    #[pyo3(get)]
+    dominant_dof: Vec<String>,
+    /// That DoF's share of the kinetic energy, 0…1.
+    #[pyo3(get)]
+    dominant_share: Py<PyArray1<f64>>,
+    /// Mode shapes, complex (n_dofs, n_modes): column i is mode i's displacement part, scaled
+    /// so its largest component is 1 (the layout of `numpy.linalg.eig`).
+    #[pyo3(get)]
+    shapes: Py<PyArray2<Complex64>>,
+    /// The eigenvalue λ of each mode (Im λ ≥ 0), 1/s.
+    #[pyo3(get)]
+    eigenvalues: Py<PyArray1<Complex64>>,
+    /// Coefficients of the monic characteristic polynomial det(s²M + sC + K)/det(M), highest
+    /// power first (`numpy.polyval` order).
+    #[pyo3(get)]
+    charpoly: Py<PyArray1<f64>>,
+    /// The DoF names, the rows of `shapes`.
+    #[pyo3(get)]
+    dofs: Vec<String>,
+}
+
+#[pymethods]
+impl PyModes {
+    fn __len__(&self) -> usize {
+        self.dominant_dof.len()
+    }
+
+    fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
+        let f: Vec<f64> = self.freq_hz.bind(py).extract()?;
+        let z: Vec<f64> = self.damping_ratio.bind(py).extract()?;
+        let mut s = String::from("Modes(\n  f Hz      zeta    dominant\n");
+        for ((f, z), d) in f.iter().zip(&z).zip(&self.dominant_dof) {
+            s.push_str(&format!("  {f:<8.4} {z:<7.4} {d}\n"));
+        }
+        s.push(')');
+        Ok(s)
+    }
+}
+
+/// Natural frequencies, damping ratios, dominant DoFs and mode shapes of `car`
+/// (docs/conventions.md#modes): eigen-analysis of the state matrix
+/// A = [[0, I], [−M⁻¹K, −M⁻¹C]].
+#[pyfunction]
+#[pyo3(signature = (car, formulation="consistent"))]
+fn modes(py: Python<'_>, car: &Bound<'_, PyFullCar>, formulation: &str) -> PyResult<PyModes> {
+    let form = self::formulation(formulation)?;
+    let car = &car.get().car;
+    let (analysis, dofs) = py
+        .detach(|| {
+            let model = car.linear_model(form)?;
+            let a = ridespec::modal::modal_analysis(&model)?;
+            let dofs: Vec<String> = model.dofs.iter().map(|d| d.name.clone()).collect();
+            Ok((a, dofs))
+        })
+        .map_err(lib_err)?;
+    let modes = &analysis.modes;
+    let n = dofs.len();
+    let col = |f: fn(&ridespec::modal::Mode) -> f64| {
+        vec1(py, modes.iter().map(f).collect::<Vec<f64>>()).unbind()
+    };
+    let mut shapes = Vec::with_capacity(n * modes.len());
+    for i in 0..n {
+        for m in modes {
+            shapes.push(m.shape.get(i).copied().unwrap_or_default());
+        }
+    }
+    Ok(PyModes {
+        freq_hz: col(|m| m.freq_hz),
+        omega_rad_s: col(|m| m.omega_rad_s),
+        damped_freq_hz: col(|m| m.damped_freq_hz),
+        damping_ratio: col(|m| m.damping_ratio),
+        dominant_share: col(|m| m.dominant_share),
+        dominant_dof: modes
+            .iter()
+            .map(|m| dofs.get(m.dominant_dof).cloned().unwrap_or_default())
+            .collect(),
+        shapes: mat(py, shapes, n, modes.len())?.unbind(),
+        eigenvalues: vec1(py, modes.iter().map(|m| m.eigenvalue).collect()).unbind(),
+        charpoly: vec1(py, analysis.charpoly).unbind(),
+        dofs,
+    })
+}
+
+/// Frequency response of output quantities to the four road inputs
+/// (docs/conventions.md#frf): H(f) = (K − ω²M + jωC)⁻¹F, ω = 2πf, and each quantity's row
+/// `(Dq + jω Dv − ω² Da) H + Du`.
+///
+/// Returns a complex array of shape (len(freq_hz), len(outputs), 4): `H[k, i, j]` is output i
+/// per unit road displacement at input j (FR, FL, RR, RL) at `freq_hz[k]`.
+#[pyfunction]
+#[pyo3(signature = (car, freq_hz, outputs=None, formulation="consistent"))]
+fn frf<'py>(
+    py: Python<'py>,
+    car: &Bound<'py, PyFullCar>,
+    freq_hz: &Bound<'py, PyAny>,
+    outputs: Option<Vec<String>>,
+    formulation: &str,
+) -> PyResult<Bound<'py, numpy::PyArray3<Complex64>>> {
+    let form = self::formulation(formulation)?;
+    let names = arrays::names(outputs, &BODY_DISPLACEMENTS);
+    let f = F64Arg::new(freq_hz, "freq_hz")?;
+    let f = f.vector()?;
+    let car = &car.get().car;
+    let (values, dims) = py
+        .detach(|| -> ridespec::Result<_> {
+            let (model, rows) = model_and_rows(car, form, &names)?;
+            let grid = grid(f)?;
+            let h = Frf::compute(&model, &grid)?;
+            let (nf, no, ni) = (grid.len(), rows.len(), model.n_inputs());
+            let mut out = vec![Complex64::default(); nf * no * ni];
+            for (o, row) in rows.iter().enumerate() {
+                let y = h.output(row)?;
+                for (k, at) in y.values().chunks_exact(ni).enumerate() {
+                    out[(k * no + o) * ni..(k * no + o + 1) * ni].copy_from_slice(at);
+                }
+            }
+            Ok((out, (nf, no, ni)))
+        })
+        .map_err(lib_err)?;
+    cube(py, values, dims)
+}
