@@ -32,7 +32,13 @@ def test_dask_sweep_equals_the_single_process_run(tmp_path):
     path = tmp_path / "sweep.parquet"
     pq.write_table(remote, path)
     assert pq.read_table(path).equals(local)
-    # Each row is the study of that one position (no mix-up of chunks and rows).
-    row = local.filter((local["road_class"] == "C")).to_pylist()[5]
+    # Each row is the study of that one position alone (no mix-up of chunks and rows); a study
+    # of one case at one speed shares its work differently, so to rounding, not bit for bit.
+    import pyarrow.compute as pc
+
+    row = local.filter(pc.equal(local["road_class"], "C")).to_pylist()[5]
     res = sweep_dask.run_chunk("C", [(row["e_m"], row["f_m"])], [row["speed_mps"]])
-    assert res.to_pylist()[0] == row
+    alone = res.to_pylist()[0]
+    assert alone.keys() == row.keys()
+    for k, v in row.items():
+        assert alone[k] == (pytest.approx(v, rel=1e-12) if isinstance(v, float) else v)
