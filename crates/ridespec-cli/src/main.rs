@@ -10,6 +10,7 @@ mod config;
 mod error;
 mod figures;
 mod output;
+mod output_set;
 mod report;
 mod road_file;
 mod table;
@@ -77,6 +78,7 @@ enum Command {
 }
 
 fn main() {
+    output_set::install_signal_handlers();
     let cli = Cli::parse();
     let code = match run(&cli.command) {
         Ok(()) => 0,

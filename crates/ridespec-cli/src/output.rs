@@ -1,152 +1,18 @@
 //! Output files: CSV with SI units in every column name, and `summary.json`.
 //!
-//! Every file is written to a temporary name in the output directory and renamed into place,
-//! so an interrupted run never leaves a half-written file under its final name.
+//! Every file goes through an [`OutputSet`] (a folder, swapped in whole) or an [`OutputFile`]
+//! (one file, renamed into place): see [`crate::output_set`] for what `--out` guarantees. The
+//! large tables (frf.csv, psd.csv, stats.csv, battery_test.csv) are formatted one case (and
+//! one speed) at a time into a streaming writer, so memory does not grow with their size.
 
 use crate::config::StudySource;
 use crate::error::UserError;
 use ridespec::model::full_car::DOF_NAMES;
 use ridespec::model::Unit;
-use ridespec::study::{Study, StudyResult};
+use ridespec::study::{CaseResult, SpeedPsds, Study, StudyResult};
 use std::fmt::Write as _;
-use std::path::{Path, PathBuf};
 
-/// An output directory.
-pub struct OutDir {
-    dir: PathBuf,
-}
-
-impl OutDir {
-    /// Creates the directory if needed.
-    pub fn create(dir: &Path) -> Result<Self, UserError> {
-        std::fs::create_dir_all(dir).map_err(|e| {
-            UserError(format!(
-                "{}: cannot create the output directory: {e}",
-                dir.display()
-            ))
-        })?;
-        Ok(OutDir {
-            dir: dir.to_path_buf(),
-        })
-    }
-
-    /// The directory.
-    pub fn path(&self) -> &Path {
-        &self.dir
-    }
-
-    /// Writes `name` atomically from its parts, in order: a temporary file in the same
-    /// directory, then a rename.
-    pub fn write(&self, name: &str, parts: &[String]) -> Result<(), UserError> {
-        write_parts_atomic(&self.dir.join(name), parts)
-    }
-}
-
-/// Writes `path` through a temporary sibling and a rename.
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), UserError> {
-    write_parts_atomic(path, &[String::from_utf8_lossy(bytes).into_owned()])
-}
-
-/// The temporary name every atomic writer uses for `path`: a hidden sibling in the same
-/// directory (so the final rename stays on one file system), unique to this process.
-fn temp_sibling(path: &Path) -> std::path::PathBuf {
-    let dir = path
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    let name = path
-        .file_name()
-        .map_or("out".into(), |n| n.to_string_lossy().into_owned());
-    dir.join(format!(".{name}.{}.tmp", std::process::id()))
-}
-
-/// Writes raw bytes (a PNG, say) to `path` through a temporary sibling and a rename.
-pub fn write_bytes_atomic(path: &Path, bytes: &[u8]) -> Result<(), UserError> {
-    let tmp = temp_sibling(path);
-    if let Err(e) = std::fs::write(&tmp, bytes).and_then(|_| std::fs::rename(&tmp, path)) {
-        let _ = std::fs::remove_file(&tmp);
-        return Err(UserError(format!("{}: cannot write: {e}", path.display())));
-    }
-    Ok(())
-}
-
-/// Writes the concatenation of `parts` to `path` through a temporary sibling and a rename, so
-/// an interrupted run never leaves a half-written file under the final name.
-pub fn write_parts_atomic(path: &Path, parts: &[String]) -> Result<(), UserError> {
-    use std::io::Write;
-    let tmp = temp_sibling(path);
-    let written = std::fs::File::create(&tmp).and_then(|mut f| {
-        for p in parts {
-            f.write_all(p.as_bytes())?;
-        }
-        Ok(())
-    });
-    if let Err(e) = written.and_then(|_| std::fs::rename(&tmp, path)) {
-        let _ = std::fs::remove_file(&tmp);
-        return Err(UserError(format!("{}: cannot write: {e}", path.display())));
-    }
-    Ok(())
-}
-
-/// A file written as a stream — for outputs too large to hold in memory — with the same
-/// guarantee as [`write_parts_atomic`]: it goes to a temporary sibling through a buffer and is
-/// renamed into place by [`AtomicStream::finish`]; dropped unfinished (an error, an
-/// interruption), the temporary file is removed and nothing appears under the final name.
-pub struct AtomicStream {
-    path: PathBuf,
-    tmp: PathBuf,
-    w: Option<std::io::BufWriter<std::fs::File>>,
-}
-
-impl AtomicStream {
-    /// Opens the temporary file for `path`.
-    pub fn create(path: &Path) -> Result<Self, UserError> {
-        let tmp = temp_sibling(path);
-        let f = std::fs::File::create(&tmp)
-            .map_err(|e| UserError(format!("{}: cannot write: {e}", path.display())))?;
-        Ok(AtomicStream {
-            path: path.to_path_buf(),
-            tmp,
-            w: Some(std::io::BufWriter::with_capacity(1 << 20, f)),
-        })
-    }
-
-    /// Appends text.
-    pub fn write_str(&mut self, s: &str) -> Result<(), UserError> {
-        use std::io::Write;
-        let path = &self.path;
-        match self.w.as_mut() {
-            Some(w) => w
-                .write_all(s.as_bytes())
-                .map_err(|e| UserError(format!("{}: cannot write: {e}", path.display()))),
-            None => Err(UserError(format!("{}: already finished", path.display()))),
-        }
-    }
-
-    /// Flushes and renames the file into place.
-    pub fn finish(mut self) -> Result<(), UserError> {
-        use std::io::Write;
-        let w = self.w.take();
-        let done = match w {
-            Some(mut w) => w
-                .flush()
-                .and_then(|_| std::fs::rename(&self.tmp, &self.path)),
-            None => Ok(()),
-        };
-        done.map_err(|e| {
-            let _ = std::fs::remove_file(&self.tmp);
-            UserError(format!("{}: cannot write: {e}", self.path.display()))
-        })
-    }
-}
-
-impl Drop for AtomicStream {
-    fn drop(&mut self) {
-        if self.w.take().is_some() {
-            let _ = std::fs::remove_file(&self.tmp);
-        }
-    }
-}
+pub use crate::output_set::{write_atomic, OutputSet};
 
 /// Appends a value in the shortest form that reads back to the same single-precision number:
 /// at most 9 significant digits, 7 of them exact (relative rounding below 6·10⁻⁸). Used for the
@@ -274,88 +140,72 @@ pub fn charpoly_csv(result: &StudyResult) -> String {
     s
 }
 
-/// `frf.csv`: magnitude and phase of each study quantity from each road input. One part per
-/// case, formatted in parallel.
-pub fn frf_csv(result: &StudyResult, inputs: &[String]) -> Vec<String> {
-    use rayon::prelude::*;
-    let mut parts = vec![String::from(
-        "case,freq_hz,output,input,magnitude,phase_deg,unit\n",
-    )];
-    let (bases, units): (Vec<String>, Vec<Unit>) =
-        result.cases.first().map_or((Vec::new(), Vec::new()), |c| {
-            c.frf
-                .iter()
-                .map(|o| (base_name(&o.name, o.unit), o.unit))
-                .unzip()
-        });
-    parts.par_extend(result.cases.par_iter().map(|c| {
-        // Everything but the numbers is the same on many lines: build those pieces once.
-        let case = format!("{},", c.number);
-        let labels: Vec<Vec<String>> = (0..c.frf.len())
-            .map(|o| {
-                inputs
-                    .iter()
-                    .map(|i| format!(",{},{i},", bases[o]))
-                    .collect()
-            })
-            .collect();
-        let tails: Vec<String> = units.iter().map(|u| format!(",{u}/m\n")).collect();
-        let mut s = String::with_capacity(result.freqs_hz.len() * 12 * 96);
-        let mut freq = String::new();
-        for (k, &f) in result.freqs_hz.iter().enumerate() {
-            freq.clear();
-            // Seven significant digits: the column repeats on every line of the frequency (one
-            // per quantity and input).
-            num7(&mut freq, f);
-            for (o, out) in c.frf.iter().enumerate() {
-                for (j, h) in out.at(k).iter().enumerate() {
-                    s.push_str(&case);
-                    s.push_str(&freq);
-                    s.push_str(&labels[o][j]);
-                    num7(&mut s, h.norm());
-                    s.push(',');
-                    num7(&mut s, h.arg().to_degrees());
-                    s.push_str(&tails[o]);
-                }
+/// The header of `frf.csv`.
+pub const FRF_HEADER: &str = "case,freq_hz,output,input,magnitude,phase_deg,unit\n";
+
+/// The `frf.csv` rows of one case: magnitude and phase of each of its FRF rows from each road
+/// input `inputs`, on `freqs_hz`.
+pub fn frf_rows(c: &CaseResult, freqs_hz: &[f64], inputs: &[String]) -> String {
+    // Everything but the numbers is the same on many lines: build those pieces once.
+    let case = format!("{},", c.number);
+    let labels: Vec<Vec<String>> = c
+        .frf
+        .iter()
+        .map(|o| {
+            let base = base_name(&o.name, o.unit);
+            inputs.iter().map(|i| format!(",{base},{i},")).collect()
+        })
+        .collect();
+    let tails: Vec<String> = c.frf.iter().map(|o| format!(",{}/m\n", o.unit)).collect();
+    let mut s = String::with_capacity(freqs_hz.len() * 12 * 96);
+    let mut freq = String::new();
+    for (k, &f) in freqs_hz.iter().enumerate() {
+        freq.clear();
+        // Seven significant digits: the column repeats on every line of the frequency (one
+        // per quantity and input).
+        num7(&mut freq, f);
+        for (o, out) in c.frf.iter().enumerate() {
+            for (j, h) in out.at(k).iter().enumerate() {
+                s.push_str(&case);
+                s.push_str(&freq);
+                s.push_str(&labels[o][j]);
+                num7(&mut s, h.norm());
+                s.push(',');
+                num7(&mut s, h.arg().to_degrees());
+                s.push_str(&tails[o]);
             }
         }
-        s
-    }));
-    parts
+    }
+    s
 }
 
-/// `psd.csv`. One part per case, formatted in parallel.
-pub fn psd_csv(result: &StudyResult) -> Vec<String> {
-    use rayon::prelude::*;
+/// The header of `psd.csv` for the study quantities `quantities` in `units`.
+pub fn psd_header(quantities: &[String], units: &[Unit]) -> String {
     let mut head = String::from("case,speed_mps,freq_hz");
-    for (q, u) in result.quantities.iter().zip(&result.units) {
+    for (q, u) in quantities.iter().zip(units) {
         let _ = write!(head, ",{}", psd_column(q, *u));
     }
     head.push('\n');
-    let mut parts = vec![head];
-    parts.par_extend(result.cases.par_iter().map(|c| {
-        let rows = c.psd.len() * result.freqs_hz.len();
-        let mut s = String::with_capacity(rows * (24 * (2 + result.quantities.len()) + 4));
-        let mut prefix = String::new();
-        for p in &c.psd {
-            prefix.clear();
-            let _ = write!(prefix, "{},", c.number);
-            num(&mut prefix, p.speed_mps);
-            prefix.push(',');
-            let rows = p.rows();
-            for (k, &f) in result.freqs_hz.iter().enumerate() {
-                s.push_str(&prefix);
-                num(&mut s, f);
-                for g in &rows {
-                    s.push(',');
-                    num7(&mut s, g[k]);
-                }
-                s.push('\n');
-            }
+    head
+}
+
+/// The `psd.csv` rows of case `number` at one speed: a row per frequency of `freqs_hz`.
+pub fn psd_rows(number: usize, p: &SpeedPsds, freqs_hz: &[f64]) -> String {
+    let mut s = String::with_capacity(freqs_hz.len() * (24 * (2 + p.len()) + 4));
+    let mut prefix = format!("{number},");
+    num(&mut prefix, p.speed_mps);
+    prefix.push(',');
+    let rows = p.rows();
+    for (k, &f) in freqs_hz.iter().enumerate() {
+        s.push_str(&prefix);
+        num(&mut s, f);
+        for g in &rows {
+            s.push(',');
+            num7(&mut s, g[k]);
         }
-        s
-    }));
-    parts
+        s.push('\n');
+    }
+    s
 }
 
 /// `rms.csv`.
@@ -407,38 +257,65 @@ pub fn comfort_csv(result: &StudyResult) -> String {
 pub const BATTERY_TEST_HEADER: &str =
     "case,speed_mps,f_lo_hz,f_hi_hz,vehicle_g_rms,test_g_rms,ratio";
 
-/// `battery_test.csv`: per case and PSD speed, the battery acceleration (quantity `quantity`)
-/// against the test profile `table` in every full octave band inside both the table's range and
-/// the study's frequency grid ([`ridespec::battery_test::compare`]: RMS in g, g = 9.80665 m/s²,
-/// ratio = vehicle / test).
-pub fn battery_test_csv(
-    result: &StudyResult,
-    table: &ridespec::battery_test::TestProfile,
-    quantity: &str,
-) -> Result<String, UserError> {
-    use ridespec::battery_test::{compare, octave_bands};
-    let q = result.column(quantity).ok_or_else(|| {
-        UserError(format!(
-            "the study does not compute the quantity `{quantity}`"
-        ))
-    })?;
-    let f = &result.freqs_hz;
-    let (t_lo, t_hi) = table.range_hz();
-    let (lo, hi) = (t_lo.max(f[0]), t_hi.min(f[f.len() - 1]));
-    let bands = octave_bands(lo, hi);
-    if bands.is_empty() {
-        return Err(UserError(format!(
-            "no full octave band lies inside both the table's range [{t_lo}, {t_hi}] Hz and the \
-             study's frequency grid [{}, {}] Hz",
-            f[0],
-            f[f.len() - 1]
-        )));
+/// `battery_test.csv`: per case and PSD speed, the battery acceleration (study column
+/// `column`) against the test profile `table` in every full octave band inside both the table's
+/// range and the study's frequency grid ([`ridespec::battery_test::compare`]: RMS in g,
+/// g = 9.80665 m/s², ratio = vehicle / test). Written a case at a time: [`BatteryTest::rows`].
+pub struct BatteryTest<'a> {
+    table: &'a ridespec::battery_test::TestProfile,
+    column: usize,
+    bands: Vec<(f64, f64)>,
+}
+
+impl<'a> BatteryTest<'a> {
+    /// The comparison of quantity `quantity` (of the study quantities `quantities`) with
+    /// `table` on the grid `freqs_hz`.
+    ///
+    /// # Errors
+    /// The quantity is not computed; no full octave band fits.
+    pub fn new(
+        table: &'a ridespec::battery_test::TestProfile,
+        quantities: &[String],
+        quantity: &str,
+        freqs_hz: &[f64],
+    ) -> Result<Self, UserError> {
+        let column = quantities
+            .iter()
+            .position(|q| q == quantity)
+            .ok_or_else(|| {
+                UserError(format!(
+                    "the study does not compute the quantity `{quantity}`"
+                ))
+            })?;
+        let f = freqs_hz;
+        let (t_lo, t_hi) = table.range_hz();
+        let (lo, hi) = (t_lo.max(f[0]), t_hi.min(f[f.len() - 1]));
+        let bands = ridespec::battery_test::octave_bands(lo, hi);
+        if bands.is_empty() {
+            return Err(UserError(format!(
+                "no full octave band lies inside both the table's range [{t_lo}, {t_hi}] Hz and \
+                 the study's frequency grid [{}, {}] Hz",
+                f[0],
+                f[f.len() - 1]
+            )));
+        }
+        Ok(BatteryTest {
+            table,
+            column,
+            bands,
+        })
     }
-    let mut s = format!("{BATTERY_TEST_HEADER}\n");
-    for c in &result.cases {
+
+    /// The rows of one case, every PSD speed it keeps.
+    ///
+    /// # Errors
+    /// As [`ridespec::battery_test::compare`].
+    pub fn rows(&self, c: &CaseResult, freqs_hz: &[f64]) -> Result<String, UserError> {
+        let mut s = String::new();
         for p in &c.psd {
             let v = &p.speed_mps;
-            for b in compare(table, f, &p.row(q), &bands)? {
+            let psd = p.row(self.column);
+            for b in ridespec::battery_test::compare(self.table, freqs_hz, &psd, &self.bands)? {
                 let _ = write!(s, "{}", c.number);
                 for x in [
                     *v,
@@ -454,8 +331,8 @@ pub fn battery_test_csv(
                 s.push('\n');
             }
         }
+        Ok(s)
     }
-    Ok(s)
 }
 
 /// The header of `stats.csv`. The unit of a quantity's moments is its unit squared (`unit2`)
@@ -463,40 +340,38 @@ pub fn battery_test_csv(
 /// are empty where they do not apply (lift-off: tyre forces; |a| > g: accelerations in m/s²).
 pub const STATS_HEADER: &str = "case,speed_mps,quantity,unit,m0_unit2,m1_unit2_hz,m2_unit2_hz2,m4_unit2_hz4,rms_unit,zero_upcrossing_hz,peak_rate_hz,irregularity,vanmarcke_q,expected_peak_3600s_unit,lift_off_probability,prob_abs_exceeds_9_81_m_s2";
 
-/// `stats.csv`: spectral statistics of every study quantity at every speed whose PSD is kept.
-pub fn stats_csv(result: &StudyResult) -> String {
-    let mut s = String::from(STATS_HEADER);
-    s.push('\n');
-    for c in &result.cases {
-        for (v, per_q) in &c.stats {
-            for ((q, u), st) in result.quantities.iter().zip(&result.units).zip(per_q) {
-                let _ = write!(s, "{},", c.number);
-                num(&mut s, *v);
-                let _ = write!(s, ",{q},{u}");
-                let m = &st.spectral;
-                for x in [
-                    m.m0,
-                    m.m1,
-                    m.m2,
-                    m.m4,
-                    m.rms,
-                    m.zero_upcrossing_hz,
-                    m.peak_rate_hz,
-                    m.irregularity,
-                    m.vanmarcke_q,
-                    st.expected_peak,
-                ] {
-                    s.push(',');
-                    num(&mut s, x);
-                }
-                for p in [st.lift_off_probability, st.prob_abs_exceeds_g] {
-                    s.push(',');
-                    if let Some(p) = p {
-                        num(&mut s, p);
-                    }
-                }
-                s.push('\n');
+/// The `stats.csv` rows of one case: spectral statistics of every study quantity (`quantities`
+/// in `units`) at every speed whose PSD is kept.
+pub fn stats_rows(c: &CaseResult, quantities: &[String], units: &[Unit]) -> String {
+    let mut s = String::new();
+    for (v, per_q) in &c.stats {
+        for ((q, u), st) in quantities.iter().zip(units).zip(per_q) {
+            let _ = write!(s, "{},", c.number);
+            num(&mut s, *v);
+            let _ = write!(s, ",{q},{u}");
+            let m = &st.spectral;
+            for x in [
+                m.m0,
+                m.m1,
+                m.m2,
+                m.m4,
+                m.rms,
+                m.zero_upcrossing_hz,
+                m.peak_rate_hz,
+                m.irregularity,
+                m.vanmarcke_q,
+                st.expected_peak,
+            ] {
+                s.push(',');
+                num(&mut s, x);
             }
+            for p in [st.lift_off_probability, st.prob_abs_exceeds_g] {
+                s.push(',');
+                if let Some(p) = p {
+                    num(&mut s, p);
+                }
+            }
+            s.push('\n');
         }
     }
     s

@@ -10,7 +10,6 @@ use crate::output;
 use ridespec::model::Formulation;
 use ridespec::study::{Study, StudyResult};
 use std::fmt::Write as _;
-use std::path::Path;
 
 /// What to write besides the CSV files.
 #[derive(Debug, Clone, Copy)]
@@ -23,10 +22,10 @@ pub struct Options {
     pub compare: bool,
 }
 
-/// Draws the figures (unless switched off), writes them under `dir/figures/` and writes
-/// `dir/report.html`. Returns the paths written, relative to `dir`.
+/// Draws the figures (unless switched off), writes them under `figures/` of the output set and
+/// writes `report.html`. Returns the paths written, relative to `--out`.
 pub fn write(
-    dir: &Path,
+    set: &output::OutputSet,
     study: &Study,
     profile: Option<&ProfileInfo>,
     result: &StudyResult,
@@ -46,9 +45,6 @@ pub fn write(
     let rendered = if opts.figures {
         let input = figures::Input::new(study, result, profile, compare);
         let rendered = figures::render_all(&input, opts.formats).map_err(UserError)?;
-        let fig_dir = dir.join("figures");
-        std::fs::create_dir_all(&fig_dir)
-            .map_err(|e| UserError(format!("{}: cannot create: {e}", fig_dir.display())))?;
         let mut files: Vec<(String, &[u8])> = Vec::new();
         for r in &rendered {
             if opts.formats != Formats::Png {
@@ -61,41 +57,17 @@ pub fn write(
         use rayon::prelude::*;
         files
             .par_iter()
-            .map(|(name, bytes)| output::write_bytes_atomic(&fig_dir.join(name), bytes))
+            .map(|(name, bytes)| set.write(&format!("figures/{name}"), bytes))
             .collect::<Result<Vec<()>, UserError>>()?;
         names.extend(files.iter().map(|(n, _)| format!("figures/{n}")));
-        let kept: Vec<&str> = files.iter().map(|(n, _)| n.as_str()).collect();
-        remove_stale_figures(&fig_dir, &kept)?;
         rendered
     } else {
-        remove_stale_figures(&dir.join("figures"), &[])?;
         Vec::new()
     };
     let html = html(study, profile, result, compare, &rendered);
-    output::write_bytes_atomic(&dir.join("report.html"), html.as_bytes())?;
+    set.write("report.html", html.as_bytes())?;
     names.push("report.html".into());
     Ok(names)
-}
-
-/// Removes figure files an earlier run left in `fig_dir` that this run did not write (another
-/// `--figures` format, `--no-figures`, a study without `--compare-formulations`), so the
-/// directory never mixes figures of two studies. Only ridespec's own file names are touched.
-fn remove_stale_figures(fig_dir: &Path, kept: &[&str]) -> Result<(), UserError> {
-    for kind in Kind::ALL {
-        for ext in ["svg", "png"] {
-            let name = format!("{}.{ext}", kind.id());
-            let path = fig_dir.join(&name);
-            if !kept.contains(&name.as_str()) && path.is_file() {
-                std::fs::remove_file(&path).map_err(|e| {
-                    UserError(format!(
-                        "{}: cannot remove a stale figure: {e}",
-                        path.display()
-                    ))
-                })?;
-            }
-        }
-    }
-    Ok(())
 }
 
 fn esc(s: &str) -> String {

@@ -4,7 +4,7 @@
 use super::emit;
 use crate::args::{closed, from_str, ChannelArgs, DefaultDir, OutDirArg, Quiet};
 use crate::error::UserError;
-use crate::output::{self, OutDir};
+use crate::output::{self, OutputSet};
 use crate::road_file::{load_profile, Channels};
 use crate::table::Table;
 use ridespec::road::coherence::CoherenceModel;
@@ -46,7 +46,6 @@ pub fn psd(
     };
     let fits = est.fit_iso8608(&fit_opts).map_err(|e| in_file(file, e))?;
 
-    let dir = OutDir::create(out)?;
     let mut csv = String::from("n_cpm,gll_m3,grr_m3,glr_re_m3,glr_im_m3,coherence,msc\n");
     for k in 0..est.n_cpm.len() {
         let _ = writeln!(
@@ -99,11 +98,15 @@ pub fn psd(
         "right": fit_json(&fits.right),
         "left": if p.single_track { serde_json::Value::Null } else { fit_json(&fits.left) },
     });
-    dir.write("road_psd.csv", &[csv])?;
+    let dir = OutputSet::create(out)?;
+    dir.write("road_psd.csv", csv.as_bytes())?;
     dir.write(
         "road_fit.json",
-        &[serde_json::to_string_pretty(&json).unwrap_or_default()],
+        serde_json::to_string_pretty(&json)
+            .unwrap_or_default()
+            .as_bytes(),
     )?;
+    dir.commit()?;
 
     let mut t = Table::new(
         &[
@@ -152,7 +155,7 @@ pub fn psd(
         fit_band.0,
         fit_band.1,
         t.render(),
-        dir.path().display()
+        out.display()
     ))
 }
 

@@ -1,9 +1,9 @@
 //! `ridespec simulate`: drive the model over a two-track profile at a constant speed or along a
 //! speed profile, streaming the time histories to disk.
 //!
-//! Everything is checked before the output directory is touched; `time.csv` and
-//! `running_rms.csv` stream through a temporary file renamed at the end, the small files are
-//! written whole and atomically. Memory does not grow with the duration: the histories are
+//! Everything is checked before the output directory is touched; every file goes into an
+//! [`OutputSet`] swapped in whole at the end (a failed run leaves the previous one intact):
+//! `time.csv` and `running_rms.csv` stream through a fixed buffer. Memory does not grow with the duration: the histories are
 //! never held, the statistics are running sums, and the running RMS keeps one window of block
 //! sums. (A synthesised road is one period of at most [`MAX_SYNTH_M`] that the run wraps
 //! around.)
@@ -12,7 +12,7 @@ use crate::args::{closed, ChannelArgs, DefaultDir, FigureArgs, OutDirArg, Quiet,
 use crate::config;
 use crate::error::UserError;
 use crate::figures::simulate as sim_figs;
-use crate::output::{self, num, AtomicStream, OutDir};
+use crate::output::{self, num, OutputSet};
 use crate::road_file::load_profile;
 use crate::table::Table;
 use ridespec::model::full_car::outputs;
@@ -315,8 +315,8 @@ pub(crate) fn run(a: &SimulateArgs) -> Result<(), UserError> {
     }
 
     // Everything is checked: write.
-    let dir = OutDir::create(&a.out.out)?;
-    let mut time_csv = AtomicStream::create(&dir.path().join("time.csv"))?;
+    let dir = OutputSet::create(&a.out.out)?;
+    let mut time_csv = dir.file("time.csv")?;
     let mut header = String::from("time_s,distance_m,speed_mps");
     for r in &rows {
         header.push(',');
@@ -330,7 +330,7 @@ pub(crate) fn run(a: &SimulateArgs) -> Result<(), UserError> {
     let mut running_csv = if constant {
         None
     } else {
-        let mut s = AtomicStream::create(&dir.path().join("running_rms.csv"))?;
+        let mut s = dir.file("running_rms.csv")?;
         let mut head = String::from("time_s,distance_m,speed_mps");
         for r in &rows {
             let (base, suffix) = split_unit(&r.name, r.unit);
@@ -458,8 +458,6 @@ pub(crate) fn run(a: &SimulateArgs) -> Result<(), UserError> {
     }
 
     // Figures.
-    let fig_dir = dir.path().join("figures");
-    let mut kept: Vec<String> = Vec::new();
     if let Some(hs) = &hist {
         let what = run_description(&source, &speed, drive.steps() as f64 * h);
         let input = sim_figs::SimInput {
@@ -468,15 +466,11 @@ pub(crate) fn run(a: &SimulateArgs) -> Result<(), UserError> {
             running: run_fig.as_ref(),
         };
         let rendered = sim_figs::render_all(&input, a.figures.figures).map_err(UserError)?;
-        std::fs::create_dir_all(&fig_dir)
-            .map_err(|e| UserError(format!("{}: cannot create: {e}", fig_dir.display())))?;
         for (name, bytes) in &rendered {
-            output::write_bytes_atomic(&fig_dir.join(name), bytes)?;
+            dir.write(&format!("figures/{name}"), bytes)?;
             files.push(format!("figures/{name}"));
-            kept.push(name.clone());
         }
     }
-    remove_stale_figures(&fig_dir, &kept)?;
 
     // time_stats.csv.
     let st = stats.finish();
@@ -499,7 +493,7 @@ pub(crate) fn run(a: &SimulateArgs) -> Result<(), UserError> {
         }
         s.push('\n');
     }
-    dir.write("time_stats.csv", &[s])?;
+    dir.write("time_stats.csv", s.as_bytes())?;
     files.push("time_stats.csv".into());
     files.push("simulate.json".into());
 
@@ -570,8 +564,11 @@ pub(crate) fn run(a: &SimulateArgs) -> Result<(), UserError> {
     });
     dir.write(
         "simulate.json",
-        &[serde_json::to_string_pretty(&json).unwrap_or_default()],
+        serde_json::to_string_pretty(&json)
+            .unwrap_or_default()
+            .as_bytes(),
     )?;
+    dir.commit()?;
 
     if !a.quiet.quiet {
         super::emit(&summary(
@@ -583,7 +580,7 @@ pub(crate) fn run(a: &SimulateArgs) -> Result<(), UserError> {
             drive.steps(),
             reach,
             &files,
-            &dir,
+            &a.out.out,
             t0,
         ));
     }
@@ -614,31 +611,6 @@ fn run_description(source: &RoadSource, speed: &SpeedProfile, duration_s: f64) -
 fn num_short(v: f64) -> String {
     let s = format!("{v:.3}");
     s.trim_end_matches('0').trim_end_matches('.').to_string()
-}
-
-/// Removes the figure files of an earlier run that this run did not write (another format,
-/// `--no-figures`, a constant speed after a speed profile), and the directory if it is left
-/// empty. Only `simulate`'s own file names are touched.
-fn remove_stale_figures(fig_dir: &std::path::Path, kept: &[String]) -> Result<(), UserError> {
-    for id in sim_figs::ALL_IDS {
-        for ext in ["svg", "png"] {
-            let name = format!("{id}.{ext}");
-            let path = fig_dir.join(&name);
-            if !kept.contains(&name) && path.is_file() {
-                std::fs::remove_file(&path).map_err(|e| {
-                    UserError(format!(
-                        "{}: cannot remove a stale figure: {e}",
-                        path.display()
-                    ))
-                })?;
-            }
-        }
-    }
-    if kept.is_empty() {
-        // Only when empty: a directory holding anything else is left alone.
-        let _ = std::fs::remove_dir(fig_dir);
-    }
-    Ok(())
 }
 
 /// The Welch estimate of a measured profile's spectra, as a study on that profile uses them;
@@ -674,7 +646,7 @@ fn summary(
     steps: u64,
     reach: f64,
     files: &[String],
-    dir: &OutDir,
+    dir: &std::path::Path,
     t0: Instant,
 ) -> String {
     let shown = [
@@ -726,7 +698,7 @@ fn summary(
         steps as f64 * h,
         t.render(),
         files.join(" "),
-        dir.path().display(),
+        dir.display(),
         t0.elapsed().as_secs_f64() * 1e3
     )
 }

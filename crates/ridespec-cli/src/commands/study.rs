@@ -82,6 +82,28 @@ pub(crate) fn run(a: &StudyArgs) -> Result<(), UserError> {
     )
 }
 
+/// Speeds of psd.csv formatted at once (in parallel) before they are written.
+const PSD_SPEEDS_AT_ONCE: usize = 8;
+
+/// An error while the study streams its tables: the library's (located in the study file) or
+/// a write error.
+enum Stream {
+    Lib(ridespec::Error),
+    User(UserError),
+}
+
+impl From<ridespec::Error> for Stream {
+    fn from(e: ridespec::Error) -> Self {
+        Stream::Lib(e)
+    }
+}
+
+impl From<UserError> for Stream {
+    fn from(e: UserError) -> Self {
+        Stream::User(e)
+    }
+}
+
 /// The study quantity `--battery-test` compares with the test profile.
 const BATTERY_ACC: &str = "battery_acc_m_s2";
 
@@ -132,80 +154,134 @@ fn run_study(
     } else {
         PsdSpeeds::Report
     };
-    let tc = Instant::now();
-    let result = study
-        .run(psd_speeds, &|n| bar.set_position(n as u64))
-        .map_err(|e| match &source {
-            StudySource::File(p) => {
-                let text = std::fs::read_to_string(p).unwrap_or_default();
-                config::Located::new(p, &text).lib_error(e)
-            }
-            StudySource::Embedded => UserError(e.to_string()),
-        })?;
-    let compute_ms = tc.elapsed().as_secs_f64() * 1e3;
-    bar.finish_and_clear();
-
-    let dir = output::OutDir::create(out)?;
+    // Errors in the study file come before --out is touched.
+    let located = |e: ridespec::Error| match &source {
+        StudySource::File(p) => {
+            let text = std::fs::read_to_string(p).unwrap_or_default();
+            config::Located::new(p, &text).lib_error(e)
+        }
+        StudySource::Embedded => UserError(e.to_string()),
+    };
+    study.validate().map_err(located)?;
+    let reference = study.reference_quantities().map_err(located)?;
+    let quantities: Vec<String> = reference.iter().map(|q| q.name.clone()).collect();
+    let units: Vec<ridespec::model::Unit> = reference.iter().map(|q| q.unit).collect();
+    let freqs = study.grid.build().map_err(located)?.freqs_hz().to_vec();
     let inputs: Vec<String> = study
         .vehicle
-        .linear_model(study.formulation)?
+        .linear_model(study.formulation)
+        .map_err(located)?
         .inputs
         .iter()
         .map(|i| i.name.clone())
         .collect();
-    // Format every file in parallel (the large ones in per-case parts), then write each one
-    // atomically; summary.json goes last and lists the files.
-    type Files = Vec<(&'static str, Vec<String>)>;
-    let (mut files, small): (Files, Files) = rayon::join(
-        || {
-            let (frf, psd) = rayon::join(
-                || output::frf_csv(&result, &inputs),
-                || output::psd_csv(&result),
-            );
-            vec![("frf.csv", frf), ("psd.csv", psd)]
-        },
-        || {
-            vec![
-                ("static.csv", vec![output::static_csv(&result)]),
-                ("modes.csv", vec![output::modes_csv(&result)]),
-                ("mode_shapes.csv", vec![output::mode_shapes_csv(&result)]),
-                ("charpoly.csv", vec![output::charpoly_csv(&result)]),
-                ("rms.csv", vec![output::rms_csv(&result)]),
-                ("index.csv", vec![output::index_csv(&result)]),
-                ("comfort.csv", vec![output::comfort_csv(&result)]),
-                ("stats.csv", vec![output::stats_csv(&result)]),
-            ]
-        },
-    );
-    files.extend(small);
-    if let Some((path, table)) = &test_profile {
-        let csv = output::battery_test_csv(&result, table, BATTERY_ACC)
-            .map_err(|e| UserError(format!("--battery-test {}: {e}", path.display())))?;
-        files.push(("battery_test.csv", vec![csv]));
-    }
-    let format_ms = tc.elapsed().as_secs_f64() * 1e3 - compute_ms;
-    let mut names: Vec<String> = files.iter().map(|(n, _)| n.to_string()).collect();
-    names.push("summary.json".into());
-    let writes: Vec<Result<(), UserError>> = {
-        use rayon::prelude::*;
-        files
-            .par_iter()
-            .map(|(name, parts)| dir.write(name, parts))
-            .collect()
+    let battery = match &test_profile {
+        Some((path, table)) => Some(
+            output::BatteryTest::new(table, &quantities, BATTERY_ACC, &freqs)
+                .map_err(|e| UserError(format!("--battery-test {}: {e}", path.display())))?,
+        ),
+        None => None,
     };
-    for w in writes {
-        w?;
+
+    // Every file goes into a staging folder swapped in as --out at the end. The large tables
+    // stream as the study computes, a case at a time (case 1 is kept whole for the figures).
+    let set = output::OutputSet::create(out)?;
+    let mut frf_csv = set.file("frf.csv")?;
+    frf_csv.write_str(output::FRF_HEADER)?;
+    let mut psd_csv = set.file("psd.csv")?;
+    psd_csv.write_str(&output::psd_header(&quantities, &units))?;
+    let mut stats_csv = set.file("stats.csv")?;
+    stats_csv.write_str(output::STATS_HEADER)?;
+    stats_csv.write_str("\n")?;
+    let mut battery_csv = match &battery {
+        Some(_) => {
+            let mut f = set.file("battery_test.csv")?;
+            f.write_str(output::BATTERY_TEST_HEADER)?;
+            f.write_str("\n")?;
+            Some(f)
+        }
+        None => None,
+    };
+    let tc = Instant::now();
+    let mut sink = |c: &mut ridespec::study::CaseResult| -> Result<(), Stream> {
+        let ((frf, stats), bt) = rayon::join(
+            || {
+                (
+                    output::frf_rows(c, &freqs, &inputs),
+                    output::stats_rows(c, &quantities, &units),
+                )
+            },
+            || battery.as_ref().map(|b| b.rows(c, &freqs)).transpose(),
+        );
+        frf_csv.write_str(&frf)?;
+        stats_csv.write_str(&stats)?;
+        if let (Some(f), Some(rows)) = (battery_csv.as_mut(), bt?) {
+            f.write_str(&rows)?;
+        }
+        // A few speeds at a time, formatted in parallel: a bounded buffer.
+        for chunk in c.psd.chunks(PSD_SPEEDS_AT_ONCE) {
+            use rayon::prelude::*;
+            let parts: Vec<String> = chunk
+                .par_iter()
+                .map(|p| output::psd_rows(c.number, p, &freqs))
+                .collect();
+            for part in parts {
+                psd_csv.write_str(&part)?;
+            }
+        }
+        if c.number > 1 {
+            c.psd = Vec::new();
+            c.frf = Vec::new();
+            c.stats = Vec::new();
+        }
+        Ok(())
+    };
+    let result = study
+        .run_streaming(psd_speeds, &|n| bar.set_position(n as u64), &mut sink)
+        .map_err(|e| match e {
+            Stream::Lib(e) => located(e),
+            Stream::User(e) => e,
+        })?;
+    frf_csv.finish()?;
+    psd_csv.finish()?;
+    stats_csv.finish()?;
+    if let Some(f) = battery_csv {
+        f.finish()?;
     }
+    let compute_ms = tc.elapsed().as_secs_f64() * 1e3;
+    bar.finish_and_clear();
+
+    let small = [
+        ("static.csv", output::static_csv(&result)),
+        ("modes.csv", output::modes_csv(&result)),
+        ("mode_shapes.csv", output::mode_shapes_csv(&result)),
+        ("charpoly.csv", output::charpoly_csv(&result)),
+        ("rms.csv", output::rms_csv(&result)),
+        ("index.csv", output::index_csv(&result)),
+        ("comfort.csv", output::comfort_csv(&result)),
+    ];
+    for (name, text) in &small {
+        set.write(name, text.as_bytes())?;
+    }
+    let mut names: Vec<String> = ["frf.csv", "psd.csv"]
+        .into_iter()
+        .chain(small.iter().map(|(n, _)| *n))
+        .chain(["stats.csv"])
+        .chain(battery.as_ref().map(|_| "battery_test.csv"))
+        .map(str::to_string)
+        .collect();
+    names.push("summary.json".into());
     if std::env::var_os("RIDESPEC_TIMINGS").is_some() {
         eprintln!(
-            "timings: load {:.1} ms, compute {compute_ms:.1} ms, format {format_ms:.1} ms, write {:.1} ms",
+            "timings: load {:.1} ms, compute and stream the large tables {compute_ms:.1} ms, \
+             small tables {:.1} ms",
             (tc - t0).as_secs_f64() * 1e3,
-            tc.elapsed().as_secs_f64() * 1e3 - compute_ms - format_ms
+            tc.elapsed().as_secs_f64() * 1e3 - compute_ms
         );
     }
     let tr = Instant::now();
     names.extend(report::write(
-        dir.path(),
+        &set,
         &study,
         profile.as_ref(),
         &result,
@@ -215,24 +291,26 @@ fn run_study(
     if std::env::var_os("RIDESPEC_TIMINGS").is_some() {
         eprintln!("timings: figures and report {report_ms:.1} ms");
     }
-    dir.write(
+    set.write(
         "summary.json",
-        &[output::summary_json(
+        output::summary_json(
             &study,
             &source,
             profile.as_ref(),
             &result,
             &names,
             compute_ms,
-        )],
+        )
+        .as_bytes(),
     )?;
+    set.commit()?;
     if !quiet {
         emit(&summary_table(
             &study,
             profile.as_ref(),
             &result,
             &names,
-            dir.path(),
+            out,
             t0,
         ));
     }

@@ -577,11 +577,24 @@ clitest!(a_second_run_leaves_no_stale_figures, |dir, cmd| {
     let l = dir.listing("out/figures");
     assert_eq!(l.len(), 9, "{l:?}");
     assert!(l.iter().all(|n| n.ends_with(".svg")), "{l:?}");
-    // A file that is not ridespec's stays.
+    // A file that is not ridespec's stays: the run that would replace the folder is refused
+    // and leaves it as it was.
     dir.write("out/figures/mine.txt", "keep me");
+    let err = crate::run_fails(dir.command().args([
+        "study",
+        "paper",
+        "--out",
+        "out",
+        "-q",
+        "--no-figures",
+    ]));
+    assert!(err.contains("figures/mine.txt"), "{err}");
+    assert_eq!(dir.listing("out/figures").len(), 10);
+    assert_eq!(dir.read("out/figures/mine.txt"), "keep me");
+    std::fs::remove_file(dir.join("out/figures/mine.txt")).unwrap();
     run_ok(
         dir.command()
             .args(["study", "paper", "--out", "out", "-q", "--no-figures"]),
     );
-    assert_eq!(dir.listing("out/figures"), ["mine.txt"]);
+    assert!(!dir.join("out/figures").exists());
 });

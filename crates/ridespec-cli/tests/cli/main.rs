@@ -33,6 +33,7 @@ macro_rules! clitest {
     };
 }
 
+mod atomic;
 mod bad_input;
 mod battery_test;
 mod browser;

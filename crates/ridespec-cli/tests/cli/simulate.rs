@@ -44,7 +44,13 @@ clitest!(
         files.sort();
         assert_eq!(
             files,
-            ["figures", "simulate.json", "time.csv", "time_stats.csv"],
+            [
+                ".ridespec-set",
+                "figures",
+                "simulate.json",
+                "time.csv",
+                "time_stats.csv"
+            ],
             "no temporary files are left"
         );
         let t = Csv::read(&dir.join("sim/time.csv"));

@@ -4,7 +4,9 @@ use crate::{num, rel_diff, run_ok, Csv, TestDir, PAPER_CASES};
 use std::collections::BTreeSet;
 
 /// The files `study` writes, README.md (output files) and the CLI's help.
-pub const STUDY_FILES: [&str; 13] = [
+pub const STUDY_FILES: [&str; 14] = [
+    // The output set's manifest (crates/ridespec-cli/src/output_set.rs).
+    ".ridespec-set",
     "charpoly.csv",
     "comfort.csv",
     "figures",
@@ -67,11 +69,20 @@ fn trapezoid(f: &[f64], g: &[f64]) -> f64 {
 
 clitest!(writes_every_file_and_nothing_else, |dir, cmd| {
     run_paper(&dir, &mut cmd, &[]);
-    // Exactly the nine files: no temporary `.name.pid.tmp` left behind by the atomic writes.
+    // Exactly these files: no temporary file left behind, the manifest the only hidden one.
     assert_eq!(dir.listing("out"), STUDY_FILES.to_vec());
     for name in dir.listing("out") {
-        assert!(!name.starts_with('.') && !name.ends_with(".tmp"), "{name}");
+        assert!(
+            (!name.starts_with('.') || name == ".ridespec-set") && !name.ends_with(".tmp"),
+            "{name}"
+        );
     }
+    let beside: Vec<String> = dir
+        .listing("")
+        .into_iter()
+        .filter(|n| n.starts_with('.'))
+        .collect();
+    assert!(beside.is_empty(), "staging left beside --out: {beside:?}");
 });
 
 clitest!(every_csv_has_its_header_columns, |dir, cmd| {
@@ -585,7 +596,13 @@ clitest!(
             .collect();
         assert!(files.iter().any(|f| f == "figures/rms_vs_speed.svg"));
         files = top.into_iter().collect();
-        assert_eq!(files, dir.listing("out"));
+        // Every file but the output set's manifest, which lists them in its turn.
+        let listing: Vec<String> = dir
+            .listing("out")
+            .into_iter()
+            .filter(|n| n != ".ridespec-set")
+            .collect();
+        assert_eq!(files, listing);
     }
 );
 

@@ -55,6 +55,50 @@ impl Study {
         psd_speeds: PsdSpeeds,
         progress: &(dyn Fn(usize) + Sync),
     ) -> Result<StudyResult> {
+        self.run_in_waves(psd_speeds, progress, self.cases.len(), &mut |_| Ok(()))
+    }
+
+    /// Runs the study as [`Study::run`] and hands every [`CaseResult`] to `sink` as soon as
+    /// it is computed, in case order, before it goes into the result. The cases are computed
+    /// in parallel in waves of one case per worker thread, so the sink holds at most one wave
+    /// of them at a time: a sink that writes the bulky fields (the PSDs at every kept speed,
+    /// the FRF, the statistics) and takes them out of the case (`std::mem::take`) keeps the
+    /// memory of the run bounded whatever the number of cases. What the sink leaves in the
+    /// case is in the result; the indices use only the RMS values.
+    ///
+    /// # Errors
+    ///
+    /// As [`Study::run`], and the first error of `sink` (no further case is computed).
+    pub fn run_streaming<E: From<Error>>(
+        &self,
+        psd_speeds: PsdSpeeds,
+        progress: &(dyn Fn(usize) + Sync),
+        sink: &mut dyn FnMut(&mut CaseResult) -> std::result::Result<(), E>,
+    ) -> std::result::Result<StudyResult, E> {
+        let wave = rayon::current_num_threads().max(1);
+        let mut sink_error = None;
+        let result = self.run_in_waves(psd_speeds, progress, wave, &mut |case| {
+            sink(case).map_err(|e| {
+                sink_error = Some(e);
+                // Stops the run; replaced by the sink's own error below.
+                Error::invalid("sink", "stopped")
+            })
+        });
+        match (result, sink_error) {
+            (_, Some(e)) => Err(e),
+            (r, None) => Ok(r?),
+        }
+    }
+
+    /// The study, its cases computed in parallel `wave` at a time, each wave's results handed
+    /// to `sink` in case order.
+    fn run_in_waves(
+        &self,
+        psd_speeds: PsdSpeeds,
+        progress: &(dyn Fn(usize) + Sync),
+        wave: usize,
+        sink: &mut dyn FnMut(&mut CaseResult) -> Result<()>,
+    ) -> Result<StudyResult> {
         self.validate()?;
         let grid = self.grid.build()?;
         let freqs = grid.freqs_hz();
@@ -86,79 +130,89 @@ impl Study {
             .map(|(quantity, gain_sq)| WeightedQuantity { quantity, gain_sq })
             .collect();
         let done = std::sync::atomic::AtomicUsize::new(0);
-        let cases: Vec<CaseResult> = self
-            .cases
-            .par_iter()
-            .enumerate()
-            .map_init(Workspace::new, |ws, (i, case)| {
-                let car = self.vehicle.with_battery_at(case.e_m, case.f_m);
-                let model = car
-                    .linear_model(self.formulation)
-                    .map_err(|e| prefix(&format!("cases[{i}]"), e))?;
-                let static_q = static_equilibrium(&model)?;
-                let static_tyre_loads_n: Vec<f64> = (0..4)
-                    .map(|c| -car.tyre_stiffness_n_per_m[c] * static_q[3 + c])
-                    .collect();
-                if let Some(c) = static_tyre_loads_n.iter().position(|&l| l <= 0.0) {
-                    return Err(Error::invalid(
-                        format!("cases[{i}]"),
-                        format!(
-                            "the static load on tyre {} is not positive: the wheel lifts off",
-                            c + 1
-                        ),
-                    ));
-                }
-                let quantities = self.quantities(&car, &static_q)?;
-                let modal = modal_analysis(&model)?;
-                // Each worker keeps its workspace (kernel coefficients, FRF) from case to case.
-                let frf = ws.frf(&model, &grid)?;
-                let sweep = ResponseSweep::from_frf_in(&road, &frf, &quantities, &comfort, ws)?;
-                // The paper's FRF rows (heave, roll, pitch) for the files and figures.
-                let body_frf: Vec<OutputFrf> = outputs::body_displacements()
-                    .iter()
-                    .map(|q| frf.output(q))
-                    .collect::<Result<_>>()?;
-                let nq = quantities.len();
-                let mut rms: Vec<Vec<f64>> = Vec::with_capacity(self.speeds_mps.len());
-                let mut comfort = Vec::with_capacity(self.speeds_mps.len());
-                for (root, &v) in sweep.rms().into_iter().zip(&self.speeds_mps) {
-                    comfort.push(ComfortRow::new(v, root[nq], root[nq + 1], root[nq + 2]));
-                    rms.push(root[..nq].to_vec());
-                }
-                let psd: Vec<SpeedPsds> = psd_speed_idx
-                    .iter()
-                    .map(|&s| sweep.psds(s))
-                    .collect::<Result<_>>()?;
-                let stats = psd
-                    .iter()
-                    .map(|p| {
-                        let spectral = sweep.spectral_stats(p);
-                        let per = quantities
-                            .iter()
-                            .zip(spectral)
-                            .map(|(q, s)| QuantityStats::from_spectral(q, s, &static_tyre_loads_n))
-                            .collect();
-                        (p.speed_mps, per)
+        let mut cases: Vec<CaseResult> = Vec::with_capacity(self.cases.len());
+        for start in (0..self.cases.len()).step_by(wave.max(1)) {
+            let end = (start + wave.max(1)).min(self.cases.len());
+            let computed: Vec<CaseResult> = self.cases[start..end]
+                .par_iter()
+                .enumerate()
+                .map(|(k, case)| (start + k, case))
+                .map_init(Workspace::new, |ws, (i, case)| {
+                    let car = self.vehicle.with_battery_at(case.e_m, case.f_m);
+                    let model = car
+                        .linear_model(self.formulation)
+                        .map_err(|e| prefix(&format!("cases[{i}]"), e))?;
+                    let static_q = static_equilibrium(&model)?;
+                    let static_tyre_loads_n: Vec<f64> = (0..4)
+                        .map(|c| -car.tyre_stiffness_n_per_m[c] * static_q[3 + c])
+                        .collect();
+                    if let Some(c) = static_tyre_loads_n.iter().position(|&l| l <= 0.0) {
+                        return Err(Error::invalid(
+                            format!("cases[{i}]"),
+                            format!(
+                                "the static load on tyre {} is not positive: the wheel lifts off",
+                                c + 1
+                            ),
+                        ));
+                    }
+                    let quantities = self.quantities(&car, &static_q)?;
+                    let modal = modal_analysis(&model)?;
+                    // Each worker keeps its workspace (kernel coefficients, FRF) from case to case.
+                    let frf = ws.frf(&model, &grid)?;
+                    let sweep = ResponseSweep::from_frf_in(&road, &frf, &quantities, &comfort, ws)?;
+                    // The paper's FRF rows (heave, roll, pitch) for the files and figures.
+                    let body_frf: Vec<OutputFrf> = outputs::body_displacements()
+                        .iter()
+                        .map(|q| frf.output(q))
+                        .collect::<Result<_>>()?;
+                    let nq = quantities.len();
+                    let mut rms: Vec<Vec<f64>> = Vec::with_capacity(self.speeds_mps.len());
+                    let mut comfort = Vec::with_capacity(self.speeds_mps.len());
+                    for (root, &v) in sweep.rms().into_iter().zip(&self.speeds_mps) {
+                        comfort.push(ComfortRow::new(v, root[nq], root[nq + 1], root[nq + 2]));
+                        rms.push(root[..nq].to_vec());
+                    }
+                    let psd: Vec<SpeedPsds> = psd_speed_idx
+                        .iter()
+                        .map(|&s| sweep.psds(s))
+                        .collect::<Result<_>>()?;
+                    let stats = psd
+                        .iter()
+                        .map(|p| {
+                            let spectral = sweep.spectral_stats(p);
+                            let per = quantities
+                                .iter()
+                                .zip(spectral)
+                                .map(|(q, s)| {
+                                    QuantityStats::from_spectral(q, s, &static_tyre_loads_n)
+                                })
+                                .collect();
+                            (p.speed_mps, per)
+                        })
+                        .collect();
+                    sweep.recycle(ws);
+                    ws.recycle_frf(frf);
+                    let n = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+                    progress(n);
+                    Ok(CaseResult {
+                        number: i + 1,
+                        case: case.clone(),
+                        static_q,
+                        static_tyre_loads_n,
+                        modal,
+                        frf: body_frf,
+                        rms,
+                        psd,
+                        comfort,
+                        stats,
                     })
-                    .collect();
-                sweep.recycle(ws);
-                ws.recycle_frf(frf);
-                let n = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
-                progress(n);
-                Ok(CaseResult {
-                    number: i + 1,
-                    case: case.clone(),
-                    static_q,
-                    static_tyre_loads_n,
-                    modal,
-                    frf: body_frf,
-                    rms,
-                    psd,
-                    comfort,
-                    stats,
                 })
-            })
-            .collect::<Result<_>>()?;
+                .collect::<Result<_>>()?;
+            for mut c in computed {
+                sink(&mut c)?;
+                cases.push(c);
+            }
+        }
 
         let reference = self.reference_quantities()?;
         let names: Vec<String> = reference.iter().map(|q| q.name.clone()).collect();

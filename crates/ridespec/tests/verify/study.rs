@@ -378,3 +378,59 @@ fn integration_band_and_weighted_mean() {
         }
     }
 }
+
+/// `Study::run_streaming` hands every case to the sink once, in case order, with the same
+/// values as `Study::run` computes, and keeps in the result what the sink leaves; a sink error
+/// stops the run and is returned.
+#[test]
+fn run_streaming_hands_cases_in_order() {
+    let want = paper_result();
+    let mut seen = Vec::new();
+    let mut psd_rows = 0;
+    let got = Study::paper()
+        .run_streaming(PsdSpeeds::Report, &|_| {}, &mut |c| {
+            seen.push(c.number);
+            let w = &want.cases[c.number - 1];
+            assert_eq!(c.rms, w.rms);
+            assert_eq!(c.psd.len(), w.psd.len());
+            for (p, q) in c.psd.iter().zip(&w.psd) {
+                assert_eq!(p.speed_mps, q.speed_mps);
+                assert_eq!(p.rows(), q.rows());
+            }
+            psd_rows += c.psd.len();
+            c.psd = Vec::new();
+            Ok::<(), ridespec::Error>(())
+        })
+        .unwrap();
+    assert_eq!(seen, (1..=9).collect::<Vec<_>>());
+    assert_eq!(psd_rows, 9 * 5);
+    assert!(got.cases.iter().all(|c| c.psd.is_empty()));
+    for (a, b) in got.indices.iter().zip(&want.indices) {
+        assert_eq!(a.index, b.index);
+        assert_eq!(a.rank, b.rank);
+    }
+
+    #[derive(Debug, PartialEq)]
+    enum Stop {
+        Sink(usize),
+        Lib,
+    }
+    impl From<ridespec::Error> for Stop {
+        fn from(_: ridespec::Error) -> Self {
+            Stop::Lib
+        }
+    }
+    let mut calls = 0;
+    let err = Study::paper()
+        .run_streaming(PsdSpeeds::Report, &|_| {}, &mut |c| {
+            calls += 1;
+            if c.number == 3 {
+                Err(Stop::Sink(3))
+            } else {
+                Ok(())
+            }
+        })
+        .unwrap_err();
+    assert_eq!(err, Stop::Sink(3));
+    assert_eq!(calls, 3, "no case after the failing one reaches the sink");
+}
