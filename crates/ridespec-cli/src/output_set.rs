@@ -281,10 +281,11 @@ impl OutputSet {
         let mut left = leftovers(&parent, &name);
         left.sort_by_key(|(p, old)| (!old, modified(p)));
         for (p, was_old) in left.into_iter().rev() {
-            if was_old && std::fs::symlink_metadata(&target).is_err() {
-                if std::fs::rename(&p, &target).is_ok() {
-                    continue;
-                }
+            if was_old
+                && std::fs::symlink_metadata(&target).is_err()
+                && std::fs::rename(&p, &target).is_ok()
+            {
+                continue;
             }
             remove_any(&p);
         }
