@@ -6,7 +6,8 @@
 //! N_E × N_F positions (default 121 × 61 = 7,381) over e ∈ [−1.5, 1.5] m, f ∈ [−0.75, 0.75] m,
 //! 46 speeds × 2,048 frequencies. `paper` (default): the paper's index quantities (heave, roll,
 //! pitch) and no comfort value; `default`: the paper study's index sets and the comfort value.
-//! Prints the timings, a checksum, and the peak resident memory (VmHWM) of the process.
+//! Prints the timings, a checksum, and the peak resident memory (VmHWM) of the process; with a
+//! fourth argument `rows`, every row's e, f and aggregated RMS values first (`row,e,f,…`).
 use ridespec::map::{MapEngine, MapGrid, MapSpec};
 use ridespec::study::{paper_index, Study};
 
@@ -15,6 +16,8 @@ fn main() {
     let ne: f64 = args.next().and_then(|s| s.parse().ok()).unwrap_or(121.0);
     let nf: f64 = args.next().and_then(|s| s.parse().ok()).unwrap_or(61.0);
     let which = args.next().unwrap_or_else(|| "paper".into());
+    // `rows`: print every row's e, f and RMS values (CSV) for a comparison.
+    let print_rows = args.next().is_some_and(|a| a == "rows");
     let mut study = Study::paper();
     let grid = MapGrid::from_triples([-1.5, 1.5, ne], [-0.75, 0.75, nf]).expect("a valid grid");
     let mut spec = MapSpec::new(grid);
@@ -30,6 +33,10 @@ fn main() {
             |row| {
                 checksum += row.index[0];
                 rows += 1;
+                if print_rows {
+                    let rms: Vec<String> = row.rms.iter().map(|x| format!("{x:.15e}")).collect();
+                    println!("row,{},{},{}", row.e_m, row.f_m, rms.join(","));
+                }
                 Ok(())
             },
             |_, _| {},

@@ -176,7 +176,10 @@ pub struct MapEngine<'s> {
     statics: Statics,
     sets: Vec<(String, Vec<usize>)>,
     baseline_rms: Vec<f64>,
-    cells: Vec<(usize, usize, f64, f64)>,
+    /// The grid's e and f values; the cells are not stored (memory must not grow with them).
+    es: Vec<f64>,
+    fs: Vec<f64>,
+    n_inside: usize,
     masked: usize,
     pool: Mutex<Vec<Worker>>,
     setup_s: f64,
@@ -319,16 +322,14 @@ impl<'s> MapEngine<'s> {
             .collect();
         let footprint = spec.footprint.as_ref();
         let (es, fs) = (spec.grid.e.values(), spec.grid.f.values());
-        let mut cells = Vec::new();
-        for (ie, &e) in es.iter().enumerate() {
-            for (jf, &f) in fs.iter().enumerate() {
-                if footprint.is_none_or(|p| p.contains(e, f)) {
-                    cells.push((ie, jf, e, f));
-                }
-            }
-        }
-        let masked = spec.grid.len() - cells.len();
-        if cells.is_empty() {
+        let n_inside = (0..spec.grid.len())
+            .filter(|&c| {
+                let (e, f) = (es[c / fs.len()], fs[c % fs.len()]);
+                footprint.is_none_or(|p| p.contains(e, f))
+            })
+            .count();
+        let masked = spec.grid.len() - n_inside;
+        if n_inside == 0 {
             return Err(Error::invalid(
                 "map.footprint_m",
                 "no cell of the grid is inside the footprint",
@@ -348,7 +349,9 @@ impl<'s> MapEngine<'s> {
             statics,
             sets,
             baseline_rms: Vec::new(),
-            cells,
+            es,
+            fs,
+            n_inside,
             masked,
             pool: Mutex::new(Vec::new()),
             setup_s: 0.0,
@@ -414,12 +417,16 @@ impl<'s> MapEngine<'s> {
     /// The positions evaluated, `(e, f)` in row order (e-major, cells outside the footprint
     /// left out).
     pub fn positions(&self) -> impl Iterator<Item = (f64, f64)> + '_ {
-        self.cells.iter().map(|&(_, _, e, f)| (e, f))
+        let nf = self.fs.len();
+        let footprint = self.spec.footprint.as_ref();
+        (0..self.spec.grid.len())
+            .map(move |c| (self.es[c / nf], self.fs[c % nf]))
+            .filter(move |&(e, f)| footprint.is_none_or(|p| p.contains(e, f)))
     }
 
     /// Number of positions evaluated.
     pub fn n_positions(&self) -> usize {
-        self.cells.len()
+        self.n_inside
     }
 
     /// Number of cells masked by the footprint.
@@ -498,13 +505,15 @@ impl<'s> MapEngine<'s> {
         mut progress: impl FnMut(usize, usize),
     ) -> Result<MapScan> {
         let t0 = Instant::now();
-        let total = self.cells.len();
+        let total = self.n_inside;
         let nsets = self.sets.len();
         // Per index set: (e, f, value) of the best cell so far (the first in row order wins).
         let mut best: Vec<Option<(f64, f64, f64)>> = vec![None; nsets];
         let wave = BLOCK * WAVE_BLOCKS;
         let mut done = 0;
-        for chunk in self.cells.chunks(wave) {
+        let n_cells = self.spec.grid.len();
+        for start in (0..n_cells).step_by(wave) {
+            let chunk = self.cells(start..(start + wave).min(n_cells));
             let blocks: Vec<Vec<MapRow>> = chunk
                 .par_chunks(BLOCK)
                 .map(|block| {
@@ -556,6 +565,17 @@ impl<'s> MapEngine<'s> {
     /// Index `set` at (e, f).
     pub(crate) fn index_at(&self, set: usize, e: f64, f: f64) -> Result<f64> {
         Ok(self.evaluate(e, f)?.index[set])
+    }
+
+    /// The cells of grid indices `range` inside the footprint, `(i_e, i_f, e, f)`.
+    fn cells(&self, range: std::ops::Range<usize>) -> Vec<(usize, usize, f64, f64)> {
+        let nf = self.fs.len();
+        let footprint = self.spec.footprint.as_ref();
+        range
+            .map(|c| (c / nf, c % nf))
+            .map(|(ie, jf)| (ie, jf, self.es[ie], self.fs[jf]))
+            .filter(|&(_, _, e, f)| footprint.is_none_or(|p| p.contains(e, f)))
+            .collect()
     }
 
     fn take_worker(&self) -> Worker {

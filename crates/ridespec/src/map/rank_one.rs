@@ -13,6 +13,7 @@
 //! once as the FRF of unit forces on heave, roll and pitch; per position and frequency the
 //! update is a few complex multiply–adds instead of a 7×7 factorisation.
 
+use crate::cpu::multiversion;
 use crate::error::{Error, Result};
 use crate::frf::{FrequencyGrid, Frf};
 use crate::linalg::Matrix;
@@ -37,6 +38,9 @@ pub(crate) struct RankOneScratch {
     /// `[input][k]` of `r = uᵀH₀`.
     r_re: Vec<f64>,
     r_im: Vec<f64>,
+    /// `[k]` of α.
+    alpha_re: Vec<f64>,
+    alpha_im: Vec<f64>,
 }
 
 impl RankOneBase {
@@ -113,7 +117,6 @@ impl RankOneBase {
             buffer.extend_from_slice(hr);
             buffer.extend_from_slice(hi);
         }
-        let v = [1.0, f, -e];
         let nu = self.used.len();
         for s in [
             &mut scratch.t_re,
@@ -123,94 +126,175 @@ impl RankOneBase {
         ] {
             s.resize(nu.max(m) * nf, 0.0);
         }
-        // (G u)_i = Σ_c G[i][c]·v_c for every used DoF i.
+        scratch.alpha_re.resize(nf, 0.0);
+        scratch.alpha_im.resize(nf, 0.0);
+        let span = |x: usize| x * nf..(x + 1) * nf;
+        // (G u)_i = G[i][0] + f·G[i][1] − e·G[i][2] for every used DoF i.
         for (a, &i) in self.used.iter().enumerate() {
-            let (tr, ti) = (
-                &mut scratch.t_re[a * nf..(a + 1) * nf],
-                &mut scratch.t_im[a * nf..(a + 1) * nf],
+            let g = |c: usize| span(i * 3 + c);
+            combine3(
+                &gr[g(0)],
+                &gr[g(1)],
+                &gr[g(2)],
+                f,
+                -e,
+                &mut scratch.t_re[span(a)],
             );
-            let row = |c: usize| (i * 3 + c) * nf;
-            let (g0, g1, g2) = (row(0), row(1), row(2));
-            for k in 0..nf {
-                tr[k] = gr[g0 + k] + v[1] * gr[g1 + k] + v[2] * gr[g2 + k];
-                ti[k] = gi[g0 + k] + v[1] * gi[g1 + k] + v[2] * gi[g2 + k];
-            }
+            combine3(
+                &gi[g(0)],
+                &gi[g(1)],
+                &gi[g(2)],
+                f,
+                -e,
+                &mut scratch.t_im[span(a)],
+            );
         }
-        // s = vᵀ(G u)_body and α = ω²Mb / (1 − ω²Mb·s), kept in r_re / r_im's first row for
-        // the moment; then t_i ← α·(G u)_i.
+        // α = ω²Mb / (1 − ω²Mb·s), s = vᵀ(G u)_body; then t_i = α·(G u)_i.
         let body: Vec<usize> = (0..3)
             .map(|b| self.used.iter().position(|&i| i == b).unwrap_or(b))
             .collect();
-        let (mut alpha_re, mut alpha_im) = (vec![0.0; nf], vec![0.0; nf]);
-        for k in 0..nf {
-            let s_re = (0..3)
-                .map(|b| v[b] * scratch.t_re[body[b] * nf + k])
-                .sum::<f64>();
-            let s_im = (0..3)
-                .map(|b| v[b] * scratch.t_im[body[b] * nf + k])
-                .sum::<f64>();
-            let a = self.omega2_mb[k];
-            let (dr, di) = (1.0 - a * s_re, -a * s_im);
-            let d2 = dr * dr + di * di;
-            if d2.is_nan() || d2 <= 0.0 || !d2.is_finite() {
-                return Err(Error::Singular {
-                    what: format!(
-                        "the dynamic stiffness with the battery at (e = {e} m, f = {f} m)"
-                    ),
-                    hint: format!("1 − ω²Mb·uᵀGu vanishes at {} Hz", self.h0.freqs_hz()[k]),
-                });
-            }
-            alpha_re[k] = a * dr / d2;
-            alpha_im[k] = -a * di / d2;
+        {
+            let (t_re, t_im) = (&scratch.t_re, &scratch.t_im);
+            sherman_morrison_alpha(
+                [
+                    &t_re[span(body[0])],
+                    &t_re[span(body[1])],
+                    &t_re[span(body[2])],
+                ],
+                [
+                    &t_im[span(body[0])],
+                    &t_im[span(body[1])],
+                    &t_im[span(body[2])],
+                ],
+                (f, -e),
+                &self.omega2_mb,
+                &mut scratch.alpha_re,
+                &mut scratch.alpha_im,
+            );
+        }
+        if let Some(k) = scratch
+            .alpha_re
+            .iter()
+            .zip(&scratch.alpha_im)
+            .position(|(a, b)| !(a.is_finite() && b.is_finite()))
+        {
+            return Err(Error::Singular {
+                what: format!("the dynamic stiffness with the battery at (e = {e} m, f = {f} m)"),
+                hint: format!("1 − ω²Mb·uᵀGu vanishes at {} Hz", self.h0.freqs_hz()[k]),
+            });
         }
         for a in 0..nu {
-            let (tr, ti) = (
-                &mut scratch.t_re[a * nf..(a + 1) * nf],
-                &mut scratch.t_im[a * nf..(a + 1) * nf],
+            complex_scale(
+                &scratch.alpha_re,
+                &scratch.alpha_im,
+                &mut scratch.t_re[span(a)],
+                &mut scratch.t_im[span(a)],
             );
-            for k in 0..nf {
-                let (x, y) = (tr[k], ti[k]);
-                tr[k] = alpha_re[k] * x - alpha_im[k] * y;
-                ti[k] = alpha_re[k] * y + alpha_im[k] * x;
-            }
         }
-        // r_j = uᵀ H₀[:, j] = Σ_c v_c·H₀[c][j].
+        // r_j = uᵀ H₀[:, j] = H₀[0][j] + f·H₀[1][j] − e·H₀[2][j].
         for j in 0..m {
-            let (rr, ri) = (
-                &mut scratch.r_re[j * nf..(j + 1) * nf],
-                &mut scratch.r_im[j * nf..(j + 1) * nf],
+            let h = |c: usize| span(c * m + j);
+            combine3(
+                &hr[h(0)],
+                &hr[h(1)],
+                &hr[h(2)],
+                f,
+                -e,
+                &mut scratch.r_re[span(j)],
             );
-            let at = |c: usize| (c * m + j) * nf;
-            let (h0, h1, h2) = (at(0), at(1), at(2));
-            for k in 0..nf {
-                rr[k] = hr[h0 + k] + v[1] * hr[h1 + k] + v[2] * hr[h2 + k];
-                ri[k] = hi[h0 + k] + v[1] * hi[h1 + k] + v[2] * hi[h2 + k];
-            }
+            combine3(
+                &hi[h(0)],
+                &hi[h(1)],
+                &hi[h(2)],
+                f,
+                -e,
+                &mut scratch.r_im[span(j)],
+            );
         }
         // H[i][j] = H₀[i][j] + t_i·r_j.
         let half = nd * m * nf;
         let (out_re, out_im) = buffer.split_at_mut(half);
         for (a, &i) in self.used.iter().enumerate() {
-            let (tr, ti) = (
-                &scratch.t_re[a * nf..(a + 1) * nf],
-                &scratch.t_im[a * nf..(a + 1) * nf],
-            );
             for j in 0..m {
-                let at = (i * m + j) * nf;
-                let (rr, ri) = (
-                    &scratch.r_re[j * nf..(j + 1) * nf],
-                    &scratch.r_im[j * nf..(j + 1) * nf],
+                let at = span(i * m + j);
+                add_outer(
+                    (&hr[at.clone()], &hi[at.clone()]),
+                    (&scratch.t_re[span(a)], &scratch.t_im[span(a)]),
+                    (&scratch.r_re[span(j)], &scratch.r_im[span(j)]),
+                    &mut out_re[at.clone()],
+                    &mut out_im[at],
                 );
-                let (yr, yi) = (&mut out_re[at..at + nf], &mut out_im[at..at + nf]);
-                let (xr, xi) = (&hr[at..at + nf], &hi[at..at + nf]);
-                for k in 0..nf {
-                    yr[k] = xr[k] + (tr[k] * rr[k] - ti[k] * ri[k]);
-                    yi[k] = xi[k] + (tr[k] * ri[k] + ti[k] * rr[k]);
-                }
             }
         }
         Ok(Frf::from_parts(self.h0.freqs_hz().to_vec(), nd, m, buffer))
     }
+}
+
+multiversion! {
+/// `out = a + p·b + q·c`, element by element.
+fn combine3(a: &[f64], b: &[f64], c: &[f64], p: f64, q: f64, out: &mut [f64]) {
+    for (((o, &a), &b), &c) in out.iter_mut().zip(a).zip(b).zip(c) {
+        *o = a + p * b + q * c;
+    }
+}
+}
+
+multiversion! {
+/// `α = a / (1 − a·s)` with `a = ω²Mb` and `s = t₀ + p·t₁ + q·t₂` (complex), element by
+/// element; a vanishing denominator gives a non-finite α.
+fn sherman_morrison_alpha(
+    t_re: [&[f64]; 3],
+    t_im: [&[f64]; 3],
+    pq: (f64, f64),
+    omega2_mb: &[f64],
+    alpha_re: &mut [f64],
+    alpha_im: &mut [f64],
+) {
+    let (p, q) = pq;
+    let n = omega2_mb.len();
+    let (r0, r1, r2) = (&t_re[0][..n], &t_re[1][..n], &t_re[2][..n]);
+    let (i0, i1, i2) = (&t_im[0][..n], &t_im[1][..n], &t_im[2][..n]);
+    let (ar, ai) = (&mut alpha_re[..n], &mut alpha_im[..n]);
+    for k in 0..n {
+        let s_re = r0[k] + p * r1[k] + q * r2[k];
+        let s_im = i0[k] + p * i1[k] + q * i2[k];
+        let a = omega2_mb[k];
+        let (dr, di) = (1.0 - a * s_re, -a * s_im);
+        let d2 = dr * dr + di * di;
+        ar[k] = a * dr / d2;
+        ai[k] = -a * di / d2;
+    }
+}
+}
+
+multiversion! {
+/// `t ← α·t` (complex, element by element).
+fn complex_scale(a_re: &[f64], a_im: &[f64], t_re: &mut [f64], t_im: &mut [f64]) {
+    for (((x, y), &ar), &ai) in t_re.iter_mut().zip(t_im.iter_mut()).zip(a_re).zip(a_im) {
+        let (u, w) = (*x, *y);
+        *x = ar * u - ai * w;
+        *y = ar * w + ai * u;
+    }
+}
+}
+
+multiversion! {
+/// `y = x + t·r` (complex, element by element).
+fn add_outer(
+    x: (&[f64], &[f64]),
+    t: (&[f64], &[f64]),
+    r: (&[f64], &[f64]),
+    y_re: &mut [f64],
+    y_im: &mut [f64],
+) {
+    let n = y_re.len();
+    let (xr, xi, tr, ti, rr, ri) = (&x.0[..n], &x.1[..n], &t.0[..n], &t.1[..n], &r.0[..n], &r.1[..n]);
+    let y_im = &mut y_im[..n];
+    for k in 0..n {
+        y_re[k] = xr[k] + (tr[k] * rr[k] - ti[k] * ri[k]);
+        y_im[k] = xi[k] + (tr[k] * ri[k] + ti[k] * rr[k]);
+    }
+}
 }
 
 /// The model whose "inputs" are unit forces on heave, roll and pitch: its FRF is `G[:, body]`.
