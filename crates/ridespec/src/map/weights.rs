@@ -1,5 +1,5 @@
 //! The driving that matters: speed weights from a speed histogram or a drive cycle, and a mix of
-//! roads with occurrence weights (docs/conventions.md#maps, SPEC §11).
+//! roads with occurrence weights (SPEC §11).
 //!
 //! Both speed-weight functions put each speed they are given on the *nearest* speed of the
 //! study's sweep (a tie goes to the lower sweep speed) and return one weight per sweep speed,

@@ -560,6 +560,60 @@ mod tests {
     use crate::model::FullCar;
     use crate::road::TwoTrackSpectra;
 
+    /// A block of vehicles gives each vehicle's mean squares as its own sweep does (the
+    /// quantities, then the weighted ones), for vehicles whose plans differ (a battery row that
+    /// is a multiple of heave at the CG and not elsewhere), and again after `clear`.
+    #[test]
+    fn sweep_blocks_equal_single_sweeps() {
+        let grid = FrequencyGrid::new(0.1, 60.0, 150, Default::default()).unwrap();
+        let car = FullCar::paper_ev();
+        let road = RoadSpectrum::paper_default(car.track_width_m()).unwrap();
+        let model = car.linear_model(Formulation::Consistent).unwrap();
+        let side = RoadSweep::new(
+            &model.inputs,
+            Formulation::Consistent,
+            &road,
+            &grid,
+            &[7.0, 19.0, 33.0],
+            None,
+        )
+        .unwrap();
+        let weighted = vec![WeightedQuantity {
+            quantity: outputs::body_rates().swap_remove(4),
+            gain_sq: grid.freqs_hz().iter().map(|f| 1.0 / (1.0 + f)).collect(),
+        }];
+        let mut ws = Workspace::new();
+        let mut block = SweepBlock::new(&side, &mut ws);
+        let mut want = Vec::new();
+        for round in 0..2 {
+            block.clear();
+            want.clear();
+            for (e, f) in [(0.0, 0.0), (0.4, -0.3), (-0.7, 0.2)] {
+                let car = car.with_battery_at(e + 0.1 * round as f64, f);
+                let model = car.linear_model(Formulation::Consistent).unwrap();
+                let q = crate::statics::static_equilibrium(&model).unwrap();
+                let rows = outputs::catalogue(&car, &q, &[]);
+                let frf = Frf::compute(&model, &grid).unwrap();
+                block.push(&frf, &rows, &weighted).unwrap();
+                let mut own = Workspace::new();
+                let single =
+                    ResponseSweep::from_frf_in(&side, &frf, &rows, &weighted, &mut own).unwrap();
+                want.push(single.mean_squares());
+            }
+            let got = block.mean_squares();
+            assert_eq!(got.len(), 3);
+            for (g, w) in got.iter().zip(&want) {
+                for (gs, ws) in g.iter().zip(w) {
+                    assert_eq!(gs.len(), ws.len());
+                    for (a, b) in gs.iter().zip(ws) {
+                        assert!((a - b).abs() <= 1e-12 * b.abs().max(1e-300), "{a} vs {b}");
+                    }
+                }
+            }
+        }
+        block.recycle(&mut ws);
+    }
+
     /// `h G_uu hᴴ` at one frequency with `G_uu` written out entry by entry from the road's
     /// temporal spectra: `G_uu[i][j] = G_{track(i),track(j)}·e^{−j2πf(x_j − x_i)/v}`,
     /// `G_LR ∝ E[L·R*]`, `G_RL = conj(G_LR)`.
