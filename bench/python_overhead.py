@@ -38,7 +38,7 @@ def rust_medians(text):
     """Median seconds per benchmark from divan's table (columns fastest │ slowest │ median …)."""
     out = {}
     for line in text.splitlines():
-        m = re.match(r"^[├╰│ ─]*([a-z0-9_]+)\s+│(.*)$", line)
+        m = re.match(r"^[├╰│ ─]*([a-z0-9_]+)\s+(\S.*│.*)$", line)
         if not m:
             continue
         cols = [c.strip() for c in m.group(2).split("│")]
