@@ -584,6 +584,24 @@ impl OutFile {
     }
 }
 
+/// For writers that take an `std::io::Write` (a parquet or CSV writer): the bytes go through
+/// the same buffer; [`OutFile::finish`] still makes the file part of the set.
+impl std::io::Write for OutFile {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        match self.w.as_mut() {
+            Some(w) => w.write(buf),
+            None => Err(std::io::Error::other("already finished")),
+        }
+    }
+
+    fn flush(&mut self) -> std::io::Result<()> {
+        match self.w.as_mut() {
+            Some(w) => w.flush(),
+            None => Ok(()),
+        }
+    }
+}
+
 impl Drop for OutFile {
     fn drop(&mut self) {
         if self.w.take().is_some() {

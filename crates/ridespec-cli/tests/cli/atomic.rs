@@ -92,7 +92,14 @@ fn kill_test(dir: &TestDir, out: &str, variants: [&[&str]; 2], pause_ms: u64) {
     let out_path = dir.join(out);
     let took = complete(dir, variants[0], pause_ms);
     let mut k = 1;
-    for (name, code) in [("KILL", None), ("TERM", Some(143)), ("INT", Some(130))] {
+    // What the moments hit: signals handled by ridespec, SIGKILLs that left staging behind.
+    let mut handled: Vec<&str> = Vec::new();
+    let mut kill_leftovers = 0;
+    for (name, code) in [
+        ("KILL", None),
+        ("TERM", Some((15, 143))),
+        ("INT", Some((2, 130))),
+    ] {
         for frac in [0.1, 0.4, 0.7, 0.95] {
             let args = variants[k % 2];
             k += 1;
@@ -124,15 +131,28 @@ fn kill_test(dir: &TestDir, out: &str, variants: [&[&str]; 2], pause_ms: u64) {
             crate::assert_no_panic(&stderr);
             let what = format!("{args:?} after SIG{name} at {frac} of {took:?}");
             match code {
-                None => assert!(
-                    status.signal() == Some(9) || status.code() == Some(0),
-                    "{what}: {status:?}"
-                ),
-                Some(c) => {
+                None => {
                     assert!(
-                        status.code() == Some(c) || status.code() == Some(0),
+                        status.signal() == Some(9) || status.code() == Some(0),
+                        "{what}: {status:?}"
+                    );
+                    if !leftovers(&out_path).is_empty() {
+                        kill_leftovers += 1;
+                    }
+                }
+                Some((sig, c)) => {
+                    // 128 + the signal from ridespec's handler, 0 when the run had finished,
+                    // or the signal itself when it came before main() installed the handler
+                    // (a loaded machine), before any staging file existed.
+                    assert!(
+                        status.code() == Some(c)
+                            || status.code() == Some(0)
+                            || status.signal() == Some(sig),
                         "{what}: {status:?}, stderr {stderr}"
                     );
+                    if status.code() == Some(c) {
+                        handled.push(name);
+                    }
                     assert_eq!(leftovers(&out_path), Vec::<String>::new(), "{what}");
                 }
             }
@@ -154,6 +174,10 @@ fn kill_test(dir: &TestDir, out: &str, variants: [&[&str]; 2], pause_ms: u64) {
             );
         }
     }
+    assert!(
+        handled.contains(&"TERM") && handled.contains(&"INT") && kill_leftovers > 0,
+        "no moment interrupted a run: handled {handled:?}, SIGKILL leftovers {kill_leftovers}"
+    );
 }
 
 clitest!(
