@@ -1,7 +1,8 @@
 //! Output files: CSV with SI units in every column name, and `summary.json`.
 //!
-//! Every file goes through an [`OutputSet`] (a folder, swapped in whole) or an [`OutputFile`]
-//! (one file, renamed into place): see [`crate::output_set`] for what `--out` guarantees. The
+//! Every file goes through an [`OutputSet`] (a folder, swapped in whole) or an
+//! [`OutputFile`](crate::output_set::OutputFile) (one file, renamed into place): see
+//! [`crate::output_set`] for what `--out` guarantees. The
 //! large tables (frf.csv, psd.csv, stats.csv, battery_test.csv) are formatted one case (and
 //! one speed) at a time into a streaming writer, so memory does not grow with their size.
 
