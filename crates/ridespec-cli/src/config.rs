@@ -260,6 +260,20 @@ pub fn load_study(arg: &str) -> Result<(Study, StudySource, Option<ProfileInfo>)
     Ok((study, StudySource::File(path), profile))
 }
 
+/// A study document parsed (for its `[map]` table and its `[road]`, which a road mix of classes
+/// builds on), with its path and text kept to place later errors; `None` for `paper`.
+pub fn map_description(
+    arg: &str,
+) -> Result<Option<(PathBuf, String, StudyDescription)>, UserError> {
+    if arg == "paper" && !Path::new(arg).exists() {
+        return Ok(None);
+    }
+    let path = PathBuf::from(arg);
+    let text = read_text(&path)?;
+    let description: StudyDescription = parse(&Located::new(&path, &text))?;
+    Ok(Some((path, text, description)))
+}
+
 /// Parses and resolves a study document; a measured road's profile is read relative to the
 /// study file.
 pub fn study_from_str(path: &Path, text: &str) -> Result<(Study, Option<ProfileInfo>), UserError> {

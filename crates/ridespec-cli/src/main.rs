@@ -9,19 +9,23 @@ mod commands;
 mod config;
 mod error;
 mod figures;
+mod map_output;
 mod output;
+mod parquet_table;
 mod report;
 mod road_file;
+mod speed_csv;
 mod table;
 mod template;
 
 use clap::{Parser, Subcommand};
-use commands::{frf, init, modes, road, simulate, static_eq, study};
+use commands::{frf, init, map, modes, road, simulate, static_eq, study};
 use error::UserError;
 
 const AFTER_HELP: &str = "\
 Examples:
   ridespec study paper --out results          the paper's study on the embedded default road
+  ridespec map paper --out map                where should the battery go? a map of the floor
   ridespec init --out my_study.toml           write the paper study as an editable file
   ridespec study my_study.toml --out results  run an edited study
   ridespec modes --battery 0.3,-0.2           natural frequencies with the battery front right
@@ -55,6 +59,10 @@ enum Command {
     /// Run a study (battery cases × speeds) and write CSV files and summary.json.
     #[command(after_help = study::AFTER_HELP)]
     Study(study::StudyArgs),
+    /// Evaluate a study over a grid of battery positions: map.csv, map.parquet, the optimum per
+    /// index set, sensitivities there, heat maps and a report.
+    #[command(after_help = map::AFTER_HELP)]
+    Map(map::MapArgs),
     /// Write the paper study as a commented TOML file to edit.
     #[command(after_help = init::AFTER_HELP)]
     Init(init::InitArgs),
@@ -91,6 +99,7 @@ fn main() {
 fn run(command: &Command) -> Result<(), UserError> {
     match command {
         Command::Study(a) => study::run(a),
+        Command::Map(a) => map::run(a),
         Command::Init(a) => init::run(a),
         Command::Modes(a) => modes::run(a),
         Command::Static(a) => static_eq::run(a),

@@ -140,6 +140,23 @@ impl AtomicStream {
     }
 }
 
+/// Raw bytes (a Parquet file) go through the same buffer as [`AtomicStream::write_str`].
+impl std::io::Write for AtomicStream {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        match self.w.as_mut() {
+            Some(w) => w.write(buf),
+            None => Err(std::io::Error::other("already finished")),
+        }
+    }
+
+    fn flush(&mut self) -> std::io::Result<()> {
+        match self.w.as_mut() {
+            Some(w) => w.flush(),
+            None => Ok(()),
+        }
+    }
+}
+
 impl Drop for AtomicStream {
     fn drop(&mut self) {
         if self.w.take().is_some() {

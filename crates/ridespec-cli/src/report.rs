@@ -438,7 +438,61 @@ fn html(
     }
 
     // Inputs.
-    h.push_str("<h2 id=\"inputs\">Inputs</h2>\n<h3>Vehicle</h3>\n<div class=\"scroll\"><table id=\"table-vehicle\">\n<tr><th class=\"l\">parameter</th><th>symbol</th><th>value</th><th class=\"l\">unit</th></tr>\n");
+    h.push_str("<h2 id=\"inputs\">Inputs</h2>\n");
+    vehicle_table(&mut h, car);
+    let _ = write!(
+        h,
+        "<h3>Road</h3>\n<p id=\"road\">{}</p>\n",
+        road_text(study, profile)
+    );
+    h.push_str("<h3>Cases</h3>\n<div class=\"scroll\"><table id=\"table-cases\">\n<tr><th>case</th><th class=\"l\">battery position</th><th>e (m, forward)</th><th>f (m, left)</th></tr>\n");
+    for c in &r.cases {
+        let _ = writeln!(
+            h,
+            "<tr><td>{}</td><td class=\"l\">{}</td><td>{}</td><td>{}</td></tr>",
+            c.number,
+            esc(&c.case.name),
+            c.case.e_m,
+            c.case.f_m
+        );
+    }
+    h.push_str("</table></div>\n");
+    let grid = &study.grid;
+    let _ = write!(
+        h,
+        "<h3>Analysis</h3>\n<p>Formulation <b>{}</b>{}. Speeds {}–{} m/s ({} speeds); PSDs kept at {} m/s. Frequency grid {} points, {}–{} Hz ({:?}); RMS integrated over {}. Index aggregation: {}.</p>\n",
+        study.formulation.name(),
+        if study.formulation == Formulation::Consistent {
+            " (the paper's equations with the three corrections of docs/conventions.md#inconsistencies)"
+        } else {
+            " (the paper's equations exactly as printed, docs/conventions.md#inconsistencies)"
+        },
+        study.speeds_mps.first().copied().unwrap_or(0.0),
+        study.speeds_mps.last().copied().unwrap_or(0.0),
+        study.speeds_mps.len(),
+        study.report_speeds_mps.iter().map(|v| v.to_string()).collect::<Vec<_>>().join(", "),
+        grid.points,
+        grid.f_min_hz,
+        grid.f_max_hz,
+        grid.spacing,
+        study
+            .integration_band_hz
+            .map_or("the whole grid".to_string(), |(a, b)| format!("{a}–{b} Hz")),
+        study.aggregation.name(),
+    );
+
+    if let Some(other) = compare {
+        formulation_section(&mut h, study, r, other);
+    }
+
+    h.push_str(CONVENTIONS);
+    h.push_str("</main>\n</body>\n</html>\n");
+    h
+}
+
+/// The `<h3>Vehicle</h3>` table of a report.
+fn vehicle_table(h: &mut String, car: &ridespec::model::FullCar) {
+    h.push_str("<h3>Vehicle</h3>\n<div class=\"scroll\"><table id=\"table-vehicle\">\n<tr><th class=\"l\">parameter</th><th>symbol</th><th>value</th><th class=\"l\">unit</th></tr>\n");
     let corners = |a: &[f64; 4]| {
         if a.iter().all(|&x| x == a[0]) {
             format!("{}", a[0])
@@ -520,54 +574,6 @@ fn html(
         );
     }
     h.push_str("</table></div>\n");
-    let _ = write!(
-        h,
-        "<h3>Road</h3>\n<p id=\"road\">{}</p>\n",
-        road_text(study, profile)
-    );
-    h.push_str("<h3>Cases</h3>\n<div class=\"scroll\"><table id=\"table-cases\">\n<tr><th>case</th><th class=\"l\">battery position</th><th>e (m, forward)</th><th>f (m, left)</th></tr>\n");
-    for c in &r.cases {
-        let _ = writeln!(
-            h,
-            "<tr><td>{}</td><td class=\"l\">{}</td><td>{}</td><td>{}</td></tr>",
-            c.number,
-            esc(&c.case.name),
-            c.case.e_m,
-            c.case.f_m
-        );
-    }
-    h.push_str("</table></div>\n");
-    let grid = &study.grid;
-    let _ = write!(
-        h,
-        "<h3>Analysis</h3>\n<p>Formulation <b>{}</b>{}. Speeds {}–{} m/s ({} speeds); PSDs kept at {} m/s. Frequency grid {} points, {}–{} Hz ({:?}); RMS integrated over {}. Index aggregation: {}.</p>\n",
-        study.formulation.name(),
-        if study.formulation == Formulation::Consistent {
-            " (the paper's equations with the three corrections of docs/conventions.md#inconsistencies)"
-        } else {
-            " (the paper's equations exactly as printed, docs/conventions.md#inconsistencies)"
-        },
-        study.speeds_mps.first().copied().unwrap_or(0.0),
-        study.speeds_mps.last().copied().unwrap_or(0.0),
-        study.speeds_mps.len(),
-        study.report_speeds_mps.iter().map(|v| v.to_string()).collect::<Vec<_>>().join(", "),
-        grid.points,
-        grid.f_min_hz,
-        grid.f_max_hz,
-        grid.spacing,
-        study
-            .integration_band_hz
-            .map_or("the whole grid".to_string(), |(a, b)| format!("{a}–{b} Hz")),
-        study.aggregation.name(),
-    );
-
-    if let Some(other) = compare {
-        formulation_section(&mut h, study, r, other);
-    }
-
-    h.push_str(CONVENTIONS);
-    h.push_str("</main>\n</body>\n</html>\n");
-    h
 }
 
 fn formulation_section(h: &mut String, study: &Study, r: &StudyResult, other: &StudyResult) {
@@ -610,3 +616,141 @@ const CONVENTIONS: &str = "<h2 id=\"conventions\">Conventions in force (docs/con
 <li>Cross-spectra G_xy ∝ E[X·Y*], so that G_yy = H G_uu Hᴴ. The rear wheels see the front wheels' track delayed by L/v.</li>\n\
 <li>RMS is about the static equilibrium; the static equilibrium itself is δ = K⁻¹W (static.csv).</li>\n\
 </ul>\n<p>The numbers behind every figure are in the CSV files beside this report (rms.csv, psd.csv, frf.csv, static.csv, modes.csv, index.csv).</p>\n";
+
+/// Writes the map's figures under `dir/figures/` (as `--figures` asks; the SVG is always
+/// inlined) and `dir/report.html`, in the style of a study's report. Returns the paths written,
+/// relative to `dir`.
+#[allow(clippy::too_many_arguments)]
+pub fn write_map(
+    dir: &Path,
+    study: &Study,
+    engine: &ridespec::map::MapEngine,
+    summary: &ridespec::map::MapSummary,
+    rendered: &[figures::map::RenderedMap],
+    formats: Formats,
+    figures_on: bool,
+    facts: &crate::commands::map::MapReportFacts,
+) -> Result<Vec<String>, UserError> {
+    let mut names = Vec::new();
+    let fig_dir = dir.join("figures");
+    if figures_on {
+        std::fs::create_dir_all(&fig_dir)
+            .map_err(|e| UserError(format!("{}: cannot create: {e}", fig_dir.display())))?;
+        for r in rendered {
+            if formats != Formats::Png {
+                let n = format!("{}.svg", r.id);
+                output::write_bytes_atomic(&fig_dir.join(&n), r.svg.as_bytes())?;
+                names.push(format!("figures/{n}"));
+            }
+            if let Some(png) = &r.png {
+                let n = format!("{}.png", r.id);
+                output::write_bytes_atomic(&fig_dir.join(&n), png)?;
+                names.push(format!("figures/{n}"));
+            }
+        }
+    }
+    let mut h = String::with_capacity(4 << 20);
+    let _ = write!(
+        h,
+        "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n<title>ridespec map: {name}</title>\n<style>\n{font}\n{CSS}</style>\n</head>\n<body>\n<main>\n",
+        name = esc(&study.name),
+        font = figures::font_face("font/ttf", "truetype", figures::FONT_BYTES),
+    );
+    let grid = &engine.spec().grid;
+    let _ = write!(
+        h,
+        "<h1>Battery map <code>{}</code></h1>\n<p class=\"lede\">{} × {} grid of battery positions (e {}…{} m, f {}…{} m), {} evaluated{}; {} speeds × {} frequencies, {} over speeds{}, <b>{}</b> formulation. ridespec {}.</p>\n",
+        esc(&study.name),
+        grid.e.points,
+        grid.f.points,
+        grid.e.from,
+        grid.e.to,
+        grid.f.from,
+        grid.f.to,
+        summary.positions,
+        if summary.masked > 0 {
+            format!(", {} outside the footprint", summary.masked)
+        } else {
+            String::new()
+        },
+        study.speeds_mps.len(),
+        engine.freqs_hz().len(),
+        facts.aggregation,
+        facts
+            .speed_file
+            .as_ref()
+            .map_or(String::new(), |f| format!(" (weights from <code>{}</code>)", esc(f))),
+        study.formulation.name(),
+        env!("CARGO_PKG_VERSION"),
+    );
+    h.push_str("<nav><a href=\"#optimum\">Optimum</a><a href=\"#figures\">Figures</a><a href=\"#inputs\">Inputs</a><a href=\"#conventions\">Conventions</a></nav>\n");
+    h.push_str("<h2 id=\"optimum\">Optimum per index set</h2>\n<div class=\"scroll\"><table id=\"table-optimum\">\n<tr><th class=\"l\">index set</th><th>best cell e (mm)</th><th>f (mm)</th><th>index</th><th>continuous optimum e (mm)</th><th>f (mm)</th><th>index</th><th>∂I/∂e (1/m)</th><th>∂I/∂f (1/m)</th></tr>\n");
+    for o in &summary.optima {
+        let _ = writeln!(
+            h,
+            "<tr><td class=\"l\">{}</td><td>{:.0}</td><td>{:.0}</td><td>{:.4}</td><td>{:.0}</td><td>{:.0}</td><td>{:.4}</td><td>{:.2e}</td><td>{:.2e}</td></tr>",
+            esc(&o.set),
+            1e3 * o.best_cell.0,
+            1e3 * o.best_cell.1,
+            o.best_cell_value,
+            1e3 * o.e_m,
+            1e3 * o.f_m,
+            o.value,
+            o.gradient[0],
+            o.gradient[1],
+        );
+    }
+    let base = study.cases.first();
+    let _ = writeln!(
+        h,
+        "</table></div>\n<p>The index of a map is baseline-normalised: Σ<sub>q</sub> RMS<sub>q</sub> / RMS<sub>q</sub>(case 1) / n<sub>q</sub> over the set's quantities, case 1 being {} (e = {} m, f = {} m); it does not depend on which other positions are on the map, and 1 is case 1's vibration. The continuous optimum is a Nelder–Mead search inside the footprint from the best cell; its gradient is by central differences.</p>",
+        base.map_or(String::new(), |c| esc(&c.name)),
+        base.map_or(0.0, |c| c.e_m),
+        base.map_or(0.0, |c| c.f_m),
+    );
+    h.push_str("<h2 id=\"figures\">Figures</h2>\n");
+    if rendered.is_empty() {
+        h.push_str("<p>Figures were not drawn (<code>--no-figures</code>).</p>\n");
+    }
+    for (i, f) in rendered.iter().enumerate() {
+        let caption = if f.id.starts_with("map_") {
+            "Seen from above, x forward to the right, y left upwards; colour is the value at each battery position of the grid (lighter is more vibration), black lines are contours, the numbered discs are the study's cases, ★ the continuous optimum, the red outline the footprint."
+        } else if f.id == "tornado" {
+            "Elasticities (p / I)·∂I/∂p of the first index set at its optimum, computed analytically (sensitivity.csv has every quantity and parameter): the percent change of the index per percent change of the parameter."
+        } else {
+            "The fraction of perturbations under which each case keeps its rank."
+        };
+        let _ = write!(
+            h,
+            "<figure id=\"fig-{id}\">\n{}\n<figcaption><b>Figure {}. {}.</b> {} <span class=\"files\">(<code>figures/{id}.svg</code>, <code>.png</code>)</span></figcaption>\n</figure>\n",
+            inline_svg(&f.svg, &f.id, &f.title),
+            i + 1,
+            esc(&f.title),
+            caption,
+            id = f.id,
+        );
+    }
+    h.push_str("<h2 id=\"inputs\">Inputs</h2>\n");
+    vehicle_table(&mut h, &study.vehicle);
+    let _ = write!(
+        h,
+        "<h3>Road</h3>\n<p id=\"road\">{}{}</p>\n",
+        road_text(study, None),
+        engine.spec().roads.as_ref().map_or(String::new(), |m| {
+            format!(
+                " Road mix: {}.",
+                m.roads()
+                    .iter()
+                    .zip(m.fractions())
+                    .map(|(r, w)| format!("{} {:.0} %", esc(&r.label), 100.0 * w))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            )
+        })
+    );
+    h.push_str(CONVENTIONS);
+    h.push_str("</main>\n</body>\n</html>\n");
+    output::write_bytes_atomic(&dir.join("report.html"), h.as_bytes())?;
+    names.push("report.html".into());
+    Ok(names)
+}

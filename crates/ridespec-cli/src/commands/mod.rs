@@ -3,6 +3,7 @@
 
 pub(crate) mod frf;
 pub(crate) mod init;
+pub(crate) mod map;
 pub(crate) mod modes;
 pub(crate) mod road;
 pub(crate) mod simulate;

@@ -22,11 +22,13 @@ Examples:
   ridespec study paper --battery-test examples/battery_test/example_profile.csv
   ridespec study paper --out results --compare-formulations   report both formulations
   ridespec study paper --out results --no-figures             tables and report only, faster
+  ridespec study paper --out results --sensitivities          also sensitivity.csv per case
 
 STUDY is `paper` (the embedded study, docs/conventions.md#paper-study) or a TOML file (see
 `ridespec init`).
 Files written to --out: static.csv modes.csv mode_shapes.csv charpoly.csv frf.csv psd.csv
-rms.csv index.csv comfort.csv stats.csv summary.json, and battery_test.csv with --battery-test;
+rms.csv index.csv ranking.csv comfort.csv stats.csv summary.json, battery_test.csv with --battery-test,
+sensitivity.csv with --sensitivities;
 report.html (self-contained: tables and every figure inline) and figures/*.svg, figures/*.png:
 road, battery_positions, psd_speeds, psd_map, frf_bode, rms_vs_speed, static_rms, index_ranked,
 mode_shapes, and formulations with --compare-formulations.";
@@ -61,6 +63,13 @@ pub(crate) struct StudyArgs {
     /// Also run the study under the other formulation and report the differences.
     #[arg(long)]
     compare_formulations: bool,
+    /// Also write sensitivity.csv: the analytic derivative and elasticity of every aggregated
+    /// RMS and index with respect to every vehicle parameter, per case.
+    #[arg(long)]
+    sensitivities: bool,
+    /// Monte Carlo vehicles (each parameter ±10 %, seeded) of the rank stability in ranking.csv.
+    #[arg(long, default_value_t = 200, value_name = "N")]
+    rank_draws: usize,
     #[command(flatten)]
     quiet: Quiet,
 }
@@ -79,6 +88,8 @@ pub(crate) fn run(a: &StudyArgs) -> Result<(), UserError> {
             compare: a.compare_formulations,
         },
         a.quiet.quiet,
+        a.sensitivities,
+        a.rank_draws,
     )
 }
 
@@ -93,6 +104,8 @@ fn run_study(
     battery_test: Option<&Path>,
     report_opts: report::Options,
     quiet: bool,
+    sensitivities: bool,
+    rank_draws: usize,
 ) -> Result<(), UserError> {
     let t0 = Instant::now();
     let (mut study, source, profile) = config::load_study(arg)?;
@@ -142,6 +155,22 @@ fn run_study(
             }
             StudySource::Embedded => UserError(e.to_string()),
         })?;
+    let sens = if sensitivities {
+        use rayon::prelude::*;
+        (0..study.cases.len())
+            .into_par_iter()
+            .map(|c| study.sensitivities(c))
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(|e| UserError(format!("--sensitivities: {e}")))?
+    } else {
+        Vec::new()
+    };
+    let stability = study
+        .rank_stability(&ridespec::study::RankingOptions {
+            draws: rank_draws,
+            ..Default::default()
+        })
+        .map_err(|e| UserError(format!("rank stability: {e}")))?;
     let compute_ms = tc.elapsed().as_secs_f64() * 1e3;
     bar.finish_and_clear();
 
@@ -178,6 +207,22 @@ fn run_study(
         },
     );
     files.extend(small);
+    files.push((
+        "ranking.csv",
+        vec![crate::map_output::ranking_csv(&result, &stability)],
+    ));
+    if !sens.is_empty() {
+        let items: Vec<(usize, &ridespec::study::Sensitivities)> = result
+            .cases
+            .iter()
+            .map(|c| c.number)
+            .zip(&sens)
+            .collect();
+        files.push((
+            "sensitivity.csv",
+            vec![crate::map_output::sensitivity_csv(&items)],
+        ));
+    }
     if let Some((path, table)) = &test_profile {
         let csv = output::battery_test_csv(&result, table, BATTERY_ACC)
             .map_err(|e| UserError(format!("--battery-test {}: {e}", path.display())))?;
@@ -231,6 +276,7 @@ fn run_study(
             &study,
             profile.as_ref(),
             &result,
+            &stability,
             &names,
             dir.path(),
             t0,
@@ -249,10 +295,20 @@ fn summary_table(
     study: &Study,
     profile: Option<&config::ProfileInfo>,
     result: &ridespec::study::StudyResult,
+    stability: &ridespec::study::RankStability,
     names: &[String],
     dir: &Path,
     t0: Instant,
 ) -> String {
+    // `~` beside a rank that some perturbation family changes too often.
+    let mark = |set: &str, c: usize| -> &'static str {
+        stability
+            .sets
+            .iter()
+            .find(|s| s.set == set)
+            .and_then(|s| s.min_max.get(c))
+            .map_or("", |cs| if cs.stable { "" } else { "~" })
+    };
     let idx = result.index();
     let road = output::road_json(study, profile);
     let class = match profile {
@@ -336,15 +392,27 @@ fn summary_table(
             rms_mean("roll_rad", deg, 4),
             rms_mean("pitch_rad", deg, 4),
             format!("{:.3}", idx.index[c]),
-            idx.rank[c].to_string(),
+            format!("{}{}", mark(&idx.set, c), idx.rank[c]),
         ];
         if let Some(b) = second {
             row.push(format!("{:.3}", b.index[c]));
-            row.push(b.rank[c].to_string());
+            row.push(format!("{}{}", mark(&b.set, c), b.rank[c]));
         }
         t.row(row);
     }
     s.push_str(&t.render());
+    let o = &stability.options;
+    if stability.sets.iter().any(|s| s.min_max.iter().any(|c| !c.stable)) {
+        s.push_str(&format!(
+            "~ rank not stable: kept in fewer than {:.0} % of the cases left out, band lower edges {}–{} cycles/m, classes {}, or {} vehicles ±{:.0} % (ranking.csv)\n",
+            100.0 * o.stable_fraction,
+            o.band_lower_edges_cpm.first().copied().unwrap_or(0.0),
+            o.band_lower_edges_cpm.last().copied().unwrap_or(0.0),
+            o.classes.iter().map(|c| c.name()).collect::<Vec<_>>().join(""),
+            o.draws,
+            100.0 * o.spread,
+        ));
+    }
     s.push_str(&format!(
         "\nWrote {} files to {}/ in {:.0} ms: {}\n",
         names.len(),

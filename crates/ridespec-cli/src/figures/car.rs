@@ -7,10 +7,10 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use ridespec::model::FullCar;
 
-type TopView<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+pub(super) type TopView<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
 
 /// A chart of the car's x–y plane (x forward to the right, y left upwards) with equal scales.
-fn top_view<'a, DB: DrawingBackend>(
+pub(super) fn top_view<'a, DB: DrawingBackend>(
     area: &'a DrawingArea<DB, Shift>,
     car: &FullCar,
     caption: &str,
@@ -56,7 +56,7 @@ where
 }
 
 /// The body outline, wheels, axles and CG.
-fn draw_car<DB: DrawingBackend>(chart: &mut TopView<'_, DB>, car: &FullCar) -> DrawResult
+pub(super) fn draw_car<DB: DrawingBackend>(chart: &mut TopView<'_, DB>, car: &FullCar) -> DrawResult
 where
     DB::ErrorType: 'static,
 {

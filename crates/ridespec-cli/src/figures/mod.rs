@@ -9,6 +9,7 @@ mod bars;
 mod car;
 mod common;
 mod font;
+pub mod map;
 mod road;
 pub mod simulate;
 mod spectra;

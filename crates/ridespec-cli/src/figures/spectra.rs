@@ -176,7 +176,7 @@ where
 }
 
 /// A perceptually ordered colour map (viridis, five stops, linear between them).
-fn viridis(t: f64) -> RGBColor {
+pub(super) fn viridis(t: f64) -> RGBColor {
     const STOPS: [(f64, f64, f64); 5] = [
         (68.0, 1.0, 84.0),
         (59.0, 82.0, 139.0),

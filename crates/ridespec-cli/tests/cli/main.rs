@@ -39,6 +39,7 @@ mod browser;
 mod figures;
 mod flags;
 mod init;
+mod map;
 mod quick;
 mod road;
 mod simulate;

@@ -4,7 +4,9 @@ use crate::{num, rel_diff, run_ok, Csv, TestDir, PAPER_CASES};
 use std::collections::BTreeSet;
 
 /// The files `study` writes, README.md (output files) and the CLI's help.
-pub const STUDY_FILES: [&str; 13] = [
+/// ranking.csv joined the list with rank stability (issue 12): percent change, the
+/// baseline-normalised index and rank stability per case.
+pub const STUDY_FILES: [&str; 14] = [
     "charpoly.csv",
     "comfort.csv",
     "figures",
@@ -13,6 +15,7 @@ pub const STUDY_FILES: [&str; 13] = [
     "mode_shapes.csv",
     "modes.csv",
     "psd.csv",
+    "ranking.csv",
     "report.html",
     "rms.csv",
     "static.csv",
@@ -21,7 +24,7 @@ pub const STUDY_FILES: [&str; 13] = [
 ];
 
 /// Columns holding text rather than numbers.
-const TEXT_COLUMNS: [&str; 10] = [
+const TEXT_COLUMNS: [&str; 13] = [
     "dominant_dof",
     "output",
     "input",
@@ -30,6 +33,10 @@ const TEXT_COLUMNS: [&str; 10] = [
     "aggregation",
     "comfort_category",
     "quantity",
+    // ranking.csv: the index set's name and two true/false columns.
+    "index_set",
+    "rank_stable",
+    "baseline_rank_stable",
     // Empty where they do not apply; checked in `comfort_and_stats_files`.
     "lift_off_probability",
     "prob_abs_exceeds_9_81_m_s2",

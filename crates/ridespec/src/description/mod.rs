@@ -32,12 +32,19 @@
 //!   [`FullCar`](crate::model::FullCar);
 //! - `road`: [`RoadDescription`], a formula or a measured profile, resolved into a
 //!   [`RoadSpectrum`](crate::road::RoadSpectrum);
-//! - `study`: [`StudyDescription`], resolved into a [`Study`](crate::study::Study).
+//! - `study`: [`StudyDescription`], resolved into a [`Study`](crate::study::Study);
+//! - `map`: [`MapDescription`], the grid of battery positions, footprint and aggregation of a
+//!   design-space map (`ridespec map`), which a study ignores.
 
+mod map;
 mod road;
 mod study;
 mod vehicle;
 
+pub use map::{
+    MapAggregation, MapDescription, MapRoadDescription, SpeedSource, SpeedTable, DRIVE_CYCLE_KEY,
+    HISTOGRAM_KEY,
+};
 pub use road::{CoherenceDescription, MeasuredProfile, ProfileSource, RoadDescription};
 pub use study::{IndexDescription, IntegrationDescription, SpeedsDescription, StudyDescription};
 pub use vehicle::{BatteryDescription, VehicleDescription};

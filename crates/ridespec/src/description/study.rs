@@ -1,5 +1,6 @@
 //! A study as a user describes it: every part optional, the paper's study filling in the rest.
 
+use super::map::MapDescription;
 use super::road::{MeasuredProfile, ProfileSource, RoadDescription};
 use super::vehicle::VehicleDescription;
 use super::within;
@@ -53,6 +54,9 @@ pub struct StudyDescription {
     /// Body points whose vertical motion is reported (default the driver seat).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub points: Option<Vec<BodyPoint>>,
+    /// The design-space map of battery positions (used by a map, ignored by a study).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub map: Option<MapDescription>,
 }
 
 /// The `[speeds]` table: either `list_mps`, or `from_mps` and `to_mps` with an optional
