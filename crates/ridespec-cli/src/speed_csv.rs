@@ -94,21 +94,14 @@ pub fn parse(path: &Path, text: &str, header: [&str; 2]) -> Result<Table, UserEr
             return Err(at(
                 ln,
                 col,
-                format!(
-                    "expected 2 values ({want}), found {}",
-                    fields.len()
-                ),
+                format!("expected 2 values ({want}), found {}", fields.len()),
             ));
         }
         let mut v = [0.0; 2];
         for (k, (s, col)) in fields.iter().enumerate() {
-            let x: f64 = s.parse().map_err(|_| {
-                at(
-                    ln,
-                    *col,
-                    format!("`{}`: `{s}` is not a number", header[k]),
-                )
-            })?;
+            let x: f64 = s
+                .parse()
+                .map_err(|_| at(ln, *col, format!("`{}`: `{s}` is not a number", header[k])))?;
             if !x.is_finite() {
                 return Err(at(
                     ln,
@@ -123,11 +116,7 @@ pub fn parse(path: &Path, text: &str, header: [&str; 2]) -> Result<Table, UserEr
         table.places.push([(ln, fields[0].1), (ln, fields[1].1)]);
     }
     if table.x.is_empty() {
-        return Err(at(
-            hl + 1,
-            1,
-            format!("no rows after the header `{want}`"),
-        ));
+        return Err(at(hl + 1, 1, format!("no rows after the header `{want}`")));
     }
     Ok(table)
 }
@@ -143,7 +132,10 @@ mod tests {
     #[test]
     fn reads_rows_and_skips_comments() {
         let t = p("# speeds\nspeed_mps,weight\n10, 1\n\n20,3\n").unwrap();
-        assert_eq!((t.x.clone(), t.y.clone()), (vec![10.0, 20.0], vec![1.0, 3.0]));
+        assert_eq!(
+            (t.x.clone(), t.y.clone()),
+            (vec![10.0, 20.0], vec![1.0, 3.0])
+        );
         let e = t.error_at(1, 1, "m");
         assert_eq!(e.0, "h.csv:5:4: m");
         let e = t.error_at(0, 1, "m");

@@ -94,9 +94,7 @@ fn parse_triple(s: &str) -> Result<[f64; 3], String> {
     }
     let mut v = [0.0; 3];
     for (k, p) in parts.iter().enumerate() {
-        v[k] = p
-            .parse()
-            .map_err(|_| format!("`{p}` is not a number"))?;
+        v[k] = p.parse().map_err(|_| format!("`{p}` is not a number"))?;
     }
     Ok(v)
 }
@@ -213,10 +211,9 @@ pub(crate) fn run(a: &MapArgs) -> Result<(), UserError> {
             };
             let path = match (&speed_file, &file) {
                 (Some(p), _) => p.clone(),
-                (None, Some((study_path, _, _))) => study_path
-                    .parent()
-                    .unwrap_or(Path::new("."))
-                    .join(name),
+                (None, Some((study_path, _, _))) => {
+                    study_path.parent().unwrap_or(Path::new(".")).join(name)
+                }
                 (None, None) => PathBuf::from(name),
             };
             let t = speed_csv::read(&path, header)?;
@@ -305,11 +302,7 @@ pub(crate) fn run(a: &MapArgs) -> Result<(), UserError> {
             if figures_on {
                 if let Some((i, j)) = row.cell {
                     let mut v = row.index.clone();
-                    v.extend(
-                        body_cols
-                            .iter()
-                            .map(|c| c.map_or(f64::NAN, |k| row.rms[k])),
-                    );
+                    v.extend(body_cols.iter().map(|c| c.map_or(f64::NAN, |k| row.rms[k])));
                     g.cells.push((i, j, v));
                 }
             }
@@ -354,10 +347,7 @@ pub(crate) fn run(a: &MapArgs) -> Result<(), UserError> {
     names.push("ranking.csv".into());
     let sens_s = ts.elapsed().as_secs_f64();
     if let Some(s) = &sens {
-        dir.write(
-            "sensitivity.csv",
-            &[map_output::sensitivity_csv(&[(0, s)])],
-        )?;
+        dir.write("sensitivity.csv", &[map_output::sensitivity_csv(&[(0, s)])])?;
         names.push("sensitivity.csv".into());
     }
 
@@ -447,7 +437,14 @@ pub(crate) fn run(a: &MapArgs) -> Result<(), UserError> {
     )?;
     if !a.quiet.quiet {
         emit(&summary_text(
-            &map_study, &spec, &engine, &summary, &g, &names, dir.path(), t0,
+            &map_study,
+            &spec,
+            &engine,
+            &summary,
+            &g,
+            &names,
+            dir.path(),
+            t0,
         ));
     }
     Ok(())
@@ -542,7 +539,9 @@ fn map_json(
 ) -> String {
     let source = match source {
         StudySource::Embedded => serde_json::json!({"kind": "embedded", "name": "paper"}),
-        StudySource::File(p) => serde_json::json!({"kind": "file", "path": p.display().to_string()}),
+        StudySource::File(p) => {
+            serde_json::json!({"kind": "file", "path": p.display().to_string()})
+        }
     };
     let roads = spec.roads.as_ref().map(|m| {
         m.roads()
@@ -667,7 +666,9 @@ fn summary_text(
             "f mm",
             "index",
         ],
-        &[true, false, false, false, false, false, false, false, false, false, false],
+        &[
+            true, false, false, false, false, false, false, false, false, false, false,
+        ],
     );
     for (k, o) in summary.optima.iter().enumerate() {
         let w = g.worst.get(k).copied().unwrap_or((f64::NAN, 0.0, 0.0));

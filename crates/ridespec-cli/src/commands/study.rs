@@ -212,12 +212,8 @@ fn run_study(
         vec![crate::map_output::ranking_csv(&result, &stability)],
     ));
     if !sens.is_empty() {
-        let items: Vec<(usize, &ridespec::study::Sensitivities)> = result
-            .cases
-            .iter()
-            .map(|c| c.number)
-            .zip(&sens)
-            .collect();
+        let items: Vec<(usize, &ridespec::study::Sensitivities)> =
+            result.cases.iter().map(|c| c.number).zip(&sens).collect();
         files.push((
             "sensitivity.csv",
             vec![crate::map_output::sensitivity_csv(&items)],
@@ -402,7 +398,11 @@ fn summary_table(
     }
     s.push_str(&t.render());
     let o = &stability.options;
-    if stability.sets.iter().any(|s| s.min_max.iter().any(|c| !c.stable)) {
+    if stability
+        .sets
+        .iter()
+        .any(|s| s.min_max.iter().any(|c| !c.stable))
+    {
         s.push_str(&format!(
             "~ rank not stable: kept in fewer than {:.0} % of the cases left out, band lower edges {}–{} cycles/m, classes {}, or {} vehicles ±{:.0} % (ranking.csv)\n",
             100.0 * o.stable_fraction,

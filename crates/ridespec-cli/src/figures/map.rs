@@ -195,12 +195,7 @@ fn edges(c: &[f64]) -> Vec<f64> {
 /// Contour segments of `v` (`[i][j]` at `(x[i], y[j])`) at `level`, by marching squares with
 /// linear interpolation along cell edges; cells with a NaN corner are skipped, and a saddle is
 /// resolved by the mean of its corners.
-pub fn contour_segments(
-    x: &[f64],
-    y: &[f64],
-    v: &[Vec<f64>],
-    level: f64,
-) -> Vec<[(f64, f64); 2]> {
+pub fn contour_segments(x: &[f64], y: &[f64], v: &[Vec<f64>], level: f64) -> Vec<[(f64, f64); 2]> {
     let mut out = Vec::new();
     if x.len() < 2 || y.len() < 2 {
         return out;
@@ -252,7 +247,7 @@ pub fn contour_segments(
 
 /// Round tick values spanning `[lo, hi]`, about `n` of them.
 fn nice_levels(lo: f64, hi: f64, n: usize) -> Vec<f64> {
-    if !(hi > lo) || !lo.is_finite() || !hi.is_finite() {
+    if !lo.is_finite() || !hi.is_finite() || hi <= lo {
         return Vec::new();
     }
     let raw = (hi - lo) / n as f64;
@@ -307,9 +302,12 @@ where
     let (ee, fe) = (edges(&m.e_m), edges(&m.f_m));
     chart.draw_series(shown.iter().enumerate().flat_map(|(i, row)| {
         let (ee, fe) = (&ee, &fe);
-        row.iter().enumerate().filter(|(_, x)| x.is_finite()).map(move |(j, &x)| {
-            Rectangle::new([(ee[i], fe[j]), (ee[i + 1], fe[j + 1])], shade(x).filled())
-        })
+        row.iter()
+            .enumerate()
+            .filter(|(_, x)| x.is_finite())
+            .map(move |(j, &x)| {
+                Rectangle::new([(ee[i], fe[j]), (ee[i + 1], fe[j + 1])], shade(x).filled())
+            })
     }))?;
     for level in nice_levels(lo, hi, 8) {
         let segs = contour_segments(&m.e_m, &m.f_m, &shown, level);
@@ -332,7 +330,11 @@ where
     let centre = Pos::new(HPos::Center, VPos::Center);
     for &(n, e, f) in &input.cases {
         chart.draw_series(std::iter::once(Circle::new((e, f), 13, WHITE.filled())))?;
-        chart.draw_series(std::iter::once(Circle::new((e, f), 13, BLACK.stroke_width(1))))?;
+        chart.draw_series(std::iter::once(Circle::new(
+            (e, f),
+            13,
+            BLACK.stroke_width(1),
+        )))?;
         chart.draw_series(std::iter::once(Text::new(
             n.to_string(),
             (e, f),
@@ -356,7 +358,10 @@ where
     cb.draw_series((0..80).map(|i| {
         let a = lo + (hi - lo) * i as f64 / 80.0;
         let b = lo + (hi - lo) * (i + 1) as f64 / 80.0;
-        Rectangle::new([(0.0, a), (1.0, b)], viridis((i as f64 + 0.5) / 80.0).filled())
+        Rectangle::new(
+            [(0.0, a), (1.0, b)],
+            viridis((i as f64 + 0.5) / 80.0).filled(),
+        )
     }))?;
     cb.configure_mesh()
         .disable_mesh()

@@ -127,11 +127,7 @@ impl MapDescription {
     /// [`Error::InvalidParameter`]: both files given (`map.drive_cycle`), `weighted` without
     /// either (`map.aggregation`), or a file with `mean` or `max` (the file's key).
     pub fn speed_source(&self) -> Result<Option<SpeedSource<'_>>> {
-        match (
-            self.aggregation(),
-            &self.speed_histogram,
-            &self.drive_cycle,
-        ) {
+        match (self.aggregation(), &self.speed_histogram, &self.drive_cycle) {
             (_, Some(_), Some(_)) => Err(Error::invalid(
                 "map.drive_cycle",
                 "give either `speed_histogram` or `drive_cycle`, not both",
@@ -269,12 +265,7 @@ impl MapDescription {
                     let resolved = road.resolve(track_width_m).map_err(|e| within(&key, e))?;
                     (format!("road-{}", i + 1), resolved)
                 }
-                _ => {
-                    return Err(Error::invalid(
-                        key,
-                        "give either `class` or a `road` table",
-                    ))
-                }
+                _ => return Err(Error::invalid(key, "give either `class` or a `road` table")),
             };
             out.push(MixRoad {
                 label: r.label.clone().unwrap_or(label),
@@ -310,7 +301,10 @@ mod tests {
             aggregation: Some(MapAggregation::Weighted),
             ..Default::default()
         };
-        assert_eq!(key_of(weighted.speed_source().unwrap_err()), "map.aggregation");
+        assert_eq!(
+            key_of(weighted.speed_source().unwrap_err()),
+            "map.aggregation"
+        );
         let both = MapDescription {
             speed_histogram: Some("h.csv".into()),
             drive_cycle: Some("d.csv".into()),
@@ -330,7 +324,10 @@ mod tests {
             aggregation: Some(MapAggregation::Max),
             ..implied
         };
-        assert_eq!(key_of(with_max.speed_source().unwrap_err()), "map.speed_histogram");
+        assert_eq!(
+            key_of(with_max.speed_source().unwrap_err()),
+            "map.speed_histogram"
+        );
     }
 
     #[test]
