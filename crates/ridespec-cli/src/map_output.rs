@@ -146,20 +146,6 @@ pub fn sensitivity_csv(items: &[(usize, &Sensitivities)]) -> String {
     s
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn mean_square_columns_carry_the_squared_unit() {
-        assert_eq!(mean_square_column("heave_m", Unit::Metre), "heave_ms_m2");
-        assert_eq!(
-            mean_square_column("battery_acc_m_s2", Unit::MetrePerSecond2),
-            "battery_acc_ms_m2_s4"
-        );
-    }
-}
-
 /// The header of `ranking.csv`.
 pub const RANKING_HEADER: &str = "case,e_m,f_m,index_set,index,rank,baseline_index,baseline_rank,baseline_change_vs_case_1_pct,rank_kept_leave_one_out_fraction,rank_kept_band_edge_fraction,rank_kept_road_class_fraction,rank_kept_vehicle_fraction,rank_stable,baseline_rank_kept_leave_one_out_fraction,baseline_rank_kept_band_edge_fraction,baseline_rank_kept_road_class_fraction,baseline_rank_kept_vehicle_fraction,baseline_rank_stable";
 
@@ -204,4 +190,18 @@ pub fn ranking_csv(
         }
     }
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn mean_square_columns_carry_the_squared_unit() {
+        assert_eq!(mean_square_column("heave_m", Unit::Metre), "heave_ms_m2");
+        assert_eq!(
+            mean_square_column("battery_acc_m_s2", Unit::MetrePerSecond2),
+            "battery_acc_ms_m2_s4"
+        );
+    }
 }

@@ -96,6 +96,7 @@ pub(crate) fn run(a: &StudyArgs) -> Result<(), UserError> {
 /// The study quantity `--battery-test` compares with the test profile.
 const BATTERY_ACC: &str = "battery_acc_m_s2";
 
+#[allow(clippy::too_many_arguments)]
 fn run_study(
     arg: &str,
     out: &Path,
@@ -404,7 +405,7 @@ fn summary_table(
         .any(|s| s.min_max.iter().any(|c| !c.stable))
     {
         s.push_str(&format!(
-            "~ rank not stable: kept in fewer than {:.0} % of the cases left out, band lower edges {}–{} cycles/m, classes {}, or {} vehicles ±{:.0} % (ranking.csv)\n",
+            "\n~ rank not stable: kept in fewer than {:.0} % of the cases left out, band lower edges {}–{} cycles/m, classes {}, or {} vehicles ±{:.0} % (ranking.csv)\n",
             100.0 * o.stable_fraction,
             o.band_lower_edges_cpm.first().copied().unwrap_or(0.0),
             o.band_lower_edges_cpm.last().copied().unwrap_or(0.0),

@@ -619,7 +619,12 @@ clitest!(stdout_table_lists_nine_ranked_cases, |dir, cmd| {
         let heave_mm = num(&r[n - 5]);
         assert!((heave_mm - want.mean[k][0] * 1e3).abs() < 1e-3, "{r:?}");
         assert!((num(&r[n - 2]) - want.index[k]).abs() < 1e-3, "{r:?}");
-        assert_eq!(r[n - 1], want.rank[k].to_string(), "{r:?}");
+        // A rank that is not stable under perturbation carries a `~` (ranking.csv).
+        assert_eq!(
+            r[n - 1].trim_start_matches('~'),
+            want.rank[k].to_string(),
+            "{r:?}"
+        );
     }
     assert!(stdout.contains("9 cases"), "{stdout}");
 });
