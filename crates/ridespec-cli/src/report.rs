@@ -663,10 +663,10 @@ pub fn write_map(
         esc(&study.name),
         grid.e.points,
         grid.f.points,
-        grid.e.from,
-        grid.e.to,
-        grid.f.from,
-        grid.f.to,
+        (grid.e.from * 1e6).round() / 1e6,
+        (grid.e.to * 1e6).round() / 1e6,
+        (grid.f.from * 1e6).round() / 1e6,
+        (grid.f.to * 1e6).round() / 1e6,
         summary.positions,
         if summary.masked > 0 {
             format!(", {} outside the footprint", summary.masked)

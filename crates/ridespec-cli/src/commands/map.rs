@@ -460,10 +460,10 @@ pub(crate) struct MapReportFacts {
 
 fn elasticities(s: &ridespec::study::Sensitivities) -> Vec<Elasticity> {
     let mut out = Vec::new();
-    if let Some(set) = s.index_sets.first() {
+    if !s.index_sets.is_empty() {
         for (p, pv) in s.parameters.iter().enumerate() {
             out.push(Elasticity {
-                label: format!("index `{set}` / {}", pv.name),
+                label: pv.name.clone(),
                 value: s.index_elasticity[p][0],
             });
         }
@@ -607,6 +607,17 @@ fn map_json(
     serde_json::to_string_pretty(&v).unwrap_or_default()
 }
 
+/// A position in m to 0.1 mm, without trailing zeros.
+fn metres(x: f64) -> String {
+    let s = format!("{x:.4}");
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    if s == "-0" {
+        "0".into()
+    } else {
+        s.to_string()
+    }
+}
+
 /// `x` with `sig` significant figures.
 fn sig(x: f64, sig: usize) -> String {
     if x == 0.0 || !x.is_finite() {
@@ -632,10 +643,10 @@ fn summary_text(
         study.name,
         spec.grid.e.points,
         spec.grid.f.points,
-        spec.grid.e.from,
-        spec.grid.e.to,
-        spec.grid.f.from,
-        spec.grid.f.to,
+        metres(spec.grid.e.from),
+        metres(spec.grid.e.to),
+        metres(spec.grid.f.from),
+        metres(spec.grid.f.to),
         summary.positions,
         if summary.masked > 0 {
             format!(" ({} outside the footprint)", summary.masked)

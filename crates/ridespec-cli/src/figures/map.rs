@@ -400,11 +400,11 @@ where
         .margin(14)
         .margin_right(30)
         .caption(
-            "elasticity (p / RMS)·∂RMS/∂p: % change of the RMS per % change of the parameter",
+            "elasticity (p / I)·∂I/∂p: % change of the index per % change of the parameter",
             label_font(),
         )
         .x_label_area_size(54)
-        .y_label_area_size(380)
+        .y_label_area_size(20)
         .build_cartesian_2d(-span..span, 0.0..n as f64)?;
     let labels: Vec<String> = bars.iter().map(|e| e.label.clone()).collect();
     chart
