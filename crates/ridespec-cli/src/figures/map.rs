@@ -460,7 +460,7 @@ where
             label_font(),
         )
         .x_label_area_size(54)
-        .y_label_area_size(260)
+        .y_label_area_size(340)
         .build_cartesian_2d(0.0..1.0, 0.0..n as f64)?;
     chart
         .configure_mesh()
@@ -483,7 +483,7 @@ where
         }
         chart.draw_series(std::iter::once(Text::new(
             s.label.clone(),
-            (-0.01, y0 + 0.4),
+            (-0.015, y0 + 0.4),
             font(17.0).pos(Pos::new(HPos::Right, VPos::Center)),
         )))?;
     }
