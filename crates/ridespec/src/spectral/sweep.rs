@@ -291,21 +291,7 @@ impl<'r> ResponseSweep<'r> {
         weighted: &[WeightedQuantity],
         ws: &mut Workspace,
     ) -> Result<Self> {
-        if frf.freqs_hz() != road.freqs_hz() {
-            return Err(Error::invalid(
-                "frf",
-                "the FRF is not on the road sweep's frequency grid",
-            ));
-        }
-        for (i, w) in weighted.iter().enumerate() {
-            if w.gain_sq.len() != road.freqs_hz().len() {
-                return Err(Error::Length {
-                    what: format!("gain_sq of weighted quantity {i}"),
-                    expected: road.freqs_hz().len(),
-                    found: w.gain_sq.len(),
-                });
-            }
-        }
+        check_sweep_inputs(&road, frf, weighted)?;
         let omega: Vec<f64> = road
             .freqs_hz()
             .iter()
@@ -419,6 +405,124 @@ impl<'r> ResponseSweep<'r> {
     }
 }
 
+/// The mean squares of many vehicles on one road side at once: each vehicle's kernel rows are
+/// appended ([`SweepBlock::push`]), then one matrix product gives every vehicle's mean squares
+/// at every speed ([`SweepBlock::mean_squares`]). The numbers are those of
+/// [`ResponseSweep::mean_squares`] for each vehicle alone; a map of battery positions uses it a
+/// block of positions at a time, so the product is large enough to run at the kernel's speed.
+#[derive(Debug)]
+pub struct SweepBlock<'r> {
+    road: &'r RoadSweep,
+    omega: Vec<f64>,
+    kernel: SpectralKernel,
+    /// Per vehicle: (first kernel output, outputs, quantities, weighted quantities).
+    vehicles: Vec<(usize, usize, usize, usize)>,
+}
+
+impl<'r> SweepBlock<'r> {
+    /// An empty block on `road`, storing its coefficients in `ws` (give them back with
+    /// [`SweepBlock::recycle`]).
+    pub fn new(road: &'r RoadSweep, ws: &mut Workspace) -> Self {
+        let omega = road
+            .freqs_hz()
+            .iter()
+            .map(|f| 2.0 * std::f64::consts::PI * f)
+            .collect();
+        SweepBlock {
+            road,
+            omega,
+            kernel: SpectralKernel::empty_in(&road.layout, std::mem::take(&mut ws.coefficients)),
+            vehicles: Vec::new(),
+        }
+    }
+
+    /// Adds a vehicle: its system FRF on the road side's grid, its quantities and weighted
+    /// quantities (as [`ResponseSweep::from_frf_in`]).
+    ///
+    /// # Errors
+    /// As [`ResponseSweep::from_frf_in`].
+    pub fn push(
+        &mut self,
+        frf: &Frf,
+        quantities: &[OutputRow],
+        weighted: &[WeightedQuantity],
+    ) -> Result<()> {
+        check_sweep_inputs(self.road, frf, weighted)?;
+        let plan = RowPlan::new(quantities, weighted, &self.omega);
+        let first = self.kernel.n_outputs();
+        self.kernel
+            .append_rows(&self.road.layout, &plan.kernel_rows(frf))?;
+        self.vehicles
+            .push((first, plan.len(), quantities.len(), weighted.len()));
+        Ok(())
+    }
+
+    /// Number of vehicles in the block.
+    pub fn len(&self) -> usize {
+        self.vehicles.len()
+    }
+
+    /// Whether the block has no vehicle.
+    pub fn is_empty(&self) -> bool {
+        self.vehicles.is_empty()
+    }
+
+    /// Mean squares `[vehicle][speed][quantity]` (each vehicle's quantities, then its weighted
+    /// quantities), as one matrix product.
+    pub fn mean_squares(&self) -> Vec<Vec<Vec<f64>>> {
+        let all = self.kernel.mean_squares(&self.road.sweep);
+        self.vehicles
+            .iter()
+            .map(|&(first, len, nq, nw)| {
+                all.iter()
+                    .map(|row| {
+                        let mut out = Vec::with_capacity(nq + nw);
+                        out.extend_from_slice(&row[first..first + nq]);
+                        out.extend_from_slice(&row[first + len - nw..first + len]);
+                        out
+                    })
+                    .collect()
+            })
+            .collect()
+    }
+
+    /// Empties the block, keeping its storage.
+    pub fn clear(&mut self) {
+        let buffer = std::mem::replace(
+            &mut self.kernel,
+            SpectralKernel::empty_in(&self.road.layout, Vec::new()),
+        )
+        .into_buffer();
+        self.kernel = SpectralKernel::empty_in(&self.road.layout, buffer);
+        self.vehicles.clear();
+    }
+
+    /// Gives the kernel's storage back to `ws`.
+    pub fn recycle(self, ws: &mut Workspace) {
+        ws.coefficients = self.kernel.into_buffer();
+    }
+}
+
+/// The checks of a vehicle's FRF and weighted quantities against a road side.
+fn check_sweep_inputs(road: &RoadSweep, frf: &Frf, weighted: &[WeightedQuantity]) -> Result<()> {
+    if frf.freqs_hz() != road.freqs_hz() {
+        return Err(Error::invalid(
+            "frf",
+            "the FRF is not on the road sweep's frequency grid",
+        ));
+    }
+    for (i, w) in weighted.iter().enumerate() {
+        if w.gain_sq.len() != road.freqs_hz().len() {
+            return Err(Error::Length {
+                what: format!("gain_sq of weighted quantity {i}"),
+                expected: road.freqs_hz().len(),
+                found: w.gain_sq.len(),
+            });
+        }
+    }
+    Ok(())
+}
+
 /// The response PSD of `quantity` of `model` on `road` at `speed_mps`, on `grid` (one-sided,
 /// unit²/Hz).
 ///
@@ -478,6 +582,60 @@ mod tests {
     use crate::model::full_car::outputs;
     use crate::model::FullCar;
     use crate::road::TwoTrackSpectra;
+
+    /// A block of vehicles gives each vehicle's mean squares as its own sweep does (the
+    /// quantities, then the weighted ones), for vehicles whose plans differ (a battery row that
+    /// is a multiple of heave at the CG and not elsewhere), and again after `clear`.
+    #[test]
+    fn sweep_blocks_equal_single_sweeps() {
+        let grid = FrequencyGrid::new(0.1, 60.0, 150, Default::default()).unwrap();
+        let car = FullCar::paper_ev();
+        let road = RoadSpectrum::paper_default(car.track_width_m()).unwrap();
+        let model = car.linear_model(Formulation::Consistent).unwrap();
+        let side = RoadSweep::new(
+            &model.inputs,
+            Formulation::Consistent,
+            &road,
+            &grid,
+            &[7.0, 19.0, 33.0],
+            None,
+        )
+        .unwrap();
+        let weighted = vec![WeightedQuantity {
+            quantity: outputs::body_rates().swap_remove(4),
+            gain_sq: grid.freqs_hz().iter().map(|f| 1.0 / (1.0 + f)).collect(),
+        }];
+        let mut ws = Workspace::new();
+        let mut block = SweepBlock::new(&side, &mut ws);
+        let mut want = Vec::new();
+        for round in 0..2 {
+            block.clear();
+            want.clear();
+            for (e, f) in [(0.0, 0.0), (0.4, -0.3), (-0.7, 0.2)] {
+                let car = car.with_battery_at(e + 0.1 * round as f64, f);
+                let model = car.linear_model(Formulation::Consistent).unwrap();
+                let q = crate::statics::static_equilibrium(&model).unwrap();
+                let rows = outputs::catalogue(&car, &q, &[]);
+                let frf = Frf::compute(&model, &grid).unwrap();
+                block.push(&frf, &rows, &weighted).unwrap();
+                let mut own = Workspace::new();
+                let single =
+                    ResponseSweep::from_frf_in(&side, &frf, &rows, &weighted, &mut own).unwrap();
+                want.push(single.mean_squares());
+            }
+            let got = block.mean_squares();
+            assert_eq!(got.len(), 3);
+            for (g, w) in got.iter().zip(&want) {
+                for (gs, ws) in g.iter().zip(w) {
+                    assert_eq!(gs.len(), ws.len());
+                    for (a, b) in gs.iter().zip(ws) {
+                        assert!((a - b).abs() <= 1e-12 * b.abs().max(1e-300), "{a} vs {b}");
+                    }
+                }
+            }
+        }
+        block.recycle(&mut ws);
+    }
 
     /// `h G_uu hᴴ` at one frequency with `G_uu` written out entry by entry from the road's
     /// temporal spectra: `G_uu[i][j] = G_{track(i),track(j)}·e^{−j2πf(x_j − x_i)/v}`,
