@@ -22,11 +22,13 @@ Examples:
   ridespec study paper --battery-test examples/battery_test/example_profile.csv
   ridespec study paper --out results --compare-formulations   report both formulations
   ridespec study paper --out results --no-figures             tables and report only, faster
+  ridespec study paper --out results --sensitivities          also sensitivity.csv per case
 
 STUDY is `paper` (the embedded study, docs/conventions.md#paper-study) or a TOML file (see
 `ridespec init`).
 Files written to --out: static.csv modes.csv mode_shapes.csv charpoly.csv frf.csv psd.csv
-rms.csv index.csv comfort.csv stats.csv summary.json, and battery_test.csv with --battery-test;
+rms.csv index.csv ranking.csv comfort.csv stats.csv summary.json, battery_test.csv with --battery-test,
+sensitivity.csv with --sensitivities;
 report.html (self-contained: tables and every figure inline) and figures/*.svg, figures/*.png:
 road, battery_positions, psd_speeds, psd_map, frf_bode, rms_vs_speed, static_rms, index_ranked,
 mode_shapes, and formulations with --compare-formulations.";
@@ -61,6 +63,13 @@ pub(crate) struct StudyArgs {
     /// Also run the study under the other formulation and report the differences.
     #[arg(long)]
     compare_formulations: bool,
+    /// Also write sensitivity.csv: the analytic derivative and elasticity of every aggregated
+    /// RMS and index with respect to every vehicle parameter, per case.
+    #[arg(long)]
+    sensitivities: bool,
+    /// Monte Carlo vehicles (each parameter ±10 %, seeded) of the rank stability in ranking.csv.
+    #[arg(long, default_value_t = 200, value_name = "N")]
+    rank_draws: usize,
     #[command(flatten)]
     quiet: Quiet,
 }
@@ -79,6 +88,8 @@ pub(crate) fn run(a: &StudyArgs) -> Result<(), UserError> {
             compare: a.compare_formulations,
         },
         a.quiet.quiet,
+        a.sensitivities,
+        a.rank_draws,
     )
 }
 
@@ -107,6 +118,7 @@ impl From<UserError> for Stream {
 /// The study quantity `--battery-test` compares with the test profile.
 const BATTERY_ACC: &str = "battery_acc_m_s2";
 
+#[allow(clippy::too_many_arguments)]
 fn run_study(
     arg: &str,
     out: &Path,
@@ -115,6 +127,8 @@ fn run_study(
     battery_test: Option<&Path>,
     report_opts: report::Options,
     quiet: bool,
+    sensitivities: bool,
+    rank_draws: usize,
 ) -> Result<(), UserError> {
     let t0 = Instant::now();
     let (mut study, source, profile) = config::load_study(arg)?;
@@ -248,6 +262,22 @@ fn run_study(
     if let Some(f) = battery_csv {
         f.finish()?;
     }
+    let sens = if sensitivities {
+        use rayon::prelude::*;
+        (0..study.cases.len())
+            .into_par_iter()
+            .map(|c| study.sensitivities(c))
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(|e| UserError(format!("--sensitivities: {e}")))?
+    } else {
+        Vec::new()
+    };
+    let stability = study
+        .rank_stability(&ridespec::study::RankingOptions {
+            draws: rank_draws,
+            ..Default::default()
+        })
+        .map_err(|e| UserError(format!("rank stability: {e}")))?;
     let compute_ms = tc.elapsed().as_secs_f64() * 1e3;
     bar.finish_and_clear();
 
@@ -259,15 +289,28 @@ fn run_study(
         ("rms.csv", output::rms_csv(&result)),
         ("index.csv", output::index_csv(&result)),
         ("comfort.csv", output::comfort_csv(&result)),
+        (
+            "ranking.csv",
+            crate::map_output::ranking_csv(&result, &stability),
+        ),
     ];
     for (name, text) in &small {
         set.write(name, text.as_bytes())?;
+    }
+    if !sens.is_empty() {
+        let items: Vec<(usize, &ridespec::study::Sensitivities)> =
+            result.cases.iter().map(|c| c.number).zip(&sens).collect();
+        set.write(
+            "sensitivity.csv",
+            crate::map_output::sensitivity_csv(&items).as_bytes(),
+        )?;
     }
     let mut names: Vec<String> = ["frf.csv", "psd.csv"]
         .into_iter()
         .chain(small.iter().map(|(n, _)| *n))
         .chain(["stats.csv"])
         .chain(battery.as_ref().map(|_| "battery_test.csv"))
+        .chain((!sens.is_empty()).then_some("sensitivity.csv"))
         .map(str::to_string)
         .collect();
     names.push("summary.json".into());
@@ -309,6 +352,7 @@ fn run_study(
             &study,
             profile.as_ref(),
             &result,
+            &stability,
             &names,
             out,
             t0,
@@ -327,10 +371,20 @@ fn summary_table(
     study: &Study,
     profile: Option<&config::ProfileInfo>,
     result: &ridespec::study::StudyResult,
+    stability: &ridespec::study::RankStability,
     names: &[String],
     dir: &Path,
     t0: Instant,
 ) -> String {
+    // `~` beside a rank that some perturbation family changes too often.
+    let mark = |set: &str, c: usize| -> &'static str {
+        stability
+            .sets
+            .iter()
+            .find(|s| s.set == set)
+            .and_then(|s| s.min_max.get(c))
+            .map_or("", |cs| if cs.stable { "" } else { "~" })
+    };
     let idx = result.index();
     let road = output::road_json(study, profile);
     let class = match profile {
@@ -414,15 +468,31 @@ fn summary_table(
             rms_mean("roll_rad", deg, 4),
             rms_mean("pitch_rad", deg, 4),
             format!("{:.3}", idx.index[c]),
-            idx.rank[c].to_string(),
+            format!("{}{}", mark(&idx.set, c), idx.rank[c]),
         ];
         if let Some(b) = second {
             row.push(format!("{:.3}", b.index[c]));
-            row.push(b.rank[c].to_string());
+            row.push(format!("{}{}", mark(&b.set, c), b.rank[c]));
         }
         t.row(row);
     }
     s.push_str(&t.render());
+    let o = &stability.options;
+    if stability
+        .sets
+        .iter()
+        .any(|s| s.min_max.iter().any(|c| !c.stable))
+    {
+        s.push_str(&format!(
+            "\n~ rank not stable: kept in fewer than {:.0} % of the cases left out, band lower edges {}–{} cycles/m, classes {}, or {} vehicles ±{:.0} % (ranking.csv)\n",
+            100.0 * o.stable_fraction,
+            o.band_lower_edges_cpm.first().copied().unwrap_or(0.0),
+            o.band_lower_edges_cpm.last().copied().unwrap_or(0.0),
+            o.classes.iter().map(|c| c.name()).collect::<Vec<_>>().join(""),
+            o.draws,
+            100.0 * o.spread,
+        ));
+    }
     s.push_str(&format!(
         "\nWrote {} files to {}/ in {:.0} ms: {}\n",
         names.len(),

@@ -40,6 +40,7 @@ mod browser;
 mod figures;
 mod flags;
 mod init;
+mod map;
 mod quick;
 mod road;
 mod simulate;

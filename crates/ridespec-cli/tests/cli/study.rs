@@ -4,7 +4,8 @@ use crate::{num, rel_diff, run_ok, Csv, TestDir, PAPER_CASES};
 use std::collections::BTreeSet;
 
 /// The files `study` writes, README.md (output files) and the CLI's help.
-pub const STUDY_FILES: [&str; 14] = [
+/// ranking.csv joined the list with rank stability (issue 12).
+pub const STUDY_FILES: [&str; 15] = [
     // The output set's manifest (crates/ridespec-cli/src/output_set.rs).
     ".ridespec-set",
     "charpoly.csv",
@@ -15,6 +16,7 @@ pub const STUDY_FILES: [&str; 14] = [
     "mode_shapes.csv",
     "modes.csv",
     "psd.csv",
+    "ranking.csv",
     "report.html",
     "rms.csv",
     "static.csv",
@@ -23,7 +25,7 @@ pub const STUDY_FILES: [&str; 14] = [
 ];
 
 /// Columns holding text rather than numbers.
-const TEXT_COLUMNS: [&str; 10] = [
+const TEXT_COLUMNS: [&str; 13] = [
     "dominant_dof",
     "output",
     "input",
@@ -32,6 +34,10 @@ const TEXT_COLUMNS: [&str; 10] = [
     "aggregation",
     "comfort_category",
     "quantity",
+    // ranking.csv: the index set's name and two true/false columns.
+    "index_set",
+    "rank_stable",
+    "baseline_rank_stable",
     // Empty where they do not apply; checked in `comfort_and_stats_files`.
     "lift_off_probability",
     "prob_abs_exceeds_9_81_m_s2",
@@ -629,7 +635,12 @@ clitest!(stdout_table_lists_nine_ranked_cases, |dir, cmd| {
         let heave_mm = num(&r[n - 5]);
         assert!((heave_mm - want.mean[k][0] * 1e3).abs() < 1e-3, "{r:?}");
         assert!((num(&r[n - 2]) - want.index[k]).abs() < 1e-3, "{r:?}");
-        assert_eq!(r[n - 1], want.rank[k].to_string(), "{r:?}");
+        // A rank that is not stable under perturbation carries a `~` (ranking.csv).
+        assert_eq!(
+            r[n - 1].trim_start_matches('~'),
+            want.rank[k].to_string(),
+            "{r:?}"
+        );
     }
     assert!(stdout.contains("9 cases"), "{stdout}");
 });
