@@ -17,7 +17,8 @@ use std::str::FromStr;
 /// The vehicle of a single-vehicle command.
 #[derive(clap::Args)]
 pub struct VehicleArgs {
-    /// A vehicle preset (`paper-ev`) or a TOML file with a `[vehicle]` table.
+    /// A vehicle preset (`paper-ev`), a vehicle TOML file, or any TOML file with a `[vehicle]`
+    /// table, such as the study file `ridespec init` writes (only its `[vehicle]` is read).
     #[arg(long, default_value = "paper-ev")]
     pub vehicle: String,
     /// Battery position E,F in m (forward, left of the body CG).
@@ -69,6 +70,65 @@ pub struct ChannelArgs {
     /// ERD channel order when the labels do not name the sides.
     #[arg(long, value_enum, default_value_t = Channels::default())]
     pub channels: Channels,
+}
+
+/// Two numbers `A,B` (a band `LO,HI`), as a flag takes them and `--help` shows its default.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Pair(pub f64, pub f64);
+
+impl std::fmt::Display for Pair {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{},{}", self.0, self.1)
+    }
+}
+
+/// Parses `LO,HI`: two finite numbers separated by a comma (blanks around them are fine).
+pub fn parse_pair(s: &str) -> Result<Pair, String> {
+    let parts: Vec<&str> = s.split(',').map(str::trim).collect();
+    if parts.len() != 2 {
+        return Err(format!(
+            "expected two numbers LO,HI separated by a comma (for example 0.011,2.83), got `{s}`"
+        ));
+    }
+    let num = |p: &str| -> Result<f64, String> {
+        match p.parse::<f64>() {
+            Ok(v) if v.is_finite() => Ok(v),
+            Ok(_) => Err(format!("`{p}` is not a finite number")),
+            Err(_) => Err(format!("`{p}` is not a number")),
+        }
+    };
+    Ok(Pair(num(parts[0])?, num(parts[1])?))
+}
+
+/// Parses a whole number (a count, a seed), with a message that says so for a negative one.
+pub fn whole<T: FromStr>(s: &str) -> Result<T, String> {
+    s.trim().parse::<T>().map_err(|_| {
+        if s.trim_start().starts_with('-') {
+            format!("must be a whole number, 0 or more; got `{s}`")
+        } else {
+            format!("must be a whole number; got `{s}`")
+        }
+    })
+}
+
+/// `cmd` and all its subcommands with every option that takes a value accepting a negative
+/// number as that value (`--seed -1` reaches the option's parser, which says what is wrong,
+/// instead of being taken for an unknown flag).
+pub fn negative_numbers(cmd: clap::Command) -> clap::Command {
+    let cmd = cmd.mut_args(|a| {
+        if a.get_action().takes_values() {
+            a.allow_negative_numbers(true)
+        } else {
+            a
+        }
+    });
+    let names: Vec<String> = cmd
+        .get_subcommands()
+        .map(|s| s.get_name().to_string())
+        .collect();
+    names
+        .iter()
+        .fold(cmd, |c, n| c.mut_subcommand(n, negative_numbers))
 }
 
 fn parse_battery(s: &str) -> Result<(f64, f64), String> {

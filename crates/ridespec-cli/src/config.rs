@@ -6,8 +6,8 @@
 //! errors from resolving carry a key path (`vehicle.spring_n_per_m[2]`) that [`Located`]
 //! resolves to the span of that key in the document, or of its nearest parent that is present.
 
-use crate::error::UserError;
-use crate::road_file::Channels;
+use crate::error::{self, UserError};
+use crate::road_file::{Channels, ProfileError};
 use ridespec::description::{MeasuredProfile, StudyDescription, VehicleDescription};
 use ridespec::model::FullCar;
 use ridespec::road::io::ChannelOrder;
@@ -27,37 +27,96 @@ impl<'a> Located<'a> {
         Located { path, text }
     }
 
+    /// Line and column (in characters) of byte `offset`.
     fn line_col(&self, offset: usize) -> (usize, usize) {
-        let before = &self.text[..offset.min(self.text.len())];
+        let mut o = offset.min(self.text.len());
+        while !self.text.is_char_boundary(o) {
+            o -= 1;
+        }
+        let before = &self.text[..o];
         let line = before.matches('\n').count() + 1;
-        let col = before
-            .rfind('\n')
-            .map_or(before.len(), |p| before.len() - p - 1)
-            + 1;
-        (line, col)
+        let start = before.rfind('\n').map_or(0, |p| p + 1);
+        (line, before[start..].chars().count() + 1)
     }
 
-    /// `file:line:col: message`.
+    /// `file:line:col: message`; at 1:1 when there is no better place.
     fn at(&self, offset: Option<usize>, message: &str) -> UserError {
-        match offset {
-            Some(o) => {
-                let (l, c) = self.line_col(o);
-                UserError(format!("{}:{l}:{c}: {message}", self.path.display()))
-            }
-            None => UserError(format!("{}: {message}", self.path.display())),
-        }
+        let (l, c) = self.line_col(offset.unwrap_or(0));
+        error::at(self.path, l, c, message)
     }
 
     /// A TOML syntax or type error, with the key it is about when the span falls in a value.
     pub fn serde_error(&self, e: &toml::de::Error) -> UserError {
         let msg = e.message().trim().to_string();
         let start = e.span().map(|s| s.start);
+        if msg.starts_with("duplicate key") || msg.starts_with("duplicate table") {
+            if let Some(key) = start.and_then(|o| self.written_key_at(o)) {
+                return self.at(
+                    start,
+                    &format!("`{key}`: {msg}: `{key}` is given twice; keep one"),
+                );
+            }
+        }
         match start.and_then(|o| self.key_at(o)) {
             Some(key) if !msg.contains(&format!("`{key}`")) => {
                 self.at(start, &format!("`{key}`: {msg}"))
             }
             _ => self.at(start, &msg),
         }
+    }
+
+    /// The dotted path of the key written at byte `offset`, read from the text itself (for an
+    /// error the parser reports before any value exists, such as a duplicate key): a table
+    /// header's path (`road`, `cases[1]`), or a key inside the table whose header comes before
+    /// it (`road.band_cpm`, `cases[1].name`).
+    fn written_key_at(&self, offset: usize) -> Option<String> {
+        let offset = offset.min(self.text.len());
+        let start = self.text.get(..offset)?.rfind('\n').map_or(0, |p| p + 1);
+        let line = self.text[start..].lines().next()?;
+        let clean = |k: &str| -> String {
+            k.split('.')
+                .map(|p| p.trim().trim_matches('"').trim_matches('\''))
+                .collect::<Vec<_>>()
+                .join(".")
+        };
+        // The path of a header line, with the index of an array of tables.
+        let header = |before: &str, h: &str| -> Option<String> {
+            let h = h.trim();
+            if let Some(inner) = h.strip_prefix("[[") {
+                let path = clean(&inner[..inner.find("]]")?]);
+                let n = before
+                    .lines()
+                    .filter(|l| {
+                        l.trim()
+                            .strip_prefix("[[")
+                            .and_then(|i| i.find("]]").map(|e| clean(&i[..e])))
+                            .is_some_and(|p| p == path)
+                    })
+                    .count();
+                Some(format!("{path}[{n}]"))
+            } else {
+                let inner = h.strip_prefix('[')?;
+                Some(clean(&inner[..inner.find(']')?]))
+            }
+        };
+        let before = &self.text[..start];
+        if line.trim_start().starts_with('[') {
+            return header(before, line);
+        }
+        let key = clean(line.split('=').next()?);
+        let table = before
+            .lines()
+            .enumerate()
+            .filter(|(_, l)| l.trim_start().starts_with('['))
+            .last()
+            .and_then(|(i, l)| {
+                let upto: String = before.lines().take(i).collect::<Vec<_>>().join("\n");
+                header(&upto, l)
+            });
+        Some(match table {
+            Some(t) => format!("{t}.{key}"),
+            None => key,
+        })
     }
 
     /// The dotted path of the innermost key whose value contains byte `offset`.
@@ -172,22 +231,91 @@ fn parse<T: for<'de> Deserialize<'de>>(doc: &Located) -> Result<T, UserError> {
     toml::from_str(doc.text).map_err(|e| doc.serde_error(&e))
 }
 
-/// Reads a file, naming it in the error.
-pub fn read_text(path: &Path) -> Result<String, UserError> {
-    std::fs::read_to_string(path)
-        .map_err(|e| UserError(format!("{}: cannot read the file: {e}", path.display())))
+/// The largest input file ridespec reads: 1 GiB. Studies, vehicles, profiles, speed profiles
+/// and test tables are all text read whole; a larger file is refused before it is read.
+pub const MAX_INPUT_BYTES: u64 = 1 << 30;
+
+/// The bytes of the input file `path`, or why they cannot be had (without the file's name):
+/// it must exist, be a regular file (or a symbolic link to one) and hold at most
+/// [`MAX_INPUT_BYTES`]. Devices (`/dev/zero`), FIFOs, sockets and directories are refused
+/// before they are opened, so nothing blocks and nothing is read without end.
+pub fn read_bytes(path: &Path) -> Result<Vec<u8>, String> {
+    use std::io::Read;
+    let reason = |e: std::io::Error| match e.kind() {
+        std::io::ErrorKind::NotFound => "no such file".to_string(),
+        std::io::ErrorKind::PermissionDenied => "cannot read the file: permission denied".into(),
+        _ => format!("cannot read the file: {e}"),
+    };
+    let meta = std::fs::metadata(path).map_err(reason)?;
+    if meta.is_dir() {
+        return Err("is a directory, not a file".into());
+    }
+    if !meta.is_file() {
+        return Err(
+            "is not a regular file (a device, FIFO or socket): inputs must be regular files".into(),
+        );
+    }
+    let too_big = |n: u64| {
+        format!(
+            "is {n} bytes, more than the {} bytes (1 GiB) ridespec reads from one input file",
+            MAX_INPUT_BYTES
+        )
+    };
+    if meta.len() > MAX_INPUT_BYTES {
+        return Err(too_big(meta.len()));
+    }
+    let file = std::fs::File::open(path).map_err(reason)?;
+    let mut bytes = Vec::with_capacity(meta.len() as usize);
+    file.take(MAX_INPUT_BYTES + 1)
+        .read_to_end(&mut bytes)
+        .map_err(reason)?;
+    if bytes.len() as u64 > MAX_INPUT_BYTES {
+        return Err(too_big(bytes.len() as u64));
+    }
+    Ok(bytes)
 }
 
-/// A vehicle file: either a bare vehicle table or a document with a `[vehicle]` table.
+/// `bytes` as UTF-8 text, or `FILE:LINE:COL: not UTF-8 text` at the first bad byte.
+pub fn utf8(path: &Path, bytes: Vec<u8>) -> Result<String, UserError> {
+    String::from_utf8(bytes).map_err(|e| {
+        let bytes = e.as_bytes();
+        let bad = e.utf8_error().valid_up_to();
+        let before = std::str::from_utf8(&bytes[..bad]).unwrap_or_default();
+        let line = before.matches('\n').count() + 1;
+        let start = before.rfind('\n').map_or(0, |p| p + 1);
+        let col = before[start..].chars().count() + 1;
+        error::at(
+            path,
+            line,
+            col,
+            &format!(
+                "not UTF-8 text: byte 0x{:02x} (byte {} of the file) does not start a UTF-8 character",
+                bytes[bad],
+                bad + 1
+            ),
+        )
+    })
+}
+
+/// Reads a text input file (see [`read_bytes`]), naming it in the error.
+pub fn read_text(path: &Path) -> Result<String, UserError> {
+    let bytes = read_bytes(path).map_err(|r| UserError(format!("{}: {r}", path.display())))?;
+    utf8(path, bytes)
+}
+
+/// A vehicle file: either a bare vehicle table or a document with a `[vehicle]` table, such
+/// as a study file (`ridespec init` writes one), whose other tables are then not read.
 pub fn load_vehicle(path: &Path) -> Result<FullCar, UserError> {
     let text = read_text(path)?;
     let doc = Located::new(path, &text);
-    #[derive(Deserialize)]
-    #[serde(deny_unknown_fields)]
-    struct Wrapped {
-        vehicle: VehicleDescription,
-    }
-    if let Ok(w) = toml::from_str::<Wrapped>(&text) {
+    let table: toml::Table = parse(&doc)?;
+    if table.contains_key("vehicle") {
+        /// A document with a `[vehicle]` table; its other keys (a study's) are not read here.
+        #[derive(Deserialize)]
+        struct WithVehicle {
+            vehicle: VehicleDescription,
+        }
+        let w: WithVehicle = parse(&doc)?;
         return w
             .vehicle
             .resolve()
@@ -256,8 +384,20 @@ pub fn load_study(arg: &str) -> Result<(Study, StudySource, Option<ProfileInfo>)
     }
     let path = PathBuf::from(arg);
     let text = read_text(&path)?;
-    let (study, profile) = study_from_str(&path, &text)?;
+    let (mut study, profile) = study_from_str(&path, &text)?;
+    printable_names(&mut study);
     Ok((study, StudySource::File(path), profile))
+}
+
+/// The study's free-text names (its own, its cases') with control characters written as
+/// visible `\u{..}` escapes, once, before any output: the terminal, the CSV and JSON files, the
+/// report and the figures then all show the same harmless text. (Point and index-set names
+/// are restricted to letters, digits, `-` and `_` by [`Study::validate`].)
+pub fn printable_names(study: &mut Study) {
+    study.name = error::printable(&study.name).into_owned();
+    for c in &mut study.cases {
+        c.name = error::printable(&c.name).into_owned();
+    }
 }
 
 /// Parses and resolves a study document; a measured road's profile is read relative to the
@@ -266,21 +406,26 @@ pub fn study_from_str(path: &Path, text: &str) -> Result<(Study, Option<ProfileI
     let doc = Located::new(path, text);
     let description: StudyDescription = parse(&doc)?;
     let source = description.profile_source().map_err(|e| doc.lib_error(e))?;
-    let loaded = match source {
-        Some(s) => {
-            let file = path.parent().unwrap_or(Path::new(".")).join(s.file);
-            let loaded =
-                crate::road_file::load_profile(&file, channels(s.channels)).map_err(|e| {
-                    UserError(format!(
-                        "{} (from `road.profile` in {})",
-                        e.0,
-                        path.display()
-                    ))
-                })?;
-            Some((file.display().to_string(), file, loaded))
-        }
-        None => None,
-    };
+    let loaded =
+        match source {
+            Some(s) => {
+                let file = path.parent().unwrap_or(Path::new(".")).join(s.file);
+                let loaded = crate::road_file::read_profile_file(&file, channels(s.channels))
+                    .map_err(|e| match e {
+                        // The file cannot be had: point at where the study names it.
+                        ProfileError::Access(r) => {
+                            doc.key_error("road.profile", &format!("{}: {r}", file.display()))
+                        }
+                        ProfileError::Content(e) => UserError(format!(
+                            "{} (from `road.profile` in {})",
+                            e.0,
+                            path.display()
+                        )),
+                    })?;
+                Some((file.display().to_string(), file, loaded))
+            }
+            None => None,
+        };
     let measured = loaded.as_ref().map(|(name, _, l)| MeasuredProfile {
         profile: &l.profile,
         name,

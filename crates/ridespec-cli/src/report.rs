@@ -98,7 +98,10 @@ fn remove_stale_figures(fig_dir: &Path, kept: &[&str]) -> Result<(), UserError> 
     Ok(())
 }
 
+/// `s` for HTML text and attribute values: markup escaped, control characters written as
+/// visible `\u{..}` escapes.
 fn esc(s: &str) -> String {
+    let s = crate::error::printable(s);
     let mut o = String::with_capacity(s.len());
     for c in s.chars() {
         match c {

@@ -33,33 +33,46 @@ pub struct LoadedProfile {
     pub sha256: String,
 }
 
-/// Reads an ERD or CSV profile; errors name the file and the line.
-pub fn load_profile(path: &Path, channels: Channels) -> Result<LoadedProfile, UserError> {
+/// Why a profile could not be loaded.
+#[derive(Debug)]
+pub enum ProfileError {
+    /// The file cannot be had: missing, unreadable, not a regular file, too large. The reason
+    /// does not name the file, so a caller can place it where the file was named.
+    Access(String),
+    /// The file's content is wrong, located in the file (`FILE:LINE:COL: message`).
+    Content(UserError),
+}
+
+impl ProfileError {
+    /// The error as the user sees it, naming `path`.
+    pub fn named(self, path: &Path) -> UserError {
+        match self {
+            ProfileError::Access(r) => UserError(format!("{}: {r}", path.display())),
+            ProfileError::Content(e) => e,
+        }
+    }
+}
+
+/// Reads an ERD or CSV profile (a regular file of at most
+/// [`MAX_INPUT_BYTES`](crate::config::MAX_INPUT_BYTES)); content errors name the file, the
+/// line and the column.
+pub fn read_profile_file(path: &Path, channels: Channels) -> Result<LoadedProfile, ProfileError> {
     use sha2::Digest;
-    let bytes = std::fs::read(path)
-        .map_err(|e| UserError(format!("{}: cannot read the file: {e}", path.display())))?;
+    let bytes = crate::config::read_bytes(path).map_err(ProfileError::Access)?;
     let sha256 = sha2::Sha256::digest(&bytes)
         .iter()
         .fold(String::with_capacity(64), |mut s, b| {
             let _ = write!(s, "{b:02x}");
             s
         });
-    let text = String::from_utf8(bytes).map_err(|e| {
-        UserError(format!(
-            "{}: not a text file (invalid UTF-8 at byte {})",
-            path.display(),
-            e.utf8_error().valid_up_to()
-        ))
-    })?;
+    let text = crate::config::utf8(path, bytes).map_err(ProfileError::Content)?;
     let format = Format::from_path_ext(path).unwrap_or_else(|| Format::sniff(&text));
-    let profile = io::read_profile(&text, format, channels.into()).map_err(|e| match e {
-        ridespec::Error::Parse { line, message } if line > 0 => {
-            UserError(format!("{}:{line}: {message}", path.display()))
-        }
-        ridespec::Error::Parse { message, .. } => {
-            UserError(format!("{}: {message}", path.display()))
-        }
-        other => UserError(format!("{}: {other}", path.display())),
-    })?;
+    let profile = io::read_profile(&text, format, channels.into())
+        .map_err(|e| ProfileError::Content(crate::error::in_file(path, e)))?;
     Ok(LoadedProfile { profile, sha256 })
+}
+
+/// [`read_profile_file`], every error naming the file.
+pub fn load_profile(path: &Path, channels: Channels) -> Result<LoadedProfile, UserError> {
+    read_profile_file(path, channels).map_err(|e| e.named(path))
 }

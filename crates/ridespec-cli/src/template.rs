@@ -52,6 +52,13 @@ pub fn study_toml(study: &Study) -> String {
             w(&format!("outputs = [{}]", items.join(", ")));
         }
     }
+    w("# Battery positions (the cases below, and the vehicle's battery) must lie within the body");
+    w("# footprint: e from -b (rear axle) to a (front axle), f from -c (right wheels) to d (left");
+    w("# wheels). `true` allows positions outside it.");
+    w(&format!(
+        "allow_outside_footprint = {}",
+        study.allow_outside_footprint
+    ));
     w("");
     w("[vehicle]");
     w("# Start from a preset and override any key below, or delete `preset` and give them all.");
@@ -104,7 +111,8 @@ pub fn study_toml(study: &Study) -> String {
     w("# A point mass rigidly attached in the body's x-y plane; each case below sets its (e, f).");
     w(&format!("mass_kg = {}", fmt(v.battery.mass_kg)));
     w("");
-    w("# Battery positions: e forward, f left of the body CG (paper Table 1).");
+    w("# Battery positions: e forward, f left of the body CG (paper Table 1). Case names must");
+    w("# differ from each other (so must point names and index-set names).");
     for c in &study.cases {
         w("[[cases]]");
         w(&format!("name = \"{}\"", c.name));

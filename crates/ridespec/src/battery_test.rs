@@ -55,35 +55,54 @@ pub struct BandRatio {
 impl TestProfile {
     /// Parses CSV text: the header [`PROFILE_HEADER`] on the first non-blank line, then one
     /// `freq_hz,psd_g2_per_hz` row per breakpoint (at least two). Values must be finite and
-    /// positive, frequencies strictly increasing. Blank lines are skipped.
+    /// positive, frequencies strictly increasing. Blank lines and a leading byte-order mark are
+    /// skipped.
     ///
     /// # Errors
     ///
-    /// [`Error::Parse`] with the 1-based line (0 for the whole table) for a missing or wrong
+    /// [`Error::Parse`] with the 1-based line and column (in characters) for a missing or wrong
     /// header, a row without exactly two values, a value that is not a positive finite number, a
-    /// frequency that does not increase, or fewer than two breakpoints.
+    /// frequency that does not increase, or fewer than two breakpoints (placed on the line
+    /// after the last row).
     pub fn parse_csv(text: &str) -> Result<TestProfile> {
+        use crate::error::{column_of, parse_number_at};
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
         let mut lines = text
             .lines()
             .enumerate()
-            .map(|(i, l)| (i + 1, l.trim()))
-            .filter(|(_, l)| !l.is_empty());
-        match lines.next() {
-            Some((_, l)) if l.replace(' ', "") == PROFILE_HEADER => {}
+            .map(|(i, l)| (i + 1, l))
+            .filter(|(_, l)| !l.trim().is_empty());
+        let mut last_line = match lines.next() {
+            Some((n, l)) if l.trim().replace(' ', "") == PROFILE_HEADER => n,
             Some((n, l)) => {
-                return Err(Error::parse(
+                return Err(Error::parse_at(
                     n,
-                    format!("expected the header `{PROFILE_HEADER}`, found `{l}`"),
+                    column_of(l, l.trim_start()),
+                    format!(
+                        "expected the header `{PROFILE_HEADER}`, found `{}`",
+                        crate::error::shorten(l.trim())
+                    ),
                 ))
             }
-            None => return Err(Error::parse(0, "the table is empty")),
-        }
+            None => {
+                return Err(Error::parse_at(
+                    1,
+                    1,
+                    format!("the table is empty: expected the header `{PROFILE_HEADER}`"),
+                ))
+            }
+        };
         let (mut freq_hz, mut psd_g2_per_hz) = (Vec::new(), Vec::new());
         for (n, l) in lines {
+            last_line = n;
             let fields: Vec<&str> = l.split(',').map(str::trim).collect();
             if fields.len() != 2 {
-                return Err(Error::parse(
+                let at = fields
+                    .get(2)
+                    .map_or(l.chars().count() + 1, |f| column_of(l, f));
+                return Err(Error::parse_at(
                     n,
+                    at,
                     format!(
                         "expected 2 values (freq_hz,psd_g2_per_hz), found {}",
                         fields.len()
@@ -91,19 +110,25 @@ impl TestProfile {
                 ));
             }
             let value = |s: &str, what: &str| -> Result<f64> {
-                let v = crate::error::parse_number(s, n, what)?;
+                let at = column_of(l, s);
+                let v = parse_number_at(s, n, at, what)?;
                 if v > 0.0 {
                     Ok(v)
                 } else {
-                    Err(Error::parse(n, format!("{what} must be positive, got {s}")))
+                    Err(Error::parse_at(
+                        n,
+                        at,
+                        format!("{what} must be positive, got {s}"),
+                    ))
                 }
             };
             let f = value(fields[0], "freq_hz")?;
             let g = value(fields[1], "psd_g2_per_hz")?;
             if let Some(&prev) = freq_hz.last() {
                 if f <= prev {
-                    return Err(Error::parse(
+                    return Err(Error::parse_at(
                         n,
+                        column_of(l, fields[0]),
                         format!("frequencies must increase: {f} Hz follows {prev} Hz"),
                     ));
                 }
@@ -112,8 +137,9 @@ impl TestProfile {
             psd_g2_per_hz.push(g);
         }
         if freq_hz.len() < 2 {
-            return Err(Error::parse(
-                0,
+            return Err(Error::parse_at(
+                last_line + 1,
+                1,
                 format!("need at least 2 breakpoints, found {}", freq_hz.len()),
             ));
         }
@@ -322,10 +348,16 @@ mod tests {
         assert_eq!(parse_line("freq_hz,psd_g2_per_hz\n0,0.01\n10,0.02\n"), 2);
         assert_eq!(parse_line("freq_hz,psd_g2_per_hz\n5,0.01\n5,0.02\n"), 3);
         assert_eq!(parse_line("freq_hz,psd_g2_per_hz\n5,0.01,1\n10,0.02\n"), 2);
-        assert_eq!(parse_line("freq_hz,psd_g2_per_hz\n5,0.01\n"), 0);
-        assert_eq!(parse_line(""), 0);
+        // A one-row table is placed after its row, not on line 0.
+        assert_eq!(parse_line("freq_hz,psd_g2_per_hz\n5,0.01\n"), 3);
+        assert_eq!(parse_line(""), 1);
+        // Columns, in characters.
+        match TestProfile::parse_csv("freq_hz,psd_g2_per_hz\n5,0.01\n10, -0.02\n").unwrap_err() {
+            Error::Parse { line, column, .. } => assert_eq!((line, column), (3, 5)),
+            e => panic!("not a parse error: {e}"),
+        }
         let e = TestProfile::parse_csv("freq_hz,psd_g2_per_hz\n5,0.01\n4,0.02\n").unwrap_err();
-        assert!(e.to_string().starts_with("line 3:"), "{e}");
+        assert!(e.to_string().starts_with("line 3, column 1:"), "{e}");
         // CRLF, spaces and blank lines are fine.
         let t =
             TestProfile::parse_csv("freq_hz, psd_g2_per_hz\r\n5, 0.01\r\n\r\n10,0.02\r\n").unwrap();

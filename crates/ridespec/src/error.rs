@@ -27,10 +27,13 @@ pub enum Error {
     #[error("{0} did not converge")]
     NoConvergence(String),
     /// A text format (ERD, CSV, tables) could not be read.
-    #[error("line {line}: {message}")]
+    #[error("{}", place(*line, *column, message))]
     Parse {
         /// 1-based line number of the problem (0 when it is about the whole input).
         line: usize,
+        /// 1-based column of the problem on that line, counting characters (not bytes); 0 when
+        /// it is about the whole line.
+        column: usize,
         /// What is wrong.
         message: String,
     },
@@ -58,10 +61,16 @@ impl Error {
         }
     }
 
-    /// An [`Error::Parse`] at 1-based `line`.
+    /// An [`Error::Parse`] at 1-based `line`, about the whole line.
     pub fn parse(line: usize, message: impl Into<String>) -> Self {
+        Error::parse_at(line, 0, message)
+    }
+
+    /// An [`Error::Parse`] at 1-based `line` and `column` (characters, not bytes).
+    pub fn parse_at(line: usize, column: usize, message: impl Into<String>) -> Self {
         Error::Parse {
             line,
+            column,
             message: message.into(),
         }
     }
@@ -73,6 +82,33 @@ impl Error {
             _ => None,
         }
     }
+}
+
+/// `line 3, column 7: message` (the column left out when it is 0).
+fn place(line: usize, column: usize, message: &str) -> String {
+    if column > 0 {
+        format!("line {line}, column {column}: {message}")
+    } else {
+        format!("line {line}: {message}")
+    }
+}
+
+/// The 1-based column, in characters, at which `part` (a subslice of `line`) starts; 1 when it
+/// is not a subslice of `line`.
+pub(crate) fn column_of(line: &str, part: &str) -> usize {
+    let start = (part.as_ptr() as usize).wrapping_sub(line.as_ptr() as usize);
+    match line.get(..start) {
+        Some(before) if start <= line.len() => before.chars().count() + 1,
+        _ => 1,
+    }
+}
+
+/// A number read from `tok` at column `col` of `line`, as [`parse_number`] but located.
+pub(crate) fn parse_number_at(tok: &str, line: usize, col: usize, what: &str) -> Result<f64> {
+    parse_number(tok, line, what).map_err(|e| match e {
+        Error::Parse { message, .. } => Error::parse_at(line, col, message),
+        other => other,
+    })
 }
 
 /// At most 40 characters of `s`, for messages about arbitrary input.

@@ -130,7 +130,10 @@ impl FrequencyGrid {
 /// The description of a [`FrequencyGrid`] (a study file's `grid`); the default is the
 /// paper's study grid.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(
+    expecting = "a `[grid]` table (`f_min_hz`, `f_max_hz`, `points`, `spacing`)",
+    deny_unknown_fields
+)]
 pub struct GridSpec {
     /// Lowest frequency, Hz.
     pub f_min_hz: f64,

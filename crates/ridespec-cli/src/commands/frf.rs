@@ -25,7 +25,7 @@ pub(crate) struct FrfArgs {
     #[arg(long, value_delimiter = ',')]
     freqs: Option<Vec<f64>>,
     /// Instead of printing, write a log-spaced FRF (0.01–200 Hz) with this many points to --out.
-    #[arg(long)]
+    #[arg(long, value_parser = crate::args::whole::<usize>)]
     points: Option<usize>,
     /// CSV file for --points.
     #[arg(long, short)]

@@ -16,7 +16,10 @@ use ridespec::model::{Formulation, FullCar, LinearModel};
 use std::io::Write;
 
 /// Prints to stdout; a closed pipe (`ridespec modes | head`) ends quietly.
+/// Control characters other than line breaks (escape sequences from a case name, say) are
+/// written as visible `\u{..}` escapes, so nothing a file holds can drive the terminal.
 pub(crate) fn emit(text: &str) {
+    let text = crate::error::printable_lines(text);
     let mut out = std::io::stdout().lock();
     if out
         .write_all(text.as_bytes())

@@ -1,7 +1,7 @@
 //! `ridespec modes`: natural frequencies, damping ratios and mode shapes of one vehicle.
 
 use super::{describe, emit, vehicle_of};
-use crate::args::VehicleArgs;
+use crate::args::{Quiet, VehicleArgs};
 use crate::error::UserError;
 use crate::table::Table;
 use ridespec::model::full_car::DOF_NAMES;
@@ -24,6 +24,8 @@ pub(crate) struct ModesArgs {
     /// Also print the normalised mode shapes.
     #[arg(long)]
     shapes: bool,
+    #[command(flatten)]
+    quiet: Quiet,
 }
 
 /// `ridespec modes`.
@@ -86,6 +88,8 @@ pub(crate) fn run(a: &ModesArgs) -> Result<(), UserError> {
         }
         s.push_str(&t.render());
     }
-    emit(&s);
+    if !a.quiet.quiet {
+        emit(&s);
+    }
     Ok(())
 }

@@ -234,9 +234,9 @@ pub struct SynthArgs {
     #[arg(long, default_value_t = 2.0)]
     pub waviness: f64,
     /// Spatial band N_MIN,N_MAX in cycles/m.
-    #[arg(long, value_delimiter = ',', num_args = 2,
-          default_values_t = [DEFAULT_BAND_CPM.0, DEFAULT_BAND_CPM.1])]
-    pub band_cpm: Vec<f64>,
+    #[arg(long, value_name = "N_MIN,N_MAX", value_parser = crate::args::parse_pair,
+          default_value_t = crate::args::Pair(DEFAULT_BAND_CPM.0, DEFAULT_BAND_CPM.1))]
+    pub band_cpm: crate::args::Pair,
     /// Left/right coherence: isotropic, independent, identical, or a number in [−1, 1].
     #[arg(long, value_parser = from_str::<CoherenceModel>, allow_hyphen_values = true,
           default_value_t = CoherenceModel::default())]
@@ -251,7 +251,7 @@ pub struct SynthArgs {
     #[arg(long, default_value_t = 0.05)]
     pub dx_m: f64,
     /// Seed of the random stream (the same seed gives the same profile on any machine).
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, value_parser = crate::args::whole::<u64>)]
     pub seed: u64,
     /// Evaluation: ifft (O(N log N)) or sinusoid (direct sum of the random-phase sinusoids).
     #[arg(long, value_parser = closed::<SynthesisMethod>(),
@@ -283,7 +283,7 @@ pub fn synth_cmd(a: &SynthArgs) -> Result<String, UserError> {
     };
     let w = psd.waviness().unwrap_or(2.0);
     let coherence = a.coherence.with(a.track_spacing_m, w);
-    let band = (a.band_cpm[0], a.band_cpm[1]);
+    let band = (a.band_cpm.0, a.band_cpm.1);
     let road = RoadSpectrum::new(psd, coherence, band).map_err(|e| bad("road", e))?;
     let opts = SynthesisOptions {
         method: a.method,
@@ -381,9 +381,12 @@ pub(crate) struct PsdArgs {
     #[arg(long, default_value_t = welch::DEFAULT_OVERLAP)]
     overlap: f64,
     /// Band of the ISO 8608 fit N_LO,N_HI, cycles/m.
-    #[arg(long, value_delimiter = ',', num_args = 2,
-          default_values_t = [ridespec::road::iso8608::DEFAULT_FIT_BAND_CPM.0, ridespec::road::iso8608::DEFAULT_FIT_BAND_CPM.1])]
-    fit_band: Vec<f64>,
+    #[arg(long, value_name = "N_LO,N_HI", value_parser = crate::args::parse_pair,
+          default_value_t = crate::args::Pair(
+              ridespec::road::iso8608::DEFAULT_FIT_BAND_CPM.0,
+              ridespec::road::iso8608::DEFAULT_FIT_BAND_CPM.1,
+          ))]
+    fit_band: crate::args::Pair,
     #[command(flatten)]
     channels: ChannelArgs,
     #[command(flatten)]
@@ -416,7 +419,7 @@ pub(crate) fn run(cmd: &RoadCommand) -> Result<(), UserError> {
                 &a.out.out,
                 a.segment_m,
                 a.overlap,
-                (a.fit_band[0], a.fit_band[1]),
+                (a.fit_band.0, a.fit_band.1),
                 a.channels.channels,
             )?,
             &a.quiet,

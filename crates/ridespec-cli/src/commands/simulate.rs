@@ -61,7 +61,9 @@ Files written to --out:
                     travel FL, against time and against speed
 --figures svg|png|both picks the figure files (default both); --no-figures skips them.
 The spectral estimate uses the class PSD of a synthesised road, or the Welch spectra of a
-measured profile (as `ridespec study` does with `[road] profile`).";
+measured profile (as `ridespec study` does with `[road] profile`).
+Speeds above 100 m/s (360 km/h) are refused. A run whose output is estimated above 10 GB is
+refused before it starts unless --force is given (--every N makes time.csv smaller).";
 
 /// Longest synthesised road, m: longer runs wrap around its period.
 pub const MAX_SYNTH_M: f64 = 20_000.0;
@@ -69,6 +71,14 @@ pub const MAX_SYNTH_M: f64 = 20_000.0;
 /// Shortest synthesised road, m: its lines `1/P` apart must resolve the steep low end of the
 /// road spectrum (the line sum over-weights the band's first lines by about `1/(P·n_min)`).
 pub const MIN_SYNTH_M: f64 = 4_000.0;
+
+/// Highest speed simulated, m/s (360 km/h): above it no road vehicle drives, and the study of
+/// a road profile at such a speed says nothing about one.
+pub const MAX_SPEED_MPS: f64 = 100.0;
+
+/// Largest estimated output (time.csv and running_rms.csv) a run writes without `--force`,
+/// bytes (10 GB).
+pub const MAX_OUTPUT_BYTES: f64 = 10e9;
 
 /// Speeds of the quasi-stationary table (interpolated linearly in between).
 const QS_SPEEDS: usize = 41;
@@ -92,7 +102,7 @@ pub(crate) struct SimulateArgs {
     #[arg(long, value_parser = closed::<IsoClass>())]
     class: Option<IsoClass>,
     /// Seed of the synthesised road.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, value_parser = crate::args::whole::<u64>)]
     seed: u64,
     /// Sample spacing of the synthesised road, m.
     #[arg(long, default_value_t = 0.05, allow_hyphen_values = true)]
@@ -116,8 +126,12 @@ pub(crate) struct SimulateArgs {
     /// road spacing (a whole number of steps per sample at the top speed).
     #[arg(long, allow_hyphen_values = true)]
     step_s: Option<f64>,
+    /// Run even when the estimated output exceeds 10 GB (time.csv at about 20 bytes a value);
+    /// without it such a run is refused before it starts.
+    #[arg(long)]
+    force: bool,
     /// Write every N-th sample to time.csv (statistics use every sample).
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, value_parser = crate::args::whole::<u64>)]
     every: u64,
     /// Window of the running RMS (speed profiles), s.
     #[arg(long, default_value_t = 10.0, allow_hyphen_values = true)]
@@ -169,16 +183,21 @@ pub(crate) fn run(a: &SimulateArgs) -> Result<(), UserError> {
         (Some(v), _) => SpeedProfile::Constant(positive("--speed-mps", v)?),
         (None, Some(path)) => {
             let text = config::read_text(path)?;
-            SpeedProfile::parse_csv(&text).map_err(|e| match e {
-                ridespec::Error::Parse { line, message } => {
-                    UserError(format!("{}:{line}: {message}", path.display()))
-                }
-                other => UserError(format!("{}: {other}", path.display())),
-            })?
+            SpeedProfile::parse_csv(&text).map_err(|e| crate::error::in_file(path, e))?
         }
         (None, None) => return Err(UserError("give --speed-mps or --speed-profile".into())),
     };
     let constant = matches!(speed, SpeedProfile::Constant(_));
+    let top = speed.speed_range().1;
+    if top > MAX_SPEED_MPS {
+        let what = match &a.speed_profile {
+            Some(p) => format!("{}: the speed profile reaches", p.display()),
+            None => "--speed-mps:".to_string(),
+        };
+        return Err(UserError(format!(
+            "{what} {top} m/s, above the {MAX_SPEED_MPS} m/s (360 km/h) that ridespec simulates for road vehicles"
+        )));
+    }
     let speed_name = |e: ridespec::Error| match &a.speed_profile {
         Some(p) => UserError(format!("{}: {}", p.display(), reason(e))),
         None => UserError(format!("--speed-mps: {}", reason(e))),
@@ -312,6 +331,22 @@ pub(crate) fn run(a: &SimulateArgs) -> Result<(), UserError> {
             "--window-s",
             format!("the running-RMS window {window_s} s is longer than the run ({duration:.3} s)"),
         ));
+    }
+
+    // The output's size, estimated before anything is written.
+    let columns = 3 + rows.len() + model.inputs.len();
+    let mut estimate = (steps / a.every as f64).ceil() * columns as f64 * 20.0;
+    if !constant {
+        estimate += (steps / block_len as f64).ceil() * (3 + 2 * rows.len()) as f64 * 20.0;
+    }
+    if estimate > MAX_OUTPUT_BYTES && !a.force {
+        return Err(UserError(format!(
+            "the run would write about {:.1} GB ({steps:e} steps × {columns} columns in time.csv), \
+             more than the {:.0} GB limit; write fewer rows with --every N, shorten the run, or \
+             give --force",
+            estimate / 1e9,
+            MAX_OUTPUT_BYTES / 1e9
+        )));
     }
 
     // Everything is checked: write.

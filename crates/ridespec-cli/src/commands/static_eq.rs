@@ -1,7 +1,7 @@
 //! `ridespec static`: the static equilibrium δ = K⁻¹W of one vehicle.
 
 use super::{describe, emit, vehicle_of};
-use crate::args::VehicleArgs;
+use crate::args::{Quiet, VehicleArgs};
 use crate::error::UserError;
 use crate::table::Table;
 use ridespec::conventions::Corner;
@@ -17,6 +17,8 @@ Examples:
 pub(crate) struct StaticArgs {
     #[command(flatten)]
     vehicle: VehicleArgs,
+    #[command(flatten)]
+    quiet: Quiet,
 }
 
 /// `ridespec static`.
@@ -55,6 +57,9 @@ pub(crate) fn run(a: &StaticArgs) -> Result<(), UserError> {
             format!("{:.1}", -car.tyre_stiffness_n_per_m[i] * q[3 + i]),
             "N".into(),
         ]);
+    }
+    if a.quiet.quiet {
+        return Ok(());
     }
     emit(&format!(
         "Static equilibrium δ = K⁻¹W of `{}` ({}), from the unloaded springs\n\n{}",

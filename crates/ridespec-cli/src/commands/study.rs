@@ -104,7 +104,7 @@ fn run_study(
         Some(path) => {
             let text = config::read_text(path)?;
             let table = ridespec::battery_test::TestProfile::parse_csv(&text)
-                .map_err(|e| UserError(format!("{}: {e}", path.display())))?;
+                .map_err(|e| crate::error::in_file(path, e))?;
             if !study.quantity_names()?.iter().any(|q| q == BATTERY_ACC) {
                 return Err(UserError(format!(
                     "--battery-test needs the quantity `{BATTERY_ACC}`, which this study does not \

@@ -229,7 +229,25 @@ where
 /// renders in the font the crate ships wherever the file is opened, and crisp rectangles
 /// (adjacent cells of the map and the mode shapes would otherwise show hairline seams where a
 /// viewer anti-aliases each axis-aligned rectangle's edges).
+///
+/// Any control character left in the text (user strings reach the figures escaped already,
+/// see `config::load_study`) is written as a visible `\u{..}` escape: XML 1.0 allows none but
+/// tab and the line breaks, even as a character reference.
 pub(crate) fn finish_svg(svg: &mut String) {
+    if svg
+        .chars()
+        .any(|c| c.is_control() && !matches!(c, '\n' | '\t' | '\r'))
+    {
+        let mut out = String::with_capacity(svg.len() + 16);
+        for c in svg.chars() {
+            if c.is_control() && !matches!(c, '\n' | '\t' | '\r') {
+                out.push_str(&format!("\\u{{{:x}}}", c as u32));
+            } else {
+                out.push(c);
+            }
+        }
+        *svg = out;
+    }
     if let Some(end) = svg.find('>') {
         svg.insert_str(end + 1, "\n<style>rect{shape-rendering:crispEdges}</style>");
         svg.insert_str(end + 1, font::svg_defs());

@@ -108,7 +108,8 @@ clitest!(battery_test_table_errors_name_file_and_line, |dir, cmd| {
         "--battery-test",
         "bad.csv",
     ]));
-    assert!(err.contains("bad.csv") && err.contains("line 3"), "{err}");
+    // FILE:LINE:COL, the column of the negative value.
+    assert!(err.contains("bad.csv:3:4: "), "{err}");
     assert!(!dir.join("out").exists());
 });
 

@@ -213,14 +213,15 @@ clitest!(
     simulate_bad_speed_profiles,
     |dir, cmd| {
         let cases: [(&str, &str, &[&str]); 8] = [
-            ("speed,time\n0,1\n", ":1:", &["header must be"]),
-            ("time_s,speed_mps\n0,10\n5,fast\n", ":3:", &["speed_mps", "not a number"]),
-            ("time_s,speed_mps\n0,10\n5,NaN\n", ":3:", &["finite"]),
-            ("time_s,speed_mps\n0,10\n5,-3\n", ":3:", &["negative"]),
-            ("time_s,speed_mps\n0,10\n5,12\n5,14\n", ":4:", &["increase"]),
-            ("time_s,speed_mps\n0,10\n", ":2:", &["at least 2 rows"]),
-            ("distance_m,speed_mps\n0,10\n5\n", ":3:", &["expected 2 values"]),
-            ("", ":1:", &["empty"]),
+            ("speed,time\n0,1\n", ":1:1:", &["header must be"]),
+            ("time_s,speed_mps\n0,10\n5,fast\n", ":3:3:", &["speed_mps", "not a number"]),
+            ("time_s,speed_mps\n0,10\n5,NaN\n", ":3:3:", &["finite"]),
+            ("time_s,speed_mps\n0,10\n5,-3\n", ":3:3:", &["negative"]),
+            ("time_s,speed_mps\n0,10\n5,12\n5,14\n", ":4:1:", &["increase"]),
+            // A one-row profile is placed after its row.
+            ("time_s,speed_mps\n0,10\n", ":3:1:", &["at least 2 rows"]),
+            ("distance_m,speed_mps\n0,10\n5\n", ":3:2:", &["expected 2 values"]),
+            ("", ":1:1:", &["empty"]),
         ];
         for (i, (text, line, words)) in cases.iter().enumerate() {
             let name = format!("v{i}.csv");

@@ -10,9 +10,9 @@
 //! dotted key of the offending value (`road.segment_m`, `vehicle.spring_n_per_m[2]`,
 //! `cases[2].e_m`), so that a front end can point at it in whatever the user wrote.
 //!
-//! serde's type errors name a description in the file's vocabulary ("invalid type: integer
-//! `3`, expected struct VehicleFile", the `expecting` of each type), which a front end shows as
-//! it is.
+//! serde's type errors say what was expected in the file's vocabulary ("invalid type: integer
+//! `3`, expected a `[vehicle]` table of vehicle parameters", the `expecting` of each type),
+//! which a front end shows as it is.
 //!
 //! Descriptions never read files: a road measured on a profile names its file, and the caller
 //! loads it and hands the [`Profile`](crate::road::Profile) in ([`MeasuredProfile`]).

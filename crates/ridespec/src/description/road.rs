@@ -15,7 +15,7 @@ use crate::road::{
 /// `phi_omega0_m3`, or a measured `profile`; with none of them the road is ISO 8608 class A.
 /// Both tracks get the same PSD.
 #[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]
-#[serde(expecting = "struct RoadFile", deny_unknown_fields)]
+#[serde(expecting = "a `[road]` table of road parameters", deny_unknown_fields)]
 pub struct RoadDescription {
     /// ISO 8608 class, `A` … `H`.
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -72,7 +72,7 @@ pub struct RoadDescription {
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(
     untagged,
-    expecting = "data did not match any variant of untagged enum CoherenceFile"
+    expecting = "a coherence: `independent`, `identical`, `isotropic` or a number in [−1, 1]"
 )]
 pub enum CoherenceDescription {
     /// A coherence model by name.

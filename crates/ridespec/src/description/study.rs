@@ -17,7 +17,10 @@ use crate::study::{
 /// nine battery cases, 1…46 m/s, ISO 8608 class A, the default grid, the paper and
 /// battery-comfort indices, the seat point.
 #[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]
-#[serde(expecting = "struct StudyFile", deny_unknown_fields)]
+#[serde(
+    expecting = "a study: keys such as `name` and tables such as `[vehicle]`, `[road]`, `[[cases]]`",
+    deny_unknown_fields
+)]
 pub struct StudyDescription {
     /// A name for reports (the caller's default when not given).
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -53,13 +56,20 @@ pub struct StudyDescription {
     /// Body points whose vertical motion is reported (default the driver seat).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub points: Option<Vec<BodyPoint>>,
+    /// Allow battery positions outside the body footprint (beyond the axles or the wheel
+    /// tracks); default false, and such a position is an error naming `e_m` or `f_m`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub allow_outside_footprint: Option<bool>,
 }
 
 /// The `[speeds]` table: either `list_mps`, or `from_mps` and `to_mps` with an optional
 /// `step_mps` (default 1); and the report speeds (default those of 3, 10, 18, 27, 40 m/s that
 /// are in the sweep).
 #[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]
-#[serde(expecting = "struct SpeedsFile", deny_unknown_fields)]
+#[serde(
+    expecting = "a `[speeds]` table (`list_mps`, or `from_mps` and `to_mps`)",
+    deny_unknown_fields
+)]
 pub struct SpeedsDescription {
     /// First speed of a range, m/s.
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -80,7 +90,10 @@ pub struct SpeedsDescription {
 
 /// The `[integration]` table.
 #[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]
-#[serde(expecting = "struct IntegrationFile", deny_unknown_fields)]
+#[serde(
+    expecting = "an `[integration]` table (`band_hz`)",
+    deny_unknown_fields
+)]
 pub struct IntegrationDescription {
     /// RMS integration band `[f_lo, f_hi]`, Hz (default the whole grid).
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -89,7 +102,10 @@ pub struct IntegrationDescription {
 
 /// The `[index]` table.
 #[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]
-#[serde(expecting = "struct IndexFile", deny_unknown_fields)]
+#[serde(
+    expecting = "an `[index]` table (`aggregation`, `speed_weights`, `[[index.sets]]`)",
+    deny_unknown_fields
+)]
 pub struct IndexDescription {
     /// The aggregation over speeds that defines the headline index.
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -189,6 +205,7 @@ impl StudyDescription {
             index_sets: index
                 .and_then(|i| i.sets.clone())
                 .unwrap_or_else(|| vec![paper_index(), battery_comfort_index()]),
+            allow_outside_footprint: self.allow_outside_footprint.unwrap_or(false),
         };
         study.validate()?;
         Ok((study, estimate))

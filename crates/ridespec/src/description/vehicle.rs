@@ -8,7 +8,10 @@ use crate::model::{Battery, Formulation, FullCar};
 /// same SI-named key. Without a preset every parameter must be given, except `cg_height_m` and
 /// `tyre_damping_n_s_per_m` (zero) and the battery (none).
 #[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]
-#[serde(expecting = "struct VehicleFile", deny_unknown_fields)]
+#[serde(
+    expecting = "a `[vehicle]` table of vehicle parameters",
+    deny_unknown_fields
+)]
 pub struct VehicleDescription {
     /// The preset the other keys override.
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -60,7 +63,10 @@ pub struct VehicleDescription {
 /// The battery of a [`VehicleDescription`]: its mass (the preset's when not given, else none)
 /// and its position (at the CG when not given).
 #[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]
-#[serde(expecting = "struct BatteryFile", deny_unknown_fields)]
+#[serde(
+    expecting = "a `[vehicle.battery]` table (`mass_kg`, `e_m`, `f_m`)",
+    deny_unknown_fields
+)]
 pub struct BatteryDescription {
     /// Battery mass, kg.
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -141,15 +147,92 @@ impl VehicleDescription {
             battery,
         };
         car.validate()?;
-        // A vehicle that validates can still be singular (it is not, with positive springs and
-        // tyres, but the check costs nothing and guards future builders).
-        let model = car.linear_model(Formulation::Consistent)?;
-        crate::statics::static_equilibrium(&model).map_err(|e| {
-            Error::invalid(
-                "spring_n_per_m",
-                format!("{e} (the springs must hold the body in heave, roll and pitch)"),
-            )
-        })?;
+        // A vehicle that validates can still be singular: values so far apart that M or K is
+        // numerically singular (a 1e20 kg body on 45 kg wheels), or so large that they overflow.
+        // Both formulations are built, so that neither fails later with no key.
+        for f in [Formulation::Consistent, Formulation::PaperAsPrinted] {
+            let model = car.linear_model(f).map_err(|e| suspect(&car, e))?;
+            crate::statics::static_equilibrium(&model).map_err(|e| match e {
+                Error::Singular { .. } => Error::invalid(
+                    "spring_n_per_m",
+                    format!("{e} (the springs must hold the body in heave, roll and pitch)"),
+                ),
+                e => suspect(&car, e),
+            })?;
+            if let Err(e) = crate::modal::modal_analysis(&model) {
+                return Err(suspect(&car, e));
+            }
+        }
         Ok(car)
+    }
+}
+
+/// `e` (a matrix of `car` that is singular or not finite) placed at the parameter most likely
+/// at fault: among the parameters of the matrix it names (masses and inertias for M, springs
+/// and tyres for K, dampers for C; all of them otherwise), the one farthest in orders of
+/// magnitude from the median of the others.
+fn suspect(car: &FullCar, e: Error) -> Error {
+    let text = e.to_string();
+    let mut masses: Vec<(String, f64)> = vec![
+        ("body_mass_kg".into(), car.body_mass_kg),
+        ("roll_inertia_kg_m2".into(), car.roll_inertia_kg_m2),
+        ("pitch_inertia_kg_m2".into(), car.pitch_inertia_kg_m2),
+    ];
+    if car.battery.mass_kg != 0.0 {
+        masses.push(("battery.mass_kg".into(), car.battery.mass_kg));
+    }
+    let corners = |name: &str, v: &[f64; 4]| -> Vec<(String, f64)> {
+        v.iter()
+            .enumerate()
+            .map(|(i, &x)| (format!("{name}[{i}]"), x))
+            .collect()
+    };
+    masses.extend(corners("wheel_mass_kg", &car.wheel_mass_kg));
+    let mut stiff = corners("spring_n_per_m", &car.spring_n_per_m);
+    stiff.extend(corners(
+        "tyre_stiffness_n_per_m",
+        &car.tyre_stiffness_n_per_m,
+    ));
+    let damp = corners("damper_n_s_per_m", &car.damper_n_s_per_m);
+    let params = if text.contains("mass") {
+        masses
+    } else if text.contains("stiffness") {
+        stiff
+    } else if text.contains("damping") {
+        damp
+    } else {
+        masses.into_iter().chain(stiff).chain(damp).collect()
+    };
+    let log = |v: f64| v.abs().max(f64::MIN_POSITIVE).ln();
+    let mut logs: Vec<f64> = params.iter().map(|(_, v)| log(*v)).collect();
+    logs.sort_by(f64::total_cmp);
+    let median = logs[logs.len() / 2];
+    let worst = params.iter().max_by(|a, b| {
+        let da = if a.1.is_finite() {
+            (log(a.1) - median).abs()
+        } else {
+            f64::INFINITY
+        };
+        let db = if b.1.is_finite() {
+            (log(b.1) - median).abs()
+        } else {
+            f64::INFINITY
+        };
+        da.total_cmp(&db)
+    });
+    let reason = match &e {
+        Error::InvalidParameter { key, reason } => format!("the {key} {reason}"),
+        other => other.to_string(),
+    };
+    match worst {
+        Some((key, v)) => Error::invalid(
+            key.clone(),
+            format!(
+                "{reason}: the value {v:e} is too far from the others of its kind for the \
+                 arithmetic (a vehicle's masses, or its stiffnesses, must lie within about 12 \
+                 orders of magnitude of each other)"
+            ),
+        ),
+        None => e,
     }
 }

@@ -351,7 +351,10 @@ pub mod outputs {
 
     /// A named point on the body whose vertical motion is reported.
     #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
-    #[serde(deny_unknown_fields)]
+    #[serde(
+        expecting = "a body point: a `[[points]]` table with `name`, `x_m` and `y_m`",
+        deny_unknown_fields
+    )]
     pub struct BodyPoint {
         /// Name used in quantity names (`seat` → `seat_acc_m_s2`).
         pub name: String,

@@ -52,10 +52,11 @@ impl SpeedProfile {
         let mut lines = text
             .lines()
             .enumerate()
-            .map(|(i, l)| (i + 1, l.trim()))
-            .filter(|(_, l)| !l.is_empty() && !l.starts_with('#'));
+            .map(|(i, l)| (i + 1, l))
+            .filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'));
         let Some((hl, header)) = lines.next() else {
-            return Err(Error::parse(
+            return Err(Error::parse_at(
+                1,
                 1,
                 "empty file: expected the header `time_s,speed_mps` or `distance_m,speed_mps`",
             ));
@@ -68,10 +69,12 @@ impl SpeedProfile {
             ["time_s", "speed_mps"] => true,
             ["distance_m", "speed_mps"] => false,
             _ => {
-                return Err(Error::parse(
+                return Err(Error::parse_at(
                     hl,
+                    error::column_of(header, header.trim_start()),
                     format!(
-                        "the header must be `time_s,speed_mps` or `distance_m,speed_mps`, got `{header}`"
+                        "the header must be `time_s,speed_mps` or `distance_m,speed_mps`, got `{}`",
+                        error::shorten(header.trim())
                     ),
                 ))
             }
@@ -82,27 +85,31 @@ impl SpeedProfile {
         for (ln, line) in lines {
             last_line = ln;
             let fields: Vec<&str> = line.split(',').map(str::trim).collect();
+            let at = |f: &str| error::column_of(line, f);
             if fields.len() != 2 {
-                return Err(Error::parse(
+                return Err(Error::parse_at(
                     ln,
+                    fields.get(2).map_or(line.chars().count() + 1, |f| at(f)),
                     format!(
                         "expected 2 values ({axis},speed_mps), found {}",
                         fields.len()
                     ),
                 ));
             }
-            let x = error::parse_number(fields[0], ln, axis)?;
-            let v = error::parse_number(fields[1], ln, "speed_mps")?;
+            let x = error::parse_number_at(fields[0], ln, at(fields[0]), axis)?;
+            let v = error::parse_number_at(fields[1], ln, at(fields[1]), "speed_mps")?;
             if v < 0.0 {
-                return Err(Error::parse(
+                return Err(Error::parse_at(
                     ln,
+                    at(fields[1]),
                     format!("speed_mps must not be negative, got {v} (the car drives forwards)"),
                 ));
             }
             if let Some(&prev) = xs.last() {
                 if x <= prev {
-                    return Err(Error::parse(
+                    return Err(Error::parse_at(
                         ln,
+                        at(fields[0]),
                         format!("{axis} must increase strictly: {x} follows {prev}"),
                     ));
                 }
@@ -111,8 +118,9 @@ impl SpeedProfile {
             vs.push(v);
         }
         if xs.len() < 2 {
-            return Err(Error::parse(
-                last_line,
+            return Err(Error::parse_at(
+                last_line + 1,
+                1,
                 format!("a speed profile needs at least 2 rows, found {}", xs.len()),
             ));
         }

@@ -12,7 +12,10 @@ use crate::statics::static_equilibrium;
 
 /// One battery position.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(
+    expecting = "a battery case: a `[[cases]]` table with `e_m`, `f_m` and an optional `name`",
+    deny_unknown_fields
+)]
 pub struct Case {
     /// A description ("front right").
     #[serde(default)]
@@ -55,11 +58,18 @@ pub struct Study {
     pub points: Vec<BodyPoint>,
     /// The compound vibration indices to compute; the first is the headline.
     pub index_sets: Vec<IndexSet>,
+    /// Whether battery positions outside the body footprint (beyond the axles or the wheel
+    /// tracks: `e > a`, `e < −b`, `f > d`, `f < −c`) are allowed; [`Study::validate`] refuses
+    /// them otherwise.
+    pub allow_outside_footprint: bool,
 }
 
 /// A named set of quantities over which a compound vibration index is computed.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(
+    expecting = "an index set: an `[[index.sets]]` table with `name` and `quantities`",
+    deny_unknown_fields
+)]
 pub struct IndexSet {
     /// Name used in files (`paper`, `battery-comfort`).
     pub name: String,
@@ -131,6 +141,7 @@ impl Study {
             outputs: Some(Vec::new()),
             points: vec![outputs::default_seat()],
             index_sets: vec![paper_index(), battery_comfort_index()],
+            allow_outside_footprint: false,
         }
     }
 
@@ -202,16 +213,34 @@ impl Study {
     /// `index.sets[i].…`, `road.…`, `grid.…`, `integration.band_hz`) of the first value that is
     /// not usable: an empty or non-positive speed list, a report speed outside the sweep, bad
     /// speed weights, an unknown quantity, an invalid road, grid or band, or more work than one
-    /// run takes.
+    /// run takes; a battery outside the body footprint (`cases[i].e_m` beyond the front axle
+    /// `a` or the rear axle `b`, `cases[i].f_m` beyond the left track `d` or the right track
+    /// `c`; also `vehicle.battery.e_m`, `vehicle.battery.f_m`) unless
+    /// [`Study::allow_outside_footprint`]; a name given twice (`cases[i].name`,
+    /// `points[i].name`, `index.sets[i].name`, the second of the two).
     pub fn validate(&self) -> Result<()> {
         self.vehicle.validate().map_err(|e| prefix("vehicle", e))?;
         if self.cases.is_empty() {
             return Err(Error::invalid("cases", "the study has no cases"));
         }
+        let b = &self.vehicle.battery;
+        self.inside_footprint("vehicle.battery", b.e_m, b.f_m)?;
         for (i, c) in self.cases.iter().enumerate() {
             error::finite(&format!("cases[{i}].e_m"), c.e_m)?;
             error::finite(&format!("cases[{i}].f_m"), c.f_m)?;
+            self.inside_footprint(&format!("cases[{i}]"), c.e_m, c.f_m)?;
         }
+        unique("cases", "case", self.cases.iter().map(|c| c.name.as_str()))?;
+        unique(
+            "points",
+            "point",
+            self.points.iter().map(|p| p.name.as_str()),
+        )?;
+        unique(
+            "index.sets",
+            "index set",
+            self.index_sets.iter().map(|s| s.name.as_str()),
+        )?;
         if self.speeds_mps.is_empty() {
             return Err(Error::invalid("speeds.list_mps", "the speed list is empty"));
         }
@@ -276,6 +305,18 @@ impl Study {
             ));
         }
         for (i, set) in self.index_sets.iter().enumerate() {
+            // The name is part of column names (`index_<name>_mean`).
+            let ok = !set.name.is_empty()
+                && set
+                    .name
+                    .chars()
+                    .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-');
+            if !ok {
+                return Err(Error::invalid(
+                    format!("index.sets[{i}].name"),
+                    "an index set name must be letters, digits, `-` or `_`",
+                ));
+            }
             if set.quantities.is_empty() {
                 return Err(Error::invalid(
                     format!("index.sets[{i}].quantities"),
@@ -320,6 +361,43 @@ impl Study {
                     self.cases.len(),
                     self.speeds_mps.len(),
                     self.grid.points
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    /// Checks that a battery at (e, f) lies within the body footprint, unless the study allows
+    /// it outside: `key.e_m` for `e > a` or `e < −b`, `key.f_m` for `f > d` or `f < −c`.
+    fn inside_footprint(&self, key: &str, e: f64, f: f64) -> Result<()> {
+        if self.allow_outside_footprint {
+            return Ok(());
+        }
+        let v = &self.vehicle;
+        let hint = "(set `allow_outside_footprint = true` in the study to allow it)";
+        if e > v.a_m || e < -v.b_m {
+            let (side, limit) = if e > v.a_m {
+                ("forward of the front axle", v.a_m)
+            } else {
+                ("rearward of the rear axle", -v.b_m)
+            };
+            return Err(Error::invalid(
+                format!("{key}.e_m"),
+                format!(
+                    "the battery at e = {e} m is outside the body footprint, {side} (e = {limit} m) {hint}"
+                ),
+            ));
+        }
+        if f > v.d_m || f < -v.c_m {
+            let (side, limit) = if f > v.d_m {
+                ("left of the left wheel track", v.d_m)
+            } else {
+                ("right of the right wheel track", -v.c_m)
+            };
+            return Err(Error::invalid(
+                format!("{key}.f_m"),
+                format!(
+                    "the battery at f = {f} m is outside the body footprint, {side} (f = {limit} m) {hint}"
                 ),
             ));
         }
@@ -381,6 +459,26 @@ impl Study {
     }
 }
 
+/// Refuses a non-empty name given twice in the list `key` (`cases`), naming the second.
+fn unique<'a>(key: &str, what: &str, names: impl Iterator<Item = &'a str>) -> Result<()> {
+    let mut seen: std::collections::HashMap<&str, usize> = std::collections::HashMap::new();
+    for (i, name) in names.enumerate() {
+        if name.is_empty() {
+            continue;
+        }
+        if let Some(first) = seen.insert(name, i) {
+            return Err(Error::invalid(
+                format!("{key}[{i}].name"),
+                format!(
+                    "duplicate {what} name `{}`: {key}[{first}] has it too",
+                    name.escape_debug()
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
 /// `e` with its key under `p` (`vehicle.mass_kg`).
 pub(super) fn prefix(p: &str, e: Error) -> Error {
     match e {
@@ -389,5 +487,63 @@ pub(super) fn prefix(p: &str, e: Error) -> Error {
             reason,
         },
         other => other,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn with_case(e: f64, f: f64) -> Study {
+        let mut s = Study::paper();
+        s.cases = vec![Case {
+            name: "x".into(),
+            e_m: e,
+            f_m: f,
+        }];
+        s
+    }
+
+    /// The footprint is the rectangle between the axles (a forward, b rearward) and the wheel
+    /// tracks (d left, c right): its edges are inside, anything beyond is refused by key.
+    #[test]
+    fn battery_outside_the_footprint_is_refused_by_key() {
+        let v = FullCar::paper_ev();
+        for (e, f) in [(v.a_m, 0.0), (-v.b_m, 0.0), (0.0, v.d_m), (0.0, -v.c_m)] {
+            with_case(e, f).validate().unwrap();
+        }
+        let key = |e: f64, f: f64| {
+            with_case(e, f)
+                .validate()
+                .unwrap_err()
+                .key()
+                .map(String::from)
+        };
+        assert_eq!(key(v.a_m + 1e-9, 0.0).as_deref(), Some("cases[0].e_m"));
+        assert_eq!(key(-v.b_m - 1e-9, 0.0).as_deref(), Some("cases[0].e_m"));
+        assert_eq!(key(0.0, v.d_m + 1e-9).as_deref(), Some("cases[0].f_m"));
+        assert_eq!(key(0.0, -v.c_m - 1e-9).as_deref(), Some("cases[0].f_m"));
+        let mut s = with_case(v.a_m + 1.0, -v.c_m - 1.0);
+        s.allow_outside_footprint = true;
+        s.validate().unwrap();
+    }
+
+    /// A name given twice is refused at its second occurrence; unnamed cases may repeat.
+    #[test]
+    fn duplicate_names_name_the_second() {
+        let mut s = Study::paper();
+        s.cases[4].name = s.cases[1].name.clone();
+        assert_eq!(s.validate().unwrap_err().key(), Some("cases[4].name"));
+        let mut s = Study::paper();
+        for c in &mut s.cases {
+            c.name.clear();
+        }
+        s.validate().unwrap();
+        let mut s = Study::paper();
+        s.index_sets.push(paper_index());
+        assert_eq!(s.validate().unwrap_err().key(), Some("index.sets[2].name"));
+        let mut s = Study::paper();
+        s.points.push(outputs::default_seat());
+        assert_eq!(s.validate().unwrap_err().key(), Some("points[1].name"));
     }
 }

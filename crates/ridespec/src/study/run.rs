@@ -86,16 +86,34 @@ impl Study {
             .map(|(quantity, gain_sq)| WeightedQuantity { quantity, gain_sq })
             .collect();
         let done = std::sync::atomic::AtomicUsize::new(0);
-        let cases: Vec<CaseResult> = self
+        // Every case's result, kept in order, so that the error reported is the first case's
+        // whatever the number of threads.
+        let results: Vec<Result<CaseResult>> = self
             .cases
             .par_iter()
             .enumerate()
-            .map_init(Workspace::new, |ws, (i, case)| {
+            .map_init(Workspace::new, |ws, (i, case)| -> Result<CaseResult> {
+                let at_case = |e: Error| match e {
+                    Error::InvalidParameter { .. } => e,
+                    other => Error::invalid(format!("cases[{i}]"), other.to_string()),
+                };
                 let car = self.vehicle.with_battery_at(case.e_m, case.f_m);
                 let model = car
                     .linear_model(self.formulation)
                     .map_err(|e| prefix(&format!("cases[{i}]"), e))?;
-                let static_q = static_equilibrium(&model)?;
+                let static_q = static_equilibrium(&model).map_err(at_case)?;
+                let overflow = |what: &str| {
+                    Error::invalid(
+                        format!("cases[{i}]"),
+                        format!(
+                            "the {what} is not a finite number: the vehicle's parameters are too \
+                             large or too small for the arithmetic (an overflow to infinity or NaN)"
+                        ),
+                    )
+                };
+                if static_q.iter().any(|v| !v.is_finite()) {
+                    return Err(overflow("static equilibrium"));
+                }
                 let static_tyre_loads_n: Vec<f64> = (0..4)
                     .map(|c| -car.tyre_stiffness_n_per_m[c] * static_q[3 + c])
                     .collect();
@@ -109,10 +127,11 @@ impl Study {
                     ));
                 }
                 let quantities = self.quantities(&car, &static_q)?;
-                let modal = modal_analysis(&model)?;
+                let modal = modal_analysis(&model).map_err(at_case)?;
                 // Each worker keeps its workspace (kernel coefficients, FRF) from case to case.
-                let frf = ws.frf(&model, &grid)?;
-                let sweep = ResponseSweep::from_frf_in(&road, &frf, &quantities, &comfort, ws)?;
+                let frf = ws.frf(&model, &grid).map_err(at_case)?;
+                let sweep = ResponseSweep::from_frf_in(&road, &frf, &quantities, &comfort, ws)
+                    .map_err(at_case)?;
                 // The paper's FRF rows (heave, roll, pitch) for the files and figures.
                 let body_frf: Vec<OutputFrf> = outputs::body_displacements()
                     .iter()
@@ -124,6 +143,9 @@ impl Study {
                 for (root, &v) in sweep.rms().into_iter().zip(&self.speeds_mps) {
                     comfort.push(ComfortRow::new(v, root[nq], root[nq + 1], root[nq + 2]));
                     rms.push(root[..nq].to_vec());
+                }
+                if rms.iter().flatten().any(|v| !v.is_finite()) {
+                    return Err(overflow("RMS response"));
                 }
                 let psd: Vec<SpeedPsds> = psd_speed_idx
                     .iter()
@@ -158,7 +180,8 @@ impl Study {
                     stats,
                 })
             })
-            .collect::<Result<_>>()?;
+            .collect();
+        let cases: Vec<CaseResult> = results.into_iter().collect::<Result<_>>()?;
 
         let reference = self.reference_quantities()?;
         let names: Vec<String> = reference.iter().map(|q| q.name.clone()).collect();

@@ -8,7 +8,7 @@
 use std::fmt::Write as _;
 
 use super::{finish, strip_bom};
-use crate::error::{parse_number, shorten, Error, Result};
+use crate::error::{column_of, parse_number_at, shorten, Error, Result};
 use crate::road::profile::Profile;
 
 /// Tolerance on CSV distances, relative to dx: row i must be within `1e-6·dx` of `d₀ + i·dx`.
@@ -24,7 +24,7 @@ pub const DISTANCE_REL_TOL: f64 = 1e-6;
 pub fn read_csv(text: &str) -> Result<Profile> {
     let text = strip_bom(text);
     if text.trim().is_empty() {
-        return Err(Error::parse(1, "empty file"));
+        return Err(Error::parse_at(1, 1, "empty file"));
     }
     let mut lines = text
         .lines()
@@ -32,7 +32,7 @@ pub fn read_csv(text: &str) -> Result<Profile> {
         .map(|(i, l)| (i + 1, l))
         .skip_while(|(_, l)| l.trim().is_empty());
     let Some((header_line, header)) = lines.next() else {
-        return Err(Error::parse(1, "empty file"));
+        return Err(Error::parse_at(1, 1, "empty file"));
     };
 
     // Columns: index of distance, left, right, elevation.
@@ -41,9 +41,11 @@ pub fn read_csv(text: &str) -> Result<Profile> {
     let mut ncols = 0usize;
     for (i, col) in header.split(',').enumerate() {
         let name = col.trim().trim_matches('"').trim();
+        let at = column_of(header, col.trim_start());
         let Some(j) = NAMES.iter().position(|n| name.eq_ignore_ascii_case(n)) else {
-            return Err(Error::parse(
+            return Err(Error::parse_at(
                 header_line,
+                at,
                 format!(
                     "unknown column `{}`: the header must be `distance_m,left_m,right_m` or \
                      `distance_m,elevation_m`",
@@ -52,8 +54,9 @@ pub fn read_csv(text: &str) -> Result<Profile> {
             ));
         };
         if index[j].is_some() {
-            return Err(Error::parse(
+            return Err(Error::parse_at(
                 header_line,
+                at,
                 format!("column `{}` appears twice", NAMES[j]),
             ));
         }
@@ -64,8 +67,9 @@ pub fn read_csv(text: &str) -> Result<Profile> {
         [Some(d), Some(l), Some(r), None] => (d, l, r, false),
         [Some(d), None, None, Some(e)] => (d, e, e, true),
         _ => {
-            return Err(Error::parse(
+            return Err(Error::parse_at(
                 header_line,
+                1,
                 format!(
                     "the header must be `distance_m,left_m,right_m` or `distance_m,elevation_m`, \
                      found `{}`",
@@ -85,9 +89,11 @@ pub fn read_csv(text: &str) -> Result<Profile> {
     let mut dist = Vec::with_capacity(cap);
     let mut left = Vec::with_capacity(cap);
     let mut right = Vec::with_capacity(if single { 0 } else { cap });
-    let mut line_of = Vec::with_capacity(cap);
+    // Line and column of each row's distance, for the spacing errors.
+    let mut line_of: Vec<(usize, usize)> = Vec::with_capacity(cap);
     let mut last_line = header_line;
     let mut row = [0.0f64; 3];
+    let mut dist_col = 1;
     for (ln, line) in lines {
         last_line = ln;
         if line.trim().is_empty() {
@@ -95,28 +101,35 @@ pub fn read_csv(text: &str) -> Result<Profile> {
         }
         let mut k = 0usize;
         for tok in line.split(',') {
+            let t = tok.trim();
+            let at = column_of(line, if t.is_empty() { tok } else { t });
             if k == ncols {
-                return Err(Error::parse(
+                return Err(Error::parse_at(
                     ln,
+                    at,
                     format!(
                         "{} values on this row, expected {ncols} (the header's columns)",
                         line.split(',').count()
                     ),
                 ));
             }
-            let t = tok.trim();
             if t.is_empty() {
-                return Err(Error::parse(
+                return Err(Error::parse_at(
                     ln,
+                    at,
                     format!("empty value in column `{}`", col_name(k)),
                 ));
             }
-            row[k] = parse_number(t, ln, col_name(k))?;
+            row[k] = parse_number_at(t, ln, at, col_name(k))?;
+            if k == di {
+                dist_col = at;
+            }
             k += 1;
         }
         if k < ncols {
-            return Err(Error::parse(
+            return Err(Error::parse_at(
                 ln,
+                line.chars().count() + 1,
                 format!(
                     "{k} value{} on this row, expected {ncols}: column `{}` is missing (the \
                      tracks would have unequal lengths)",
@@ -130,25 +143,27 @@ pub fn read_csv(text: &str) -> Result<Profile> {
         if !single {
             right.push(row[ri]);
         }
-        line_of.push(ln);
+        line_of.push((ln, dist_col));
     }
 
     let n = dist.len();
     if n < 2 {
-        return Err(Error::parse(
+        return Err(Error::parse_at(
             last_line + 1,
+            1,
             format!("a profile needs at least 2 data rows, found {n}"),
         ));
     }
     for i in 1..n {
         if dist[i] <= dist[i - 1] {
-            return Err(Error::parse(
-                line_of[i],
+            return Err(Error::parse_at(
+                line_of[i].0,
+                line_of[i].1,
                 format!(
                     "zero or negative spacing: distance {} follows {} (line {})",
                     dist[i],
                     dist[i - 1],
-                    line_of[i - 1]
+                    line_of[i - 1].0
                 ),
             ));
         }
@@ -156,8 +171,9 @@ pub fn read_csv(text: &str) -> Result<Profile> {
     let d0 = dist[0];
     let dx = (dist[n - 1] - d0) / (n - 1) as f64;
     if !dx.is_finite() || dx <= 0.0 {
-        return Err(Error::parse(
-            line_of[n - 1],
+        return Err(Error::parse_at(
+            line_of[n - 1].0,
+            line_of[n - 1].1,
             format!("the distances give no usable spacing (dx = {dx})"),
         ));
     }
@@ -165,8 +181,9 @@ pub fn read_csv(text: &str) -> Result<Profile> {
     for (i, &d) in dist.iter().enumerate() {
         let expected = d0 + i as f64 * dx;
         if (d - expected).abs() > tol {
-            return Err(Error::parse(
-                line_of[i],
+            return Err(Error::parse_at(
+                line_of[i].0,
+                line_of[i].1,
                 format!(
                     "non-uniform distance {d}: expected {expected} (first distance {d0} + \
                      {i}·dx, dx = {dx} from the first and last rows; tolerance 1e-6·dx)"
@@ -285,6 +302,24 @@ mod tests {
         assert_eq!(parse_line(read_csv(t)).0, 3);
         // Too few rows.
         assert_eq!(parse_line(read_csv("distance_m,elevation_m\n0,1\n")).0, 3);
+    }
+
+    /// Columns count characters from 1: a wide space before a bad value moves it by one
+    /// column, not by its three bytes.
+    #[test]
+    fn csv_errors_name_the_column_in_characters() {
+        let col = |t: &str| match read_csv(t) {
+            Err(Error::Parse { line, column, .. }) => (line, column),
+            other => panic!("expected a parse error, got {other:?}"),
+        };
+        assert_eq!(col("distance_m,left_m,right_m\n0,0,0\n0.1,x,0\n"), (3, 5));
+        assert_eq!(
+            col("distance_m,left_m,right_m\n0,0,0\n0.1,\u{3000}x,0\n"),
+            (3, 6)
+        );
+        assert_eq!(col("distance_m,left_m,rïght\n"), (1, 19));
+        assert_eq!(col("distance_m,left_m,right_m\n0,0,0\n0.1,0\n"), (3, 6));
+        assert_eq!(col("distance_m,left_m,right_m\n0,0,0\n0.1,0,0,9\n"), (3, 9));
     }
 
     #[test]

@@ -53,7 +53,7 @@ use std::fmt::Write as _;
 use super::channels::{erd_sides, ChannelOrder};
 use super::units::Unit;
 use super::{finish, strip_bom};
-use crate::error::{parse_number, shorten, Error, Result};
+use crate::error::{column_of, parse_number_at, shorten, Error, Result};
 use crate::road::profile::Profile;
 
 /// Keywords the ERD reader interprets itself (and so does not keep) and the writer generates.
@@ -67,6 +67,8 @@ pub(super) const ERD_LABEL_KEYS: [&str; 4] = ["LABELS", "SHORTNAM", "LONGNAME", 
 /// One header keyword line.
 pub(super) struct Keyword<'a> {
     line: usize,
+    /// Column of the value on its line, in characters.
+    col: usize,
     pub(super) key: &'a str,
     pub(super) value: &'a str,
 }
@@ -80,7 +82,7 @@ pub(super) struct Keyword<'a> {
 pub fn read_erd(text: &str, order: ChannelOrder) -> Result<Profile> {
     let text = strip_bom(text);
     if text.trim().is_empty() {
-        return Err(Error::parse(1, "empty file"));
+        return Err(Error::parse_at(1, 1, "empty file"));
     }
     let mut lines = text.lines().enumerate().map(|(i, l)| (i + 1, l));
 
@@ -129,6 +131,7 @@ pub fn read_erd(text: &str, order: ChannelOrder) -> Result<Profile> {
         }
         header.push(Keyword {
             line: ln,
+            col: column_of(line, value),
             key,
             value,
         });
@@ -154,8 +157,9 @@ pub fn read_erd(text: &str, order: ChannelOrder) -> Result<Profile> {
         Some(kw) => match kw.value.split_whitespace().next() {
             None => Unit::METRE,
             Some(u) => Unit::parse(u).ok_or_else(|| {
-                Error::parse(
+                Error::parse_at(
                     kw.line,
+                    kw.col,
                     format!(
                         "unknown distance unit `{}` in XUNITS: use m, mm, cm, in, ft, km or mi",
                         shorten(u)
@@ -168,7 +172,7 @@ pub fn read_erd(text: &str, order: ChannelOrder) -> Result<Profile> {
     let start_raw = match find("XSTART") {
         Some(kw) => {
             let tok = kw.value.split_whitespace().next().unwrap_or("");
-            parse_number(tok, kw.line, "XSTART")?
+            parse_number_at(tok, kw.line, kw.col, "XSTART")?
         }
         None => 0.0,
     };
@@ -188,8 +192,9 @@ pub fn read_erd(text: &str, order: ChannelOrder) -> Result<Profile> {
             continue; // blank line
         };
         if count == nsamp {
-            return Err(Error::parse(
+            return Err(Error::parse_at(
                 ln,
+                column_of(line, first),
                 format!(
                     "more samples than the header declares: line 2 says {nsamp} per channel, \
                      this row would be sample {}",
@@ -201,12 +206,16 @@ pub fn read_erd(text: &str, order: ChannelOrder) -> Result<Profile> {
         for tok in std::iter::once(first).chain(tokens) {
             if k == nchan {
                 let found = Tokens::new(line).count();
-                return Err(Error::parse(
+                return Err(Error::parse_at(
                     ln,
+                    column_of(line, tok),
                     format!("{found} values on this row, expected {nchan} (one per channel)"),
                 ));
             }
-            let v = parse_value(tok, ln, k + 1)?;
+            let v = parse_value(tok, ln, k + 1).map_err(|e| match e {
+                Error::Parse { message, .. } => Error::parse_at(ln, column_of(line, tok), message),
+                other => other,
+            })?;
             if k == li {
                 left.push(v);
             }
@@ -216,8 +225,9 @@ pub fn read_erd(text: &str, order: ChannelOrder) -> Result<Profile> {
             k += 1;
         }
         if k < nchan {
-            return Err(Error::parse(
+            return Err(Error::parse_at(
                 ln,
+                line.chars().count() + 1,
                 format!(
                     "{k} value{} on this row, expected {nchan} (one per channel): a missing \
                      column or a truncated file",
@@ -228,8 +238,9 @@ pub fn read_erd(text: &str, order: ChannelOrder) -> Result<Profile> {
         count += 1;
     }
     if count < nsamp {
-        return Err(Error::parse(
+        return Err(Error::parse_at(
             last_line + 1,
+            1,
             format!(
                 "truncated file: line 2 declares {nsamp} samples per channel, the data end \
                  after {count}"
@@ -272,6 +283,7 @@ pub fn read_erd(text: &str, order: ChannelOrder) -> Result<Profile> {
 /// Parses ERD line 2 into (channels, samples per channel, spacing in file units).
 fn parse_erd_dims(dims: &str) -> Result<(usize, usize, f64)> {
     let fields: Vec<&str> = dims.split(',').map(str::trim).collect();
+    let at = |f: &str| column_of(dims, f);
     if fields.len() < 6 || fields[5].is_empty() {
         return Err(Error::parse(
             2,
@@ -284,8 +296,9 @@ fn parse_erd_dims(dims: &str) -> Result<(usize, usize, f64)> {
     }
     let count = |s: &str, what: &str| -> Result<usize> {
         s.parse::<usize>().map_err(|_| {
-            Error::parse(
+            Error::parse_at(
                 2,
+                at(s),
                 format!(
                     "the {what} (field {} of line 2) must be a whole number, found `{}`",
                     if what == "number of channels" { 1 } else { 2 },
@@ -297,17 +310,23 @@ fn parse_erd_dims(dims: &str) -> Result<(usize, usize, f64)> {
     let nchan = count(fields[0], "number of channels")?;
     let nsamp = count(fields[1], "number of samples")?;
     if nchan == 0 {
-        return Err(Error::parse(2, "the file declares 0 channels"));
+        return Err(Error::parse_at(
+            2,
+            at(fields[0]),
+            "the file declares 0 channels",
+        ));
     }
     if nsamp < 2 {
-        return Err(Error::parse(
+        return Err(Error::parse_at(
             2,
+            at(fields[1]),
             format!("a profile needs at least 2 samples per channel, line 2 declares {nsamp}"),
         ));
     }
     let dx = fields[5].parse::<f64>().map_err(|_| {
-        Error::parse(
+        Error::parse_at(
             2,
+            at(fields[5]),
             format!(
                 "the spacing (field 6 of line 2) is not a number: `{}`",
                 shorten(fields[5])
@@ -315,14 +334,16 @@ fn parse_erd_dims(dims: &str) -> Result<(usize, usize, f64)> {
         )
     })?;
     if !dx.is_finite() {
-        return Err(Error::parse(
+        return Err(Error::parse_at(
             2,
+            at(fields[5]),
             format!("the spacing (field 6 of line 2) must be finite, found {dx}"),
         ));
     }
     if dx <= 0.0 {
-        return Err(Error::parse(
+        return Err(Error::parse_at(
             2,
+            at(fields[5]),
             format!("zero or negative spacing (field 6 of line 2): {dx}"),
         ));
     }
@@ -393,18 +414,23 @@ enum ChannelUnits {
     /// One unit for every channel.
     All(Unit),
     /// One unit per channel (parsed lazily: channels not read may have any unit).
-    Each { line: usize, units: Vec<String> },
+    Each {
+        line: usize,
+        col: usize,
+        units: Vec<String>,
+    },
 }
 
 impl ChannelUnits {
     fn get(&self, i: usize) -> Result<Unit> {
         match self {
             ChannelUnits::All(u) => Ok(*u),
-            ChannelUnits::Each { line, units } => {
+            ChannelUnits::Each { line, col, units } => {
                 let u = units[i].as_str();
                 Unit::parse_elevation(u).ok_or_else(|| {
-                    Error::parse(
+                    Error::parse_at(
                         *line,
+                        *col,
                         format!(
                             "unknown elevation unit `{}` of channel {}: use m, mm, cm, um, in, \
                              ft or mils",
@@ -427,8 +453,9 @@ fn erd_channel_units(nchan: usize, kw: Option<&Keyword>) -> Result<ChannelUnits>
         0 => return Ok(ChannelUnits::All(Unit::METRE)),
         1 if nchan != 1 => {
             let u = Unit::parse_elevation(words[0]).ok_or_else(|| {
-                Error::parse(
+                Error::parse_at(
                     kw.line,
+                    kw.col,
                     format!(
                         "unknown elevation unit `{}`: use m, mm, cm, um, in, ft or mils",
                         shorten(words[0])
@@ -442,10 +469,12 @@ fn erd_channel_units(nchan: usize, kw: Option<&Keyword>) -> Result<ChannelUnits>
     match split_channels(kw.value, nchan) {
         Some(units) => Ok(ChannelUnits::Each {
             line: kw.line,
+            col: kw.col,
             units: units.into_iter().map(str::to_string).collect(),
         }),
-        None => Err(Error::parse(
+        None => Err(Error::parse_at(
             kw.line,
+            kw.col,
             format!(
                 "{} lists {} units for {nchan} channels",
                 kw.key.to_ascii_uppercase(),

@@ -82,7 +82,7 @@ pub(crate) mod test_support {
 
     pub(crate) fn parse_line(r: Result<Profile>) -> (usize, String) {
         match r {
-            Err(Error::Parse { line, message }) => (line, message),
+            Err(Error::Parse { line, message, .. }) => (line, message),
             other => panic!("expected a parse error, got {other:?}"),
         }
     }
