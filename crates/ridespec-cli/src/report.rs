@@ -70,7 +70,10 @@ pub fn write(
     Ok(names)
 }
 
+/// `s` for HTML text and attribute values: markup escaped, control characters written as
+/// visible `\u{..}` escapes.
 fn esc(s: &str) -> String {
+    let s = crate::error::printable(s);
     let mut o = String::with_capacity(s.len());
     for c in s.chars() {
         match c {
