@@ -164,7 +164,12 @@ def test_bad_arguments_raise_naming_the_argument(things, key, call):
     assert f"`{key}`" in str(e.value)
 
 
-def test_a_missing_file_names_the_file(tmp_path):
+def test_a_missing_file_names_the_file(tmp_path, cli):
+    missing = tmp_path / "missing.toml"
+    # The CLI's own message for the same missing study file is the oracle.
+    expected = cli_message(cli("study", missing, "--out", tmp_path / "out", "--no-figures"))
+    assert str(missing) in expected
     for f in (ridespec.read_profile, ridespec.FullCar.from_toml, ridespec.Study.from_toml):
-        with pytest.raises(ridespec.Error, match="missing.toml: cannot read the file"):
-            f(tmp_path / "missing.toml")
+        with pytest.raises(ridespec.Error) as e:
+            f(missing)
+        assert str(e.value) == expected
