@@ -145,7 +145,7 @@ impl Statics {
     }
 }
 
-/// A study evaluated over the battery positions of a map (SPEC §11).
+/// A study evaluated over the battery positions of a map (docs/maps.md).
 ///
 /// Built once per map from a [`Study`] (vehicle, road, speeds, frequency grid, integration band,
 /// aggregation and speed weights, body points, index sets) and a [`MapSpec`]. The work that does

@@ -1,5 +1,5 @@
 //! Design-space maps: a study evaluated at every battery position of a grid, aggregated over
-//! the driving that matters, with the optimum of each index (SPEC §11).
+//! the driving that matters, with the optimum of each index (docs/maps.md).
 //!
 //! ```text
 //! MapGrid (+ Footprint) ──► MapEngine::new(&Study, &MapSpec)     once per map: H₀, G[:, body],
@@ -17,7 +17,7 @@
 //! - [`MapEngine`]: the engine, [`MapRow`] its rows, [`MapSummary`] with the [`Optimum`]s and
 //!   [`MapTimings`].
 //!
-//! The index of a map is the *baseline-normalised* index of SPEC §11, `Σ_q RMS_q / RMS_q(base)
+//! The index of a map is the *baseline-normalised* index (docs/maps.md), `Σ_q RMS_q / RMS_q(base)
 //! / n_q` over an index set's quantities, with the study's first case as the baseline; unlike
 //! the paper's min–max index it does not depend on which other positions are on the map.
 //!

@@ -1,4 +1,4 @@
-//! The battery as a rank-one change of the dynamic stiffness (SPEC §10).
+//! The battery as a rank-one change of the dynamic stiffness (docs/conventions.md: the battery point mass).
 //!
 //! The battery, a point mass Mb at (e, f), adds `Mb·v·vᵀ` with `v = (1, f, −e)` to the body block
 //! of M (the consistent formulation), so with `D₀ = K + jωC − ω²M₀` of the car *without* the

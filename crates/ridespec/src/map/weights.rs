@@ -1,5 +1,5 @@
 //! The driving that matters: speed weights from a speed histogram or a drive cycle, and a mix of
-//! roads with occurrence weights (SPEC §11).
+//! roads with occurrence weights (docs/maps.md).
 //!
 //! Both speed-weight functions put each speed they are given on the *nearest* speed of the
 //! study's sweep (a tie goes to the lower sweep speed) and return one weight per sweep speed,
@@ -171,7 +171,7 @@ pub struct MixRoad {
 
 /// Roads with occurrence weights. A map over a mix aggregates each quantity over speeds on each
 /// road (the study's aggregation), then takes the occurrence-weighted mean over the roads
-/// (SPEC §11: the RMS values are aggregated, and the mean squares are aggregated the same way
+/// (docs/maps.md: the RMS values are aggregated, and the mean squares are aggregated the same way
 /// for the mean-square columns).
 #[derive(Debug, Clone, PartialEq)]
 pub struct RoadMix {
