@@ -297,16 +297,7 @@ impl<'s> MapEngine<'s> {
         let roads = mix
             .roads()
             .iter()
-            .map(|r| {
-                RoadSweep::new(
-                    &model.inputs,
-                    study.formulation,
-                    &r.road,
-                    &grid,
-                    &study.speeds_mps,
-                    study.integration_band_hz,
-                )
-            })
+            .map(|r| study.road_sweep(&study.vehicle, &r.road, &grid))
             .collect::<Result<Vec<_>>>()?;
         let sets: Vec<(String, Vec<usize>)> = study
             .index_sets

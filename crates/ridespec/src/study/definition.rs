@@ -457,6 +457,25 @@ impl Study {
             .iter()
             .position(|&s| (s - v).abs() <= 1e-9 * v.abs().max(1.0))
     }
+
+    /// The road side of this study for `vehicle`'s road inputs on `road`: the input spectra
+    /// per speed on `grid`, shared by every vehicle with the same inputs.
+    pub(crate) fn road_sweep(
+        &self,
+        vehicle: &FullCar,
+        road: &RoadSpectrum,
+        grid: &crate::frf::FrequencyGrid,
+    ) -> Result<crate::spectral::RoadSweep> {
+        let model = vehicle.linear_model(self.formulation)?;
+        crate::spectral::RoadSweep::new(
+            &model.inputs,
+            self.formulation,
+            road,
+            grid,
+            &self.speeds_mps,
+            self.integration_band_hz,
+        )
+    }
 }
 
 /// Refuses a non-empty name given twice in the list `key` (`cases`), naming the second.

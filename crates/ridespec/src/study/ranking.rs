@@ -279,24 +279,6 @@ impl Study {
         v
     }
 
-    /// The road side for `vehicle`'s road inputs on `road`.
-    fn road_sweep(
-        &self,
-        vehicle: &FullCar,
-        road: &RoadSpectrum,
-        grid: &FrequencyGrid,
-    ) -> Result<RoadSweep> {
-        let model = vehicle.linear_model(self.formulation)?;
-        RoadSweep::new(
-            &model.inputs,
-            self.formulation,
-            road,
-            grid,
-            &self.speeds_mps,
-            self.integration_band_hz,
-        )
-    }
-
     /// The model of `vehicle` with its battery at case `i`'s position and the quantities
     /// `names` (in that order) of that case.
     fn case_model(

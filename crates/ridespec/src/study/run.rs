@@ -9,7 +9,7 @@ use crate::frf::OutputFrf;
 use crate::modal::modal_analysis;
 use crate::model::full_car::outputs;
 use crate::model::Unit;
-use crate::spectral::{ResponseSweep, RoadSweep, SpeedPsds, WeightedQuantity, Workspace};
+use crate::spectral::{ResponseSweep, SpeedPsds, WeightedQuantity, Workspace};
 use crate::statics::static_equilibrium;
 use rayon::prelude::*;
 
@@ -103,15 +103,7 @@ impl Study {
         let grid = self.grid.build()?;
         let freqs = grid.freqs_hz();
 
-        let layout_model = self.vehicle.linear_model(self.formulation)?;
-        let mut road = RoadSweep::new(
-            &layout_model.inputs,
-            self.formulation,
-            &self.road,
-            &grid,
-            &self.speeds_mps,
-            self.integration_band_hz,
-        )?;
+        let mut road = self.road_sweep(&self.vehicle, &self.road, &grid)?;
         let psd_speed_idx: Vec<usize> = match psd_speeds {
             PsdSpeeds::Report => self
                 .report_speeds_mps

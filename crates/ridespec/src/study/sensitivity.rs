@@ -554,15 +554,7 @@ impl Study {
         error::finite("e_m", e_m)?;
         error::finite("f_m", f_m)?;
         let grid = self.grid.build()?;
-        let base_model = self.vehicle.linear_model(self.formulation)?;
-        let road = RoadSweep::new(
-            &base_model.inputs,
-            self.formulation,
-            &self.road,
-            &grid,
-            &self.speeds_mps,
-            self.integration_band_hz,
-        )?;
+        let road = self.road_sweep(&self.vehicle, &self.road, &grid)?;
         let params = Parameter::all();
         let car = self.vehicle.with_battery_at(e_m, f_m);
         let at = self.speed_derivatives(&road, &grid, &car, &params, None)?;
