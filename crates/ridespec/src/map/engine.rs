@@ -204,6 +204,34 @@ impl<'s> MapEngine<'s> {
     /// the baseline's own errors; [`Error::Singular`] for a singular dynamic stiffness.
     pub fn new(study: &'s Study, spec: &MapSpec) -> Result<Self> {
         let t0 = Instant::now();
+        let mut engine = Self::build(study, spec)?;
+        let first = &study.cases[0];
+        let mut w = engine.take_worker();
+        let (rms, _, _) = engine
+            .aggregates(&[(first.e_m, first.f_m)], &mut w)?
+            .remove(0);
+        engine.give_back(w);
+        for (i, (set, cols)) in engine.sets.iter().enumerate() {
+            if let Some(&q) = cols.iter().find(|&&q| rms[q].is_nan() || rms[q] <= 0.0) {
+                return Err(Error::invalid(
+                    format!("index.sets[{i}]"),
+                    format!(
+                        "`{}` of index set `{set}` has zero aggregated RMS at the baseline (the \
+                         first case, e = {} m, f = {} m): the baseline-normalised index is undefined",
+                        engine.names[q], first.e_m, first.f_m
+                    ),
+                ));
+            }
+        }
+        engine.baseline_rms = rms;
+        engine.setup_s = t0.elapsed().as_secs_f64();
+        Ok(engine)
+    }
+
+    /// The engine without its baseline: everything [`MapEngine::new`] sets up but the first
+    /// case's RMS, so the map's index is not available, only [`MapEngine::aggregated_rms`].
+    pub(crate) fn build(study: &'s Study, spec: &MapSpec) -> Result<Self> {
+        let t0 = Instant::now();
         study.validate()?;
         let grid = study.grid.build()?;
         let car = &study.vehicle;
@@ -326,7 +354,7 @@ impl<'s> MapEngine<'s> {
                 "no cell of the grid is inside the footprint",
             ));
         }
-        let mut engine = MapEngine {
+        Ok(MapEngine {
             study,
             spec: spec.clone(),
             grid,
@@ -345,29 +373,21 @@ impl<'s> MapEngine<'s> {
             n_inside,
             masked,
             pool: Mutex::new(Vec::new()),
-            setup_s: 0.0,
-        };
-        let first = &study.cases[0];
-        let mut w = engine.take_worker();
-        let (rms, _, _) = engine
-            .aggregates(&[(first.e_m, first.f_m)], &mut w)?
-            .remove(0);
-        engine.give_back(w);
-        for (i, (set, cols)) in engine.sets.iter().enumerate() {
-            if let Some(&q) = cols.iter().find(|&&q| rms[q].is_nan() || rms[q] <= 0.0) {
-                return Err(Error::invalid(
-                    format!("index.sets[{i}]"),
-                    format!(
-                        "`{}` of index set `{set}` has zero aggregated RMS at the baseline (the \
-                         first case, e = {} m, f = {} m): the baseline-normalised index is undefined",
-                        engine.names[q], first.e_m, first.f_m
-                    ),
-                ));
-            }
-        }
-        engine.baseline_rms = rms;
-        engine.setup_s = t0.elapsed().as_secs_f64();
-        Ok(engine)
+            setup_s: t0.elapsed().as_secs_f64(),
+        })
+    }
+
+    /// The aggregated RMS of each quantity ([`MapEngine::quantities`] order) at each of
+    /// `positions` (e, f), in this thread, one block.
+    ///
+    /// # Errors
+    ///
+    /// As [`MapEngine::evaluate`].
+    pub(crate) fn aggregated_rms(&self, positions: &[(f64, f64)]) -> Result<Vec<Vec<f64>>> {
+        let mut w = self.take_worker();
+        let out = self.aggregates(positions, &mut w);
+        self.give_back(w);
+        Ok(out?.into_iter().map(|(rms, _, _)| rms).collect())
     }
 
     /// The quantities' names, as in `rms.csv` (`heave_m`, …): the order of [`MapRow::rms`].

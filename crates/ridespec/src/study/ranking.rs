@@ -39,7 +39,8 @@ use super::index::{aggregate, baseline_index, competition_rank, min_max_index, A
 use super::sensitivity::Parameter;
 use crate::error::{Error, Result};
 use crate::frf::{FrequencyGrid, Frf};
-use crate::model::{FullCar, OutputRow};
+use crate::map::{AxisRange, MapEngine, MapGrid, MapSpec};
+use crate::model::{Formulation, FullCar, OutputRow};
 use crate::road::{ClassBound, IsoClass, RoadSpectrum, TrackPsd};
 use crate::spectral::{ResponseSweep, RoadSweep, Workspace};
 use crate::statics::static_equilibrium;
@@ -203,8 +204,13 @@ impl Study {
             .map_init(Workspace::new, |ws, d| {
                 let car = perturbed_vehicle(&self.vehicle, options.seed, d as u64, options.spread);
                 let mut run = || -> Result<Ranks> {
-                    let sweep = self.road_sweep(&car, &self.road, &grid)?;
-                    Ok(self.ranks(&self.vehicle_aggregates(&car, &sweep, &names, ws)?, &names))
+                    let aggregates = if self.formulation == Formulation::Consistent {
+                        self.rank_one_aggregates(&car, &names)?
+                    } else {
+                        let sweep = self.road_sweep(&car, &self.road, &grid)?;
+                        self.vehicle_aggregates(&car, &sweep, &names, ws)?
+                    };
+                    Ok(self.ranks(&aggregates, &names))
                 };
                 run().map_err(|e| super::definition::prefix(&format!("ranking.draw[{d}]"), e))
             })
@@ -352,6 +358,34 @@ impl Study {
                     .collect())
             })
             .collect()
+    }
+
+    /// The aggregated RMS `[case][quantity]` of `vehicle` on the study's road, as
+    /// [`Study::vehicle_aggregates`] but through the map engine: one FRF of the car without
+    /// its battery and one of its body's unit forces, then a Sherman–Morrison update per case
+    /// (the battery is a rank-one mass change under the consistent formulation), the cases'
+    /// kernels in one block. About four times cheaper for the paper's nine cases.
+    fn rank_one_aggregates(&self, vehicle: &FullCar, names: &[String]) -> Result<Vec<Vec<f64>>> {
+        let study = Study {
+            vehicle: vehicle.clone(),
+            ..self.clone()
+        };
+        let first = &self.cases[0];
+        let at = |key: &str, v: f64| AxisRange::new(key, v, v, 1);
+        let grid = MapGrid::new(at("e_m", first.e_m)?, at("f_m", first.f_m)?)?;
+        let spec = MapSpec {
+            quantities: Some(names.to_vec()),
+            comfort: false,
+            ..MapSpec::new(grid)
+        };
+        let engine = MapEngine::build(&study, &spec)?;
+        let positions: Vec<(f64, f64)> = self.cases.iter().map(|c| (c.e_m, c.f_m)).collect();
+        let rms = engine.aggregated_rms(&positions)?;
+        let cols = columns(names, engine.quantities());
+        Ok(rms
+            .iter()
+            .map(|r| cols.iter().map(|&q| r[q]).collect())
+            .collect())
     }
 
     /// The aggregated RMS `[case][quantity]` of the vehicle's FRFs on a road side.
@@ -599,6 +633,36 @@ mod tests {
         for (ra, rb) in a.iter().flatten().zip(b.iter().flatten()) {
             assert!((rb / ra - 2.0).abs() < 1e-12, "{rb} / {ra}");
         }
+    }
+
+    /// The draws' rank-one path (the map engine's Sherman–Morrison update per case) gives the
+    /// aggregates of a direct FRF solve per case, for random vehicles with any speed
+    /// aggregation; and the paper-as-printed formulation, which the rank-one path cannot
+    /// update, still ranks its draws by the direct solve.
+    #[test]
+    fn the_draws_rank_one_aggregates_equal_a_direct_solve_per_case() {
+        let mut study = small_study();
+        let grid = study.grid.build().unwrap();
+        let names = study.index_quantity_names();
+        for (d, aggregation) in [Aggregation::Mean, Aggregation::Max]
+            .into_iter()
+            .enumerate()
+        {
+            study.aggregation = aggregation;
+            let car = perturbed_vehicle(&study.vehicle, 3, d as u64, 0.1);
+            let fast = study.rank_one_aggregates(&car, &names).unwrap();
+            let sweep = study.road_sweep(&car, &study.road, &grid).unwrap();
+            let direct = study
+                .vehicle_aggregates(&car, &sweep, &names, &mut Workspace::new())
+                .unwrap();
+            assert_eq!(fast.len(), study.cases.len());
+            for (f, g) in fast.iter().flatten().zip(direct.iter().flatten()) {
+                assert!((f - g).abs() <= 1e-9 * g.abs(), "{f} vs {g}");
+            }
+        }
+        study.formulation = Formulation::PaperAsPrinted;
+        let result = study.rank_stability(&options(3)).unwrap();
+        assert_eq!(result.sets[0].min_max.len(), study.cases.len());
     }
 
     /// Options out of range are refused with their key.
