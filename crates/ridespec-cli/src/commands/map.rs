@@ -320,12 +320,16 @@ pub(crate) fn run(a: &MapArgs) -> Result<(), UserError> {
     pq.finish().map_err(parquet_err)?.finish()?;
     let mut names: Vec<String> = vec!["map.csv".into(), "map.parquet".into()];
 
-    // Sensitivities at the continuous optimum of the first index set.
+    // Sensitivities at the continuous optimum of the first index set, on the map's road mix.
     let ts = Instant::now();
+    let roads: Vec<(&ridespec::road::RoadSpectrum, f64)> = match &spec.roads {
+        Some(mix) => mix.roads().iter().map(|r| (&r.road, r.weight)).collect(),
+        None => vec![(&map_study.road, 1.0)],
+    };
     let sens = match summary.optima.first() {
         Some(o) => Some(
             map_study
-                .sensitivities_at(o.e_m, o.f_m)
+                .sensitivities_over_roads(o.e_m, o.f_m, &roads)
                 .map_err(|e| src.locate(e))?,
         ),
         None => None,

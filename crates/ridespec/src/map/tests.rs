@@ -288,3 +288,87 @@ fn bad_specs_name_their_key() {
     let err = MapEngine::new(&sym, &MapSpec::new(grid)).unwrap_err();
     assert_eq!(err.key(), Some("index.sets[0]"));
 }
+
+/// The sensitivities on a road mix (what `ridespec map` writes at its optimum) against central
+/// finite differences of the map engine on the same mix: each aggregated RMS and the
+/// baseline-normalised index, for a spring, the battery mass, the wheelbase (which moves the
+/// road's delay) and the battery's e (which moves the evaluated position, not the baseline).
+#[test]
+fn road_mix_sensitivities_match_finite_differences_of_the_map() {
+    use crate::conventions::Corner;
+    use crate::study::Parameter;
+    let base = small_study();
+    let class_c = RoadSpectrum::new(
+        TrackPsd::iso8608(IsoClass::C, ClassBound::Mean),
+        Coherence::Independent,
+        DEFAULT_BAND_CPM,
+    )
+    .unwrap();
+    let mix = RoadMix::new(vec![
+        MixRoad {
+            label: "a".into(),
+            road: base.road.clone(),
+            weight: 1.0,
+        },
+        MixRoad {
+            label: "c".into(),
+            road: class_c,
+            weight: 3.0,
+        },
+    ])
+    .unwrap();
+    let (e, f) = (0.25, -0.15);
+    let roads: Vec<(&RoadSpectrum, f64)> =
+        mix.roads().iter().map(|r| (&r.road, r.weight)).collect();
+    let sens = base.sensitivities_over_roads(e, f, &roads).unwrap();
+    let mut spec = MapSpec::new(MapGrid::from_triples([e, e, 1.0], [f, f, 1.0]).unwrap());
+    spec.roads = Some(mix.clone());
+    spec.comfort = false;
+    let map_at = |study: &Study, e: f64, f: f64| {
+        let engine = MapEngine::new(study, &spec).unwrap();
+        (engine.quantities().to_vec(), engine.evaluate(e, f).unwrap())
+    };
+    let (names, nominal) = map_at(&base, e, f);
+    for (q, n) in names.iter().enumerate() {
+        let s = sens.quantities.iter().position(|x| x == n).unwrap();
+        close(sens.rms[s], nominal.rms[q], n);
+    }
+    let params = Parameter::all();
+    for p in [
+        Parameter::Spring(Corner::FrontLeft),
+        Parameter::BatteryMass,
+        Parameter::A,
+        Parameter::E,
+    ] {
+        let i = params.iter().position(|&x| x == p).unwrap();
+        let v = p.value(&base.vehicle.with_battery_at(e, f));
+        let h = 1e-5 * v.abs().max(1e-2);
+        let at = |x: f64| {
+            if p == Parameter::E {
+                map_at(&base, x, f).1
+            } else {
+                let mut s = base.clone();
+                p.set(&mut s.vehicle, x);
+                map_at(&s, e, f).1
+            }
+        };
+        let (hi, lo) = (at(v + h), at(v - h));
+        let fd_close = |fd: f64, an: f64, what: &str| {
+            assert!(
+                (fd - an).abs() <= 1e-5 * an.abs().max(1e-9 * fd.abs().max(1e-30)) + 1e-14,
+                "{what} w.r.t. {p:?}: finite difference {fd} vs analytic {an}"
+            );
+        };
+        for (q, n) in names.iter().enumerate() {
+            let s = sens.quantities.iter().position(|x| x == n).unwrap();
+            fd_close((hi.rms[q] - lo.rms[q]) / (2.0 * h), sens.d_rms[i][s], n);
+        }
+        for (k, set) in sens.index_sets.iter().enumerate() {
+            fd_close(
+                (hi.index[k] - lo.index[k]) / (2.0 * h),
+                sens.d_index[i][k],
+                set,
+            );
+        }
+    }
+}

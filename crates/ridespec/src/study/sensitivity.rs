@@ -52,6 +52,7 @@ use crate::error::{self, Error, Result};
 use crate::frf::{FrequencyGrid, Frf};
 use crate::linalg::{DynamicStiffnessSolver, Matrix, C64};
 use crate::model::{Formulation, FullCar, OutputRow, QuantityKind};
+use crate::road::RoadSpectrum;
 use crate::spectral::RoadSweep;
 use crate::statics::static_equilibrium;
 use rayon::prelude::*;
@@ -260,6 +261,9 @@ pub struct Sensitivities {
     /// `(p / I)·∂I/∂p`.
     pub index_elasticity: Vec<Vec<f64>>,
 }
+
+/// Quantity names, aggregated RMS `[q]` and derivatives `[p][q]`, summed over a road mix.
+type MixedAggregate = (Vec<String>, Vec<f64>, Vec<Vec<f64>>);
 
 /// `∂M, ∂C, ∂K, ∂F_k, ∂F_c, ∂W` and the road inputs' `∂x` of the full car for one parameter.
 #[derive(Debug, Clone)]
@@ -550,14 +554,37 @@ impl Study {
     /// Those of [`Study::validate`]; a position that is not finite (`e_m`, `f_m`); a vehicle
     /// whose tyre lifts off at (e, f) or at case 1; a singular stiffness or dynamic stiffness.
     pub fn sensitivities_at(&self, e_m: f64, f_m: f64) -> Result<Sensitivities> {
+        self.sensitivities_over_roads(e_m, f_m, &[(&self.road, 1.0)])
+    }
+
+    /// As [`Study::sensitivities_at`], on a mix of roads with occurrence weights (as a map's
+    /// `[[map.roads]]`): every aggregated RMS, the baseline's included, is the weighted mean of
+    /// its aggregates on each road (the weights normalised to sum to 1), and so is each
+    /// derivative; the index and its derivative follow from those.
+    ///
+    /// # Errors
+    ///
+    /// As [`Study::sensitivities_at`]; [`Error::InvalidParameter`] for `roads` when there is
+    /// none, or a weight is negative or not finite, or the weights sum to zero.
+    pub fn sensitivities_over_roads(
+        &self,
+        e_m: f64,
+        f_m: f64,
+        roads: &[(&RoadSpectrum, f64)],
+    ) -> Result<Sensitivities> {
         self.validate()?;
         error::finite("e_m", e_m)?;
         error::finite("f_m", f_m)?;
+        let total: f64 = roads.iter().map(|r| r.1).sum();
+        if roads.iter().any(|r| !(r.1 >= 0.0 && r.1.is_finite())) || total.is_nan() || total <= 0.0 {
+            return Err(Error::invalid(
+                "roads",
+                "needs at least one road, and weights that are finite, non-negative and not all zero",
+            ));
+        }
         let grid = self.grid.build()?;
-        let road = self.road_sweep(&self.vehicle, &self.road, &grid)?;
         let params = Parameter::all();
         let car = self.vehicle.with_battery_at(e_m, f_m);
-        let at = self.speed_derivatives(&road, &grid, &car, &params, None)?;
         let set_names: Vec<String> = {
             let mut v: Vec<String> = Vec::new();
             for s in &self.index_sets {
@@ -571,23 +598,48 @@ impl Study {
         };
         let first = &self.cases[0];
         let base_car = self.vehicle.with_battery_at(first.e_m, first.f_m);
-        let mut base =
-            self.speed_derivatives(&road, &grid, &base_car, &params, Some(&set_names))?;
-        // The baseline's battery stays at case 1's position.
-        for per_speed in &mut base.d_rms {
-            for per_q in per_speed {
-                for (p, d) in params.iter().zip(per_q.iter_mut()) {
-                    if matches!(p, Parameter::E | Parameter::F) {
-                        *d = 0.0;
+        let mut mixed: Option<[MixedAggregate; 2]> = None;
+        for &(spectrum, weight) in roads {
+            let share = weight / total;
+            let road = self.road_sweep(&self.vehicle, spectrum, &grid)?;
+            let at = self.speed_derivatives(&road, &grid, &car, &params, None)?;
+            let mut base =
+                self.speed_derivatives(&road, &grid, &base_car, &params, Some(&set_names))?;
+            // The baseline's battery stays at case 1's position.
+            for per_speed in &mut base.d_rms {
+                for per_q in per_speed {
+                    for (p, d) in params.iter().zip(per_q.iter_mut()) {
+                        if matches!(p, Parameter::E | Parameter::F) {
+                            *d = 0.0;
+                        }
+                    }
+                }
+            }
+            let parts = [
+                (self.aggregate_derivatives(&at), at.names),
+                (self.aggregate_derivatives(&base), base.names),
+            ];
+            let acc = mixed.get_or_insert_with(|| {
+                parts.clone().map(|((r, d), names)| {
+                    (names, vec![0.0; r.len()], vec![vec![0.0; r.len()]; d.len()])
+                })
+            });
+            for (((r, d), _), (_, sum_r, sum_d)) in parts.into_iter().zip(acc.iter_mut()) {
+                for (a, x) in sum_r.iter_mut().zip(r) {
+                    *a += share * x;
+                }
+                for (row, xs) in sum_d.iter_mut().zip(d) {
+                    for (a, x) in row.iter_mut().zip(xs) {
+                        *a += share * x;
                     }
                 }
             }
         }
-        let (rms, d_rms) = self.aggregate_derivatives(&at);
-        let (base_rms, base_d) = self.aggregate_derivatives(&base);
-
+        let Some([(names, rms, d_rms), (base_names, base_rms, base_d)]) = mixed else {
+            return Err(Error::invalid("roads", "needs at least one road"));
+        };
         let values: Vec<f64> = params.iter().map(|p| p.value(&car)).collect();
-        let nq = at.names.len();
+        let nq = names.len();
         let elasticity: Vec<Vec<f64>> = (0..params.len())
             .map(|p| {
                 (0..nq)
@@ -603,8 +655,8 @@ impl Study {
             let n = set.quantities.len() as f64;
             for name in &set.quantities {
                 let (Some(q), Some(b)) = (
-                    at.names.iter().position(|x| x == name),
-                    base.names.iter().position(|x| x == name),
+                    names.iter().position(|x| x == name),
+                    base_names.iter().position(|x| x == name),
                 ) else {
                     return Err(Error::invalid(
                         "index.sets",
@@ -648,7 +700,7 @@ impl Study {
                     value: v,
                 })
                 .collect(),
-            quantities: at.names,
+            quantities: names,
             rms,
             d_rms,
             elasticity,
