@@ -106,9 +106,9 @@ pub struct MapScan {
     pub positions_s: f64,
 }
 
-/// Per-worker buffers.
+/// Per-worker buffers (kept across engines by the rank-stability draws).
 #[derive(Debug, Default)]
-struct Worker {
+pub(crate) struct Worker {
     /// One per road of the mix.
     ws: Vec<Workspace>,
     scratch: RankOneScratch,
@@ -378,16 +378,20 @@ impl<'s> MapEngine<'s> {
     }
 
     /// The aggregated RMS of each quantity ([`MapEngine::quantities`] order) at each of
-    /// `positions` (e, f), in this thread, one block.
+    /// `positions` (e, f), in this thread, one block, in the buffers of `w` (which may come
+    /// from another engine).
     ///
     /// # Errors
     ///
     /// As [`MapEngine::evaluate`].
-    pub(crate) fn aggregated_rms(&self, positions: &[(f64, f64)]) -> Result<Vec<Vec<f64>>> {
-        let mut w = self.take_worker();
-        let out = self.aggregates(positions, &mut w);
-        self.give_back(w);
-        Ok(out?.into_iter().map(|(rms, _, _)| rms).collect())
+    pub(crate) fn aggregated_rms(
+        &self,
+        positions: &[(f64, f64)],
+        w: &mut Worker,
+    ) -> Result<Vec<Vec<f64>>> {
+        w.ws.resize_with(self.roads.len(), Workspace::new);
+        let out = self.aggregates(positions, w)?;
+        Ok(out.into_iter().map(|(rms, _, _)| rms).collect())
     }
 
     /// The quantities' names, as in `rms.csv` (`heave_m`, …): the order of [`MapRow::rms`].

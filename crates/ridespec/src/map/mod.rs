@@ -48,6 +48,7 @@ pub mod weights;
 #[cfg(test)]
 mod tests;
 
+pub(crate) use engine::Worker as MapWorker;
 pub use engine::{MapEngine, MapRow, MapScan, MapSpec, MapSummary, MapTimings};
 pub use grid::{AxisRange, Footprint, MapGrid};
 pub use optimum::{Optimum, GRADIENT_STEP_M, MAX_ITERATIONS};

@@ -39,7 +39,7 @@ use super::index::{aggregate, baseline_index, competition_rank, min_max_index, A
 use super::sensitivity::Parameter;
 use crate::error::{Error, Result};
 use crate::frf::{FrequencyGrid, Frf};
-use crate::map::{AxisRange, MapEngine, MapGrid, MapSpec};
+use crate::map::{AxisRange, MapEngine, MapGrid, MapSpec, MapWorker};
 use crate::model::{Formulation, FullCar, OutputRow};
 use crate::road::{ClassBound, IsoClass, RoadSpectrum, TrackPsd};
 use crate::spectral::{ResponseSweep, RoadSweep, Workspace};
@@ -201,19 +201,23 @@ impl Study {
 
         let vehicle_ranks: Vec<Ranks> = (0..options.draws)
             .into_par_iter()
-            .map_init(Workspace::new, |ws, d| {
-                let car = perturbed_vehicle(&self.vehicle, options.seed, d as u64, options.spread);
-                let mut run = || -> Result<Ranks> {
-                    let aggregates = if self.formulation == Formulation::Consistent {
-                        self.rank_one_aggregates(&car, &names)?
-                    } else {
-                        let sweep = self.road_sweep(&car, &self.road, &grid)?;
-                        self.vehicle_aggregates(&car, &sweep, &names, ws)?
+            .map_init(
+                || (Workspace::new(), MapWorker::default()),
+                |(ws, worker), d| {
+                    let car =
+                        perturbed_vehicle(&self.vehicle, options.seed, d as u64, options.spread);
+                    let mut run = || -> Result<Ranks> {
+                        let aggregates = if self.formulation == Formulation::Consistent {
+                            self.rank_one_aggregates(&car, &names, worker)?
+                        } else {
+                            let sweep = self.road_sweep(&car, &self.road, &grid)?;
+                            self.vehicle_aggregates(&car, &sweep, &names, ws)?
+                        };
+                        Ok(self.ranks(&aggregates, &names))
                     };
-                    Ok(self.ranks(&aggregates, &names))
-                };
-                run().map_err(|e| super::definition::prefix(&format!("ranking.draw[{d}]"), e))
-            })
+                    run().map_err(|e| super::definition::prefix(&format!("ranking.draw[{d}]"), e))
+                },
+            )
             .collect::<Result<_>>()?;
 
         let mut sets = Vec::with_capacity(self.index_sets.len());
@@ -365,7 +369,12 @@ impl Study {
     /// its battery and one of its body's unit forces, then a Sherman–Morrison update per case
     /// (the battery is a rank-one mass change under the consistent formulation), the cases'
     /// kernels in one block. About four times cheaper for the paper's nine cases.
-    fn rank_one_aggregates(&self, vehicle: &FullCar, names: &[String]) -> Result<Vec<Vec<f64>>> {
+    fn rank_one_aggregates(
+        &self,
+        vehicle: &FullCar,
+        names: &[String],
+        worker: &mut MapWorker,
+    ) -> Result<Vec<Vec<f64>>> {
         let study = Study {
             vehicle: vehicle.clone(),
             ..self.clone()
@@ -380,7 +389,7 @@ impl Study {
         };
         let engine = MapEngine::build(&study, &spec)?;
         let positions: Vec<(f64, f64)> = self.cases.iter().map(|c| (c.e_m, c.f_m)).collect();
-        let rms = engine.aggregated_rms(&positions)?;
+        let rms = engine.aggregated_rms(&positions, worker)?;
         let cols = columns(names, engine.quantities());
         Ok(rms
             .iter()
@@ -650,7 +659,9 @@ mod tests {
         {
             study.aggregation = aggregation;
             let car = perturbed_vehicle(&study.vehicle, 3, d as u64, 0.1);
-            let fast = study.rank_one_aggregates(&car, &names).unwrap();
+            let fast = study
+                .rank_one_aggregates(&car, &names, &mut MapWorker::default())
+                .unwrap();
             let sweep = study.road_sweep(&car, &study.road, &grid).unwrap();
             let direct = study
                 .vehicle_aggregates(&car, &sweep, &names, &mut Workspace::new())

@@ -576,7 +576,8 @@ impl Study {
         error::finite("e_m", e_m)?;
         error::finite("f_m", f_m)?;
         let total: f64 = roads.iter().map(|r| r.1).sum();
-        if roads.iter().any(|r| !(r.1 >= 0.0 && r.1.is_finite())) || total.is_nan() || total <= 0.0 {
+        if roads.iter().any(|r| !(r.1 >= 0.0 && r.1.is_finite())) || total.is_nan() || total <= 0.0
+        {
             return Err(Error::invalid(
                 "roads",
                 "needs at least one road, and weights that are finite, non-negative and not all zero",
