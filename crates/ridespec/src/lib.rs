@@ -47,6 +47,7 @@
 //!   5    modal        model, sim (the state matrix)     modes, characteristic polynomial
 //!   6    study        the modules above                 cases × speeds, vibration index
 //!   7    map          study, spectral, statics, frf     battery-position maps, optima
+//!        fatigue      stats, spectral, study            spectral fatigue, rainflow
 //! ```
 //!
 //! Dense linear algebra (`linalg`, the only user of faer) and the SIMD dispatch (`cpu`) are
@@ -78,7 +79,8 @@
 //!
 //! Beside them: [`comfort`] (ISO 2631-1 weightings and comfort categories), [`stats`] (spectral
 //! moments, crossing rates, exceedance, expected peaks), [`battery_test`] (battery acceleration
-//! against a shaker test profile) and [`error`].
+//! against a shaker test profile), [`fatigue`] (spectral fatigue: narrow-band, Dirlik,
+//! Tovo–Benasciutti; rainflow counting; `docs/fatigue.md`) and [`error`].
 //!
 //! # The paper's study
 //!
@@ -199,6 +201,7 @@ pub mod conventions;
 mod cpu;
 pub mod description;
 pub mod error;
+pub mod fatigue;
 pub mod frf;
 pub(crate) mod linalg;
 pub mod map;

@@ -34,13 +34,17 @@
 //!   [`RoadSpectrum`](crate::road::RoadSpectrum);
 //! - `study`: [`StudyDescription`], resolved into a [`Study`](crate::study::Study);
 //! - `map`: [`MapDescription`], the grid of battery positions, footprint and aggregation of a
-//!   design-space map (`ridespec map`), which a study ignores.
+//!   design-space map (`ridespec map`), which a study ignores;
+//! - `fatigue`: [`FatigueDescription`], the S–N curves and methods of a study's spectral
+//!   fatigue estimate, resolved into a [`FatigueSpec`](crate::fatigue::FatigueSpec).
 
+mod fatigue;
 mod map;
 mod road;
 mod study;
 mod vehicle;
 
+pub use fatigue::{FatigueDescription, SnDescription};
 pub use map::{
     MapAggregation, MapDescription, MapRoadDescription, SpeedSource, SpeedTable, DRIVE_CYCLE_KEY,
     HISTOGRAM_KEY,

@@ -1,5 +1,6 @@
 //! A study as a user describes it: every part optional, the paper's study filling in the rest.
 
+use super::fatigue::FatigueDescription;
 use super::map::MapDescription;
 use super::road::{MeasuredProfile, ProfileSource, RoadDescription};
 use super::vehicle::VehicleDescription;
@@ -60,6 +61,10 @@ pub struct StudyDescription {
     /// The design-space map of battery positions (used by a map, ignored by a study).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub map: Option<MapDescription>,
+    /// Spectral fatigue (`fatigue.csv` of a study; resolved by
+    /// [`FatigueDescription::resolve`], not by [`StudyDescription::resolve`]).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub fatigue: Option<FatigueDescription>,
     /// Allow battery positions outside the body footprint (beyond the axles or the wheel
     /// tracks); default false, and such a position is an error naming `e_m` or `f_m`.
     #[serde(skip_serializing_if = "Option::is_none")]

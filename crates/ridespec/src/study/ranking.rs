@@ -281,7 +281,7 @@ impl Study {
 
     /// The model of `vehicle` with its battery at case `i`'s position and the quantities
     /// `names` (in that order) of that case.
-    fn case_model(
+    pub(crate) fn case_model(
         &self,
         vehicle: &FullCar,
         i: usize,
