@@ -100,8 +100,9 @@ fn rainflow_finds_turning_points_in_sampled_histories() {
         assert!((x.range - y.range).abs() < 1e-12 && (x.mean - y.mean).abs() < 1e-12);
         assert_eq!(x.count, y.count);
     }
-    // A sine of amplitude 2 over 50 periods: 50 cycles of range 4 (49 full, two halves at the
-    // ends, and the half from the start to the first peak).
+    // A sine of amplitude 2 over 50 periods, from 0: turning points 0, (2, −2)×50, 0. Each new
+    // extreme closes a range that contains the starting point (step 5), so the 99 ranges of 4
+    // count as half cycles: 49.5 cycles of range 4.
     let sine: Vec<f64> = (0..=50 * 64)
         .map(|j| 2.0 * (2.0 * std::f64::consts::PI * j as f64 / 64.0).sin())
         .collect();
@@ -294,5 +295,229 @@ fn impossible_parameters_are_refused() {
     assert!((sn.cycles_to_failure(1000.0) / 2e6 - 1.0).abs() < 1e-12);
     for m in Method::ALL {
         assert_eq!(Method::from_name(m.name()), Some(m));
+    }
+}
+
+/// A small study: two cases, three speeds, a coarse grid.
+fn small_study() -> crate::study::Study {
+    let mut s = crate::study::Study::paper();
+    s.cases.truncate(2);
+    s.speeds_mps = vec![10.0, 20.0, 30.0];
+    s.report_speeds_mps = vec![20.0];
+    s.grid.points = 400;
+    s
+}
+
+/// Over a study: every force quantity by default (the four tyre forces here), each speed's
+/// damage from that speed's response PSD (recomputed here through the spectral door), and the
+/// aggregate the weighted mean of the speeds' damage rates, with the study's weights when the
+/// spec has none and uniform weights when neither has.
+#[test]
+fn study_fatigue_aggregates_the_speeds_by_their_weights() {
+    use crate::model::full_car::outputs;
+    use crate::model::Unit;
+    let mut study = small_study();
+    let sn = SnCurve::new(4.0, 1e20).unwrap();
+    let spec = FatigueSpec {
+        default_curve: Some(sn),
+        ..FatigueSpec::default()
+    };
+    let uniform = study.fatigue(&spec).unwrap();
+    assert_eq!(uniform.weight_source, WeightSource::Uniform);
+    let all = crate::study::Study {
+        outputs: None,
+        ..study.clone()
+    };
+    let forces: Vec<String> = all
+        .reference_quantities()
+        .unwrap()
+        .into_iter()
+        .filter(|q| q.unit == Unit::Newton)
+        .map(|q| q.name)
+        .collect();
+    assert_eq!(uniform.quantities, forces);
+    assert_eq!(forces.len(), 4);
+
+    // Case 2's FL tyre force at 20 m/s, through the spectral door directly.
+    let case = &study.cases[1];
+    let car = study.vehicle.with_battery_at(case.e_m, case.f_m);
+    let model = car.linear_model(study.formulation).unwrap();
+    let grid = study.grid.build().unwrap();
+    let row = outputs::tyre_force(&car, crate::conventions::Corner::ALL[1]);
+    let q = uniform
+        .quantities
+        .iter()
+        .position(|n| n == &row.name)
+        .unwrap();
+    let sweep = crate::spectral::ResponseSweep::new(
+        &model,
+        study.formulation,
+        &study.road,
+        &grid,
+        &[20.0],
+        &[row],
+        None,
+    )
+    .unwrap();
+    let psd = sweep.psd(0, 0).unwrap();
+    let m = FatigueMoments::from_psd_trapezoid(&psd, grid.freqs_hz()).unwrap();
+    for (j, &method) in uniform.methods.iter().enumerate() {
+        let want = damage_rate(&m, &sn, method).unwrap();
+        let got = uniform.cases[1].damage_rate_per_s[q][1][j];
+        assert!((got / want - 1.0).abs() < 1e-9, "{method}: {got} vs {want}");
+    }
+
+    let check = |f: &StudyFatigue, w: &[f64]| {
+        let sw: f64 = w.iter().sum();
+        for c in &f.cases {
+            for (q, per) in c.aggregate_per_s.iter().enumerate() {
+                for (j, &agg) in per.iter().enumerate() {
+                    let want: f64 = (0..w.len())
+                        .map(|s| w[s] * c.damage_rate_per_s[q][s][j])
+                        .sum::<f64>()
+                        / sw;
+                    assert!((agg / want - 1.0).abs() < 1e-12);
+                }
+            }
+        }
+        let mean_v: f64 = w.iter().zip(&f.speeds_mps).map(|(a, v)| a * v).sum::<f64>() / sw;
+        assert!((f.mean_speed_mps() - mean_v).abs() < 1e-12);
+    };
+    check(&uniform, &[1.0, 1.0, 1.0]);
+    study.speed_weights = Some(vec![1.0, 3.0, 0.0]);
+    let weighted = study.fatigue(&spec).unwrap();
+    assert_eq!(weighted.weight_source, WeightSource::Study);
+    check(&weighted, &[1.0, 3.0, 0.0]);
+    let own = FatigueSpec {
+        speed_weights: Some(vec![0.0, 0.0, 2.0]),
+        ..spec.clone()
+    };
+    let f = study.fatigue(&own).unwrap();
+    assert_eq!(f.weight_source, WeightSource::Fatigue);
+    check(&f, &[0.0, 0.0, 2.0]);
+    let (c, qi, _, life) = f.shortest_life().unwrap();
+    let shortest = f
+        .cases
+        .iter()
+        .flat_map(|c| c.aggregate_per_s.iter().flatten())
+        .fold(0.0_f64, |a, &d| a.max(d));
+    assert!((life * shortest - 1.0).abs() < 1e-12);
+    assert!(c < 2 && qi < 4);
+}
+
+/// Bad fatigue specifications are refused with the study-file key of the value at fault.
+#[test]
+fn study_fatigue_names_the_key_at_fault() {
+    let study = small_study();
+    let sn = SnCurve::new(4.0, 1e20).unwrap();
+    let key = |spec: FatigueSpec| {
+        study
+            .fatigue_quantities(&spec)
+            .unwrap_err()
+            .key()
+            .map(String::from)
+    };
+    let base = FatigueSpec {
+        default_curve: Some(sn),
+        ..FatigueSpec::default()
+    };
+    assert_eq!(
+        key(FatigueSpec {
+            methods: vec![],
+            ..base.clone()
+        })
+        .as_deref(),
+        Some("fatigue.methods")
+    );
+    assert_eq!(
+        key(FatigueSpec {
+            curves: vec![("nope_n".into(), sn)],
+            ..base.clone()
+        })
+        .as_deref(),
+        Some("fatigue.sn.nope_n")
+    );
+    assert_eq!(
+        key(FatigueSpec {
+            quantities: Some(vec!["heave_m".into(), "nope".into()]),
+            ..base.clone()
+        })
+        .as_deref(),
+        Some("fatigue.quantities[1]")
+    );
+    assert_eq!(
+        key(FatigueSpec {
+            speed_weights: Some(vec![1.0]),
+            ..base.clone()
+        })
+        .as_deref(),
+        Some("fatigue.speed_weights")
+    );
+    assert_eq!(
+        key(FatigueSpec {
+            speed_weights: Some(vec![1.0, -1.0, 1.0]),
+            ..base.clone()
+        })
+        .as_deref(),
+        Some("fatigue.speed_weights[1]")
+    );
+    assert_eq!(key(FatigueSpec::default()).as_deref(), Some("fatigue.k"));
+    assert_eq!(
+        key(FatigueSpec {
+            quantities: Some(vec!["tyre_force_fl_n".into()]),
+            ..FatigueSpec::default()
+        })
+        .as_deref(),
+        Some("fatigue.quantities[0]")
+    );
+    // A curve for a quantity alone selects it; any quantity of the model can be named.
+    let names = crate::study::Study {
+        outputs: None,
+        ..study.clone()
+    }
+    .quantity_names()
+    .unwrap();
+    let susp = names
+        .iter()
+        .find(|n| n.starts_with("suspension"))
+        .unwrap()
+        .clone();
+    let got = study
+        .fatigue_quantities(&FatigueSpec {
+            curves: vec![(susp.clone(), sn)],
+            ..FatigueSpec::default()
+        })
+        .unwrap();
+    assert_eq!(got.len(), 1);
+    assert_eq!(got[0].0, susp);
+}
+
+/// The study's damage rates of the tyre forces do not depend on the grid: the default 2048
+/// log-spaced points against 8192, every method within 1 %.
+#[test]
+fn study_fatigue_does_not_depend_on_grid_refinement() {
+    let mut study = small_study();
+    study.cases.truncate(1);
+    study.speeds_mps = vec![20.0];
+    let spec = FatigueSpec {
+        default_curve: Some(SnCurve::new(5.0, 1e25).unwrap()),
+        ..FatigueSpec::default()
+    };
+    study.grid.points = 2048;
+    let a = study.fatigue(&spec).unwrap();
+    study.grid.points = 8192;
+    let b = study.fatigue(&spec).unwrap();
+    for q in 0..a.quantities.len() {
+        for (j, m) in a.methods.iter().enumerate() {
+            let (x, y) = (
+                a.cases[0].damage_rate_per_s[q][0][j],
+                b.cases[0].damage_rate_per_s[q][0][j],
+            );
+            assert!(
+                (x / y - 1.0).abs() < 0.01,
+                "{} {m}: {x} vs {y}",
+                a.quantities[q]
+            );
+        }
     }
 }
