@@ -8,6 +8,7 @@ mod args;
 mod commands;
 mod config;
 mod error;
+mod fatigue_output;
 mod figures;
 mod map_output;
 mod output;

@@ -28,7 +28,7 @@ STUDY is `paper` (the embedded study, docs/conventions.md#paper-study) or a TOML
 `ridespec init`).
 Files written to --out: static.csv modes.csv mode_shapes.csv charpoly.csv frf.csv psd.csv
 rms.csv index.csv ranking.csv comfort.csv stats.csv summary.json, battery_test.csv with --battery-test,
-sensitivity.csv with --sensitivities;
+sensitivity.csv with --sensitivities, fatigue.csv with a [fatigue] table (docs/fatigue.md);
 report.html (self-contained: tables and every figure inline) and figures/*.svg, figures/*.png:
 road, battery_positions, psd_speeds, psd_map, frf_bode, rms_vs_speed, static_rms, index_ranked,
 mode_shapes, and formulations with --compare-formulations.";
@@ -177,6 +177,7 @@ fn run_study(
         StudySource::Embedded => UserError(e.to_string()),
     };
     study.validate().map_err(located)?;
+    let fatigue = crate::fatigue_output::load(arg, &study)?;
     let reference = study.reference_quantities().map_err(located)?;
     let quantities: Vec<String> = reference.iter().map(|q| q.name.clone()).collect();
     let units: Vec<ridespec::model::Unit> = reference.iter().map(|q| q.unit).collect();
@@ -297,6 +298,10 @@ fn run_study(
     for (name, text) in &small {
         set.write(name, text.as_bytes())?;
     }
+    let fatigue_line = match &fatigue {
+        Some(input) => Some(crate::fatigue_output::write(&set, &study, input)?),
+        None => None,
+    };
     if !sens.is_empty() {
         let items: Vec<(usize, &ridespec::study::Sensitivities)> =
             result.cases.iter().map(|c| c.number).zip(&sens).collect();
@@ -311,6 +316,7 @@ fn run_study(
         .chain(["stats.csv"])
         .chain(battery.as_ref().map(|_| "battery_test.csv"))
         .chain((!sens.is_empty()).then_some("sensitivity.csv"))
+        .chain(fatigue.as_ref().map(|_| crate::fatigue_output::FILE))
         .map(str::to_string)
         .collect();
     names.push("summary.json".into());
@@ -357,6 +363,9 @@ fn run_study(
             out,
             t0,
         ));
+        if let Some(line) = &fatigue_line {
+            emit(line);
+        }
     }
     if std::env::var_os("RIDESPEC_TIMINGS").is_some() {
         eprintln!(
