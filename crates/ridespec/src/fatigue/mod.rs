@@ -68,7 +68,7 @@
 //!
 //! # Rainflow
 //!
-//! [`rainflow`] counts a history by ASTM E1049-85 §5.4.4 (the three-point method with half
+//! [`rainflow()`] counts a history by ASTM E1049-85 §5.4.4 (the three-point method with half
 //! cycles); [`rainflow::miner_damage`] sums `count·S^k/C` over its cycles.
 //!
 //! # Over a study
