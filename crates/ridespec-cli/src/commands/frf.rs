@@ -13,7 +13,8 @@ pub(crate) const AFTER_HELP: &str = "\
 Examples:
   ridespec frf
   ridespec frf --battery 0.3,0.2 --freqs 0.5,1,1.5,2,5,10,11
-  ridespec frf --points 200 --out frf.csv";
+  ridespec frf --points 200 --out frf.csv
+  ridespec frf --vehicle quarter-car --freqs 1,1.2,10";
 
 /// The flags of `ridespec frf`.
 #[derive(clap::Args)]
@@ -38,8 +39,15 @@ pub(crate) struct FrfArgs {
 pub(crate) fn run(a: &FrfArgs) -> Result<(), UserError> {
     let args = &a.vehicle;
     let (freqs, points, out) = (a.freqs.clone(), a.points, a.out.clone());
-    let (car, model) = vehicle_of(args)?;
-    let rows = outputs::body_displacements();
+    let (title, model, rows) = match super::models::other_vehicle(args)? {
+        Some(other) => (other.label, other.model, other.family.frf_rows()?),
+        None => {
+            let (car, model) = vehicle_of(args)?;
+            let what = describe(&car, args.formulation);
+            let title = format!("`{}` ({what})", args.vehicle);
+            (title, model, outputs::body_displacements())
+        }
+    };
     if let Some(n) = points {
         let grid = ridespec::frf::FrequencyGrid::new(0.01, 200.0, n, ridespec::frf::Spacing::Log)
             .map_err(|e| UserError(format!("--points: {e}")))?;
@@ -120,9 +128,7 @@ pub(crate) fn run(a: &FrfArgs) -> Result<(), UserError> {
         return Ok(());
     }
     emit(&format!(
-        "FRF magnitudes of `{}` ({}): heave in m per m of road, roll and pitch in degrees per m\n\n{}",
-        args.vehicle,
-        describe(&car, args.formulation),
+        "FRF magnitudes of {title}: displacements in m per m of road, rotations in degrees per m\n\n{}",
         t.render()
     ));
     Ok(())

@@ -162,6 +162,7 @@ struct Gathered {
 /// `ridespec map`.
 pub(crate) fn run(a: &MapArgs) -> Result<(), UserError> {
     let t0 = Instant::now();
+    super::models::refuse_in_study(&a.study, "map")?;
     let (study, source, _profile) = config::load_study(&a.study)?;
     let file = config::map_description(&a.study)?;
     let (mut desc, study_road, doc_parts) = match &file {

@@ -4,14 +4,15 @@ use super::{describe, emit, vehicle_of};
 use crate::args::{Quiet, VehicleArgs};
 use crate::error::UserError;
 use crate::table::Table;
-use ridespec::model::full_car::DOF_NAMES;
 
 /// The examples of `ridespec modes --help`.
 pub(crate) const AFTER_HELP: &str = "\
 Examples:
   ridespec modes
   ridespec modes --battery 0.3,-0.2 --charpoly
-  ridespec modes --vehicle my_car.toml --formulation paper-as-printed";
+  ridespec modes --vehicle my_car.toml --formulation paper-as-printed
+  ridespec modes --vehicle half-car
+  ridespec modes --vehicle examples/models/full_car.toml";
 
 /// The flags of `ridespec modes`.
 #[derive(clap::Args)]
@@ -31,7 +32,15 @@ pub(crate) struct ModesArgs {
 /// `ridespec modes`.
 pub(crate) fn run(a: &ModesArgs) -> Result<(), UserError> {
     let args = &a.vehicle;
-    let (car, model) = vehicle_of(args)?;
+    let (title, model) = match super::models::other_vehicle(args)? {
+        Some(other) => (other.label, other.model),
+        None => {
+            let (car, model) = vehicle_of(args)?;
+            let what = describe(&car, args.formulation);
+            (format!("`{}` ({what})", args.vehicle), model)
+        }
+    };
+    let dof_names: Vec<&str> = model.dofs.iter().map(|d| d.name.as_str()).collect();
     let modal = ridespec::modal::modal_analysis(&model)?;
     let mut t = Table::new(
         &[
@@ -52,22 +61,18 @@ pub(crate) fn run(a: &ModesArgs) -> Result<(), UserError> {
             format!("{:.3}", m.omega_rad_s),
             format!("{:.4}", m.damped_freq_hz),
             format!("{:.4}", m.damping_ratio),
-            DOF_NAMES[m.dominant_dof].to_string(),
+            dof_names[m.dominant_dof].to_string(),
             format!("{:.0} %", 100.0 * m.dominant_share),
         ]);
     }
-    let mut s = format!(
-        "Modes of `{}` ({})\n\n",
-        args.vehicle,
-        describe(&car, args.formulation)
-    );
+    let mut s = format!("Modes of {title}\n\n");
     s.push_str(&t.render());
     if a.shapes {
         s.push_str("\nMode shapes (largest component = 1; magnitude and phase in degrees)\n\n");
         let mut header = vec!["mode".to_string()];
-        header.extend(DOF_NAMES.iter().map(|d| d.to_string()));
+        header.extend(dof_names.iter().map(|d| d.to_string()));
         let hdr: Vec<&str> = header.iter().map(|h| h.as_str()).collect();
-        let mut t = Table::new(&hdr, &[false; 8]);
+        let mut t = Table::new(&hdr, &vec![false; hdr.len()]);
         for (k, m) in modal.modes.iter().enumerate() {
             let mut row = vec![format!("{}", k + 1)];
             row.extend(

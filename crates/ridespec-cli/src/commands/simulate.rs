@@ -18,9 +18,7 @@ use crate::table::Table;
 use ridespec::model::full_car::outputs;
 use ridespec::road::synth::{self, SynthesisOptions};
 use ridespec::road::{Coherence, IsoClass, Profile, RoadSpectrum, TrackPsd, DEFAULT_BAND_CPM};
-use ridespec::sim::{
-    Drive, QuasiStationary, RoadSampler, RunningRms, SpeedProfile, Stop, TimeStats,
-};
+use ridespec::sim::{Drive, RoadSampler, RunningRms, SpeedProfile, Stop, TimeStats};
 use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::time::Instant;
@@ -34,6 +32,7 @@ Examples:
   ridespec simulate --class A --speed-profile ramp.csv --duration-s 80 --window-s 10 --out sim
   ridespec simulate --class C --speed-mps 30 --duration-s 3600 --every 100 --out long
   ridespec simulate --class B --speed-mps 20 --duration-s 60 --figures svg --out sim
+  ridespec simulate --vehicle half-car --class B --speed-mps 20 --duration-s 60 --out sim
 
 The speed profile is a CSV with the header `time_s,speed_mps` or `distance_m,speed_mps`
 (linear between rows, end speeds held). The front axle starts at the profile's first sample,
@@ -176,7 +175,9 @@ enum RoadSource {
 /// `ridespec simulate`.
 pub(crate) fn run(a: &SimulateArgs) -> Result<(), UserError> {
     let t0 = Instant::now();
-    let (car, model) = super::vehicle_of(&a.vehicle)?;
+    let points = [outputs::default_seat()];
+    let vehicle = super::models::SimVehicle::new(&a.vehicle, &points)?;
+    let model = &vehicle.model;
 
     // Speed.
     let speed = match (a.speed_mps, &a.speed_profile) {
@@ -254,9 +255,13 @@ pub(crate) fn run(a: &SimulateArgs) -> Result<(), UserError> {
             let dx = positive("--dx-m", a.dx_m)?;
             let road = RoadSpectrum::new(
                 TrackPsd::iso8608(class, Default::default()),
-                Coherence::Isotropic {
-                    track_spacing_m: car.track_width_m(),
-                    waviness: 2.0,
+                match vehicle.track_width_m {
+                    Some(b) => Coherence::Isotropic {
+                        track_spacing_m: b,
+                        waviness: 2.0,
+                    },
+                    // Every input runs in one track: the other track does not enter.
+                    None => Coherence::Identical,
                 },
                 DEFAULT_BAND_CPM,
             )
@@ -281,7 +286,7 @@ pub(crate) fn run(a: &SimulateArgs) -> Result<(), UserError> {
     let (v_lo, v_hi) = speed.speed_range();
     let h = match a.step_s {
         Some(h) => positive("--step-s", h)?,
-        None => ridespec::sim::default_step(&model, profile.dx_m, v_hi)?,
+        None => ridespec::sim::default_step(model, profile.dx_m, v_hi)?,
     };
     let steps = (duration / h).ceil();
     if steps > 1e11 {
@@ -291,11 +296,9 @@ pub(crate) fn run(a: &SimulateArgs) -> Result<(), UserError> {
         ));
     }
 
-    let static_q = ridespec::statics::static_equilibrium(&model)?;
-    let points = [outputs::default_seat()];
-    let rows = outputs::catalogue(&car, &static_q, &points);
-    let sampler = RoadSampler::new(&model, &profile, periodic)?;
-    let mut drive = Drive::new(&model, &rows, sampler, &speed, h, stop).map_err(|e| match e {
+    let rows = &vehicle.rows;
+    let sampler = RoadSampler::new(model, &profile, periodic)?;
+    let mut drive = Drive::new(model, rows, sampler, &speed, h, stop).map_err(|e| match e {
         ridespec::Error::InvalidParameter { key, reason } if key == "speed_profile" => {
             speed_name(ridespec::Error::InvalidParameter { key, reason })
         }
@@ -304,22 +307,16 @@ pub(crate) fn run(a: &SimulateArgs) -> Result<(), UserError> {
 
     // Spectral estimates: at the constant speed, or tabulated over the profile's speeds.
     let spectral: Option<Vec<f64>> = match (&speed, &road_spectrum) {
-        (SpeedProfile::Constant(v), Some(road)) if *v >= QS_MIN_SPEED => Some(
-            ridespec::sim::spectral_rms(&car, a.vehicle.formulation, road, &points, &[*v])?
-                .swap_remove(0),
-        ),
+        (SpeedProfile::Constant(v), Some(road)) if *v >= QS_MIN_SPEED => {
+            Some(vehicle.spectral_rms(road, &[*v])?.swap_remove(0))
+        }
         _ => None,
     };
     let qs = match (&speed, &road_spectrum) {
         (SpeedProfile::Constant(_), _) | (_, None) => None,
-        (_, Some(road)) if v_hi >= QS_MIN_SPEED => Some(QuasiStationary::new(
-            &car,
-            a.vehicle.formulation,
-            road,
-            &points,
-            (v_lo.max(QS_MIN_SPEED), v_hi),
-            QS_SPEEDS,
-        )?),
+        (_, Some(road)) if v_hi >= QS_MIN_SPEED => {
+            Some(vehicle.quasi_stationary(road, (v_lo.max(QS_MIN_SPEED), v_hi), QS_SPEEDS)?)
+        }
         _ => None,
     };
 
@@ -353,7 +350,7 @@ pub(crate) fn run(a: &SimulateArgs) -> Result<(), UserError> {
     let dir = OutputSet::create(&a.out.out)?;
     let mut time_csv = dir.file("time.csv")?;
     let mut header = String::from("time_s,distance_m,speed_mps");
-    for r in &rows {
+    for r in rows {
         header.push(',');
         header.push_str(&r.name);
     }
@@ -367,7 +364,7 @@ pub(crate) fn run(a: &SimulateArgs) -> Result<(), UserError> {
     } else {
         let mut s = dir.file("running_rms.csv")?;
         let mut head = String::from("time_s,distance_m,speed_mps");
-        for r in &rows {
+        for r in rows {
             let (base, suffix) = split_unit(&r.name, r.unit);
             head.push_str(&format!(
                 ",{base}_running_rms{suffix},{base}_qs_rms{suffix}"
@@ -571,7 +568,8 @@ pub(crate) fn run(a: &SimulateArgs) -> Result<(), UserError> {
         "ridespec_version": env!("CARGO_PKG_VERSION"),
         "command": std::env::args().skip(1).collect::<Vec<_>>(),
         "vehicle": a.vehicle.vehicle,
-        "battery": {"e_m": car.battery.e_m, "f_m": car.battery.f_m, "mass_kg": car.battery.mass_kg},
+        "model": vehicle.kind(),
+        "battery": vehicle.battery_json(),
         "formulation": a.vehicle.formulation.name(),
         "road": road_json,
         "speed": speed_json,
@@ -607,7 +605,7 @@ pub(crate) fn run(a: &SimulateArgs) -> Result<(), UserError> {
 
     if !a.quiet.quiet {
         super::emit(&summary(
-            &rows,
+            rows,
             &st,
             spectral.as_deref(),
             &speed,
@@ -702,8 +700,10 @@ fn summary(
     left[0] = true;
     left[1] = true;
     let mut t = Table::new(&head, &left);
+    // A model without the full car's names (a quarter car, a general model) shows them all.
+    let any_shown = rows.iter().any(|r| shown.contains(&r.name.as_str()));
     for (i, r) in rows.iter().enumerate() {
-        if !shown.contains(&r.name.as_str()) {
+        if any_shown && !shown.contains(&r.name.as_str()) {
             continue;
         }
         let q = &st[i];

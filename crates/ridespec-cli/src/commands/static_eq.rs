@@ -10,7 +10,8 @@ use ridespec::conventions::Corner;
 pub(crate) const AFTER_HELP: &str = "\
 Examples:
   ridespec static
-  ridespec static --battery -0.3,0.2";
+  ridespec static --battery -0.3,0.2
+  ridespec static --vehicle half-car --battery 0.5,0";
 
 /// The flags of `ridespec static`.
 #[derive(clap::Args)]
@@ -24,6 +25,25 @@ pub(crate) struct StaticArgs {
 /// `ridespec static`.
 pub(crate) fn run(a: &StaticArgs) -> Result<(), UserError> {
     let args = &a.vehicle;
+    if let Some(other) = super::models::other_vehicle(args)? {
+        let q = ridespec::statics::static_equilibrium(&other.model)?;
+        let mut t = Table::new(&["DoF", "value", "unit"], &[true, false, true]);
+        for (d, v) in other.model.dofs.iter().zip(&q) {
+            let (value, unit) = match d.kind {
+                ridespec::model::DofKind::Translation => (format!("{:.3}", v * 1e3), "mm"),
+                ridespec::model::DofKind::Rotation => (format!("{:.4}", v.to_degrees()), "deg"),
+            };
+            t.row(vec![d.name.clone(), value, unit.into()]);
+        }
+        if !a.quiet.quiet {
+            emit(&format!(
+                "Static equilibrium of {} (from the unloaded springs)\n\n{}",
+                other.label,
+                t.render()
+            ));
+        }
+        return Ok(());
+    }
     let (car, model) = vehicle_of(args)?;
     let q = ridespec::statics::static_equilibrium(&model)?;
     let mut t = Table::new(&["quantity", "value", "unit"], &[true, false, true]);

@@ -131,6 +131,7 @@ fn run_study(
     rank_draws: usize,
 ) -> Result<(), UserError> {
     let t0 = Instant::now();
+    super::models::refuse_in_study(arg, "study")?;
     let (mut study, source, profile) = config::load_study(arg)?;
     if let Some(f) = formulation {
         study.formulation = f;

@@ -33,14 +33,24 @@
 //! - `road`: [`RoadDescription`], a formula or a measured profile, resolved into a
 //!   [`RoadSpectrum`](crate::road::RoadSpectrum);
 //! - `study`: [`StudyDescription`], resolved into a [`Study`](crate::study::Study);
+//! - a vehicle file's `model = "quarter-car" | "half-car" | "general"`: [`FamilyDescription`]
+//!   ([`QuarterCarDescription`], [`HalfCarDescription`], [`GeneralDescription`]), resolved into
+//!   a [`Family`](crate::model::Family) (`docs/models.md`);
 //! - `map`: [`MapDescription`], the grid of battery positions, footprint and aggregation of a
 //!   design-space map (`ridespec map`), which a study ignores.
 
+mod general;
 mod map;
 mod road;
 mod study;
 mod vehicle;
 
+pub use general::{
+    is_family, resolve_family, BodyDescription, BodyDofName, DamperDescription, FamilyDescription,
+    GeneralDescription, HalfCarDescription, MeasureName, NamedPointDescription, OutputDescription,
+    PayloadDescription, PointDescription, PointMassDescription, QuarterCarDescription,
+    SpringDescription, WheelDescription, MODEL_NAMES,
+};
 pub use map::{
     MapAggregation, MapDescription, MapRoadDescription, SpeedSource, SpeedTable, DRIVE_CYCLE_KEY,
     HISTOGRAM_KEY,

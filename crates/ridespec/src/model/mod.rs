@@ -1,7 +1,7 @@
 //! Vehicle descriptions and the general linear model they build.
 //!
-//! Every vehicle builder (the 7-DoF [`FullCar`], the 2-DoF [`QuarterCar`]) produces one
-//! [`LinearModel`]:
+//! Every vehicle builder (the 7-DoF [`FullCar`], the 2-DoF [`QuarterCar`], the 4-DoF
+//! [`HalfCar`], the [`GeneralModel`] assembled from named parts) produces one [`LinearModel`]:
 //!
 //! ```text
 //! M q̈ + C q̇ + K q = F_k u + F_c u̇ + W
@@ -11,11 +11,17 @@
 //! position), and the gravity load `W`. Every engine downstream (statics, modal analysis, FRF,
 //! spectra, time simulation) takes a `LinearModel` and nothing else.
 
+pub mod family;
 pub mod full_car;
+pub mod general;
+pub mod half_car;
 pub mod quantity;
 pub mod quarter_car;
 
+pub use family::Family;
 pub use full_car::{Battery, Formulation, FullCar};
+pub use general::GeneralModel;
+pub use half_car::HalfCar;
 pub use quantity::{BodyDof, QuantityKind, Unit};
 pub use quarter_car::QuarterCar;
 

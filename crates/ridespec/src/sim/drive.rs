@@ -189,14 +189,26 @@ pub fn spectral_rms(
     let model = car.linear_model(formulation)?;
     let static_q = crate::statics::static_equilibrium(&model)?;
     let quantities = crate::model::full_car::outputs::catalogue(car, &static_q, points);
+    spectral_rms_of(&model, formulation, road, &quantities, speeds_mps)
+}
+
+/// [`spectral_rms`] of any model and quantities (a quarter car, a half car, a general model):
+/// `result[speed][quantity]` on the default study grid.
+pub fn spectral_rms_of(
+    model: &crate::model::LinearModel,
+    formulation: crate::model::Formulation,
+    road: &crate::road::RoadSpectrum,
+    quantities: &[crate::model::OutputRow],
+    speeds_mps: &[f64],
+) -> Result<Vec<Vec<f64>>> {
     let grid = crate::frf::GridSpec::default().build()?;
     let sweep = ResponseSweep::new(
-        &model,
+        model,
         formulation,
         road,
         &grid,
         speeds_mps,
-        &quantities,
+        quantities,
         None,
     )?;
     Ok(sweep.rms())
@@ -222,6 +234,21 @@ impl QuasiStationary {
         (lo, hi): (f64, f64),
         n: usize,
     ) -> Result<Self> {
+        let model = car.linear_model(formulation)?;
+        let static_q = crate::statics::static_equilibrium(&model)?;
+        let quantities = crate::model::full_car::outputs::catalogue(car, &static_q, points);
+        Self::of(&model, formulation, road, &quantities, (lo, hi), n)
+    }
+
+    /// [`QuasiStationary::new`] of any model and quantities.
+    pub fn of(
+        model: &crate::model::LinearModel,
+        formulation: crate::model::Formulation,
+        road: &crate::road::RoadSpectrum,
+        quantities: &[crate::model::OutputRow],
+        (lo, hi): (f64, f64),
+        n: usize,
+    ) -> Result<Self> {
         let lo = error::positive("speed_mps", lo)?;
         let hi = error::positive("speed_mps", hi)?;
         let speeds: Vec<f64> = if hi <= lo || n < 2 {
@@ -231,7 +258,7 @@ impl QuasiStationary {
                 .map(|i| lo + (hi - lo) * i as f64 / (n - 1) as f64)
                 .collect()
         };
-        let rms = spectral_rms(car, formulation, road, points, &speeds)?;
+        let rms = spectral_rms_of(model, formulation, road, quantities, &speeds)?;
         let ms = rms
             .into_iter()
             .map(|row| row.into_iter().map(|r| r * r).collect())

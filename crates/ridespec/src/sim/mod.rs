@@ -25,7 +25,7 @@ mod state_space;
 mod time_stats;
 
 pub use discretise::{default_step, FohDiscretisation};
-pub use drive::{spectral_rms, Drive, DriveStep, QuasiStationary, Stop};
+pub use drive::{spectral_rms, spectral_rms_of, Drive, DriveStep, QuasiStationary, Stop};
 pub use sampler::RoadSampler;
 pub use simulator::{simulate, static_outputs, Outputs, Simulator};
 pub use speed::{Kinematics, SpeedProfile};

@@ -1,0 +1,268 @@
+//! The quarter car, the half car and the general model on the single-vehicle commands
+//! (`modes`, `frf`, `static`, `simulate`): `--vehicle quarter-car|half-car`, or a vehicle file
+//! whose `model` key (top level, or in its `[vehicle]` table) selects one of them
+//! (docs/models.md). Anything else is the full-car family's, as before.
+
+use crate::args::VehicleArgs;
+use crate::config::{self, Located};
+use crate::error::UserError;
+use ridespec::description::{
+    is_family, resolve_family, FamilyDescription, GeneralDescription, HalfCarDescription,
+    QuarterCarDescription,
+};
+use ridespec::model::full_car::outputs::BodyPoint;
+use ridespec::model::{Family, Formulation, FullCar, LinearModel, OutputRow};
+use ridespec::road::RoadSpectrum;
+use ridespec::sim::QuasiStationary;
+use serde::Deserialize;
+use std::path::Path;
+
+/// A vehicle of one of the families beside the full car, built.
+pub(crate) struct Other {
+    /// The model's family and parameters.
+    pub family: Family,
+    /// Its linear model.
+    pub model: LinearModel,
+    /// "quarter-car model `quarter-car` (2 DoF, 1 road input)", for titles.
+    pub label: String,
+}
+
+/// Where a file's `model` key is: its table's prefix (`vehicle.` or empty) and its value.
+fn model_key(table: &toml::Table) -> Option<(&'static str, String)> {
+    match table.get("vehicle") {
+        Some(toml::Value::Table(v)) => v
+            .get("model")
+            .and_then(|m| m.as_str())
+            .map(|m| ("vehicle.", m.to_string())),
+        _ => table
+            .get("model")
+            .and_then(|m| m.as_str())
+            .map(|m| ("", m.to_string())),
+    }
+}
+
+/// A document with a `[vehicle]` table; its other keys are not read here.
+#[derive(Deserialize)]
+struct WithVehicle<T> {
+    vehicle: T,
+}
+
+fn parse<T: for<'de> Deserialize<'de>>(
+    doc: &Located,
+    text: &str,
+    in_vehicle: bool,
+) -> Result<T, UserError> {
+    if in_vehicle {
+        toml::from_str::<WithVehicle<T>>(text)
+            .map(|w| w.vehicle)
+            .map_err(|e| doc.serde_error(&e))
+    } else {
+        toml::from_str::<T>(text).map_err(|e| doc.serde_error(&e))
+    }
+}
+
+/// The family a vehicle file describes, or `None` when its `model` key does not select one of
+/// `quarter-car`, `half-car`, `general` (a full-car file).
+pub(crate) fn load_family(path: &Path) -> Result<Option<Family>, UserError> {
+    let text = config::read_text(path)?;
+    let doc = Located::new(path, &text);
+    let Ok(table) = toml::from_str::<toml::Table>(&text) else {
+        // A syntax error: the full-car loader reports it where it is.
+        return Ok(None);
+    };
+    let Some((prefix, model)) = model_key(&table) else {
+        return Ok(None);
+    };
+    if !is_family(&model) {
+        return Ok(None);
+    }
+    let inside = !prefix.is_empty();
+    let description = match model.as_str() {
+        "quarter-car" => {
+            FamilyDescription::QuarterCar(parse::<QuarterCarDescription>(&doc, &text, inside)?)
+        }
+        "half-car" => FamilyDescription::HalfCar(parse::<HalfCarDescription>(&doc, &text, inside)?),
+        _ => FamilyDescription::General(parse::<GeneralDescription>(&doc, &text, inside)?),
+    };
+    resolve_family(&description).map(Some).map_err(|e| match e {
+        ridespec::Error::InvalidParameter { key, reason } => {
+            doc.key_error(&format!("{prefix}{key}"), &reason)
+        }
+        other => doc.lib_error(other),
+    })
+}
+
+/// The vehicle of `--vehicle`, `--battery` and `--formulation` when it is a quarter car, a half
+/// car or a general model; `None` for the full-car family.
+pub(crate) fn other_vehicle(args: &VehicleArgs) -> Result<Option<Other>, UserError> {
+    let arg = &args.vehicle;
+    let family = if Path::new(arg).exists() {
+        load_family(Path::new(arg))?
+    } else {
+        Family::preset(arg)
+    };
+    let Some(mut family) = family else {
+        return Ok(None);
+    };
+    let kind = family.kind();
+    if args.formulation != Formulation::Consistent {
+        return Err(UserError(format!(
+            "--formulation {}: the paper's printed equations are those of its full car; the {kind} model has the consistent equations only",
+            args.formulation.name()
+        )));
+    }
+    if let Some((e, f)) = args.battery {
+        match &mut family {
+            Family::HalfCar(h) if f == 0.0 => h.battery_e_m = e,
+            Family::HalfCar(_) => {
+                return Err(UserError(format!(
+                    "--battery {e},{f}: the half car's battery sits on its centre line; give F = 0"
+                )))
+            }
+            _ => {
+                return Err(UserError(format!(
+                    "--battery: the {kind} model has no battery to move (a general model's payloads are in its file)"
+                )))
+            }
+        }
+    }
+    let model = family.linear_model()?;
+    let plural = |n: usize, one: &str| {
+        if n == 1 {
+            format!("1 {one}")
+        } else {
+            format!("{n} {one}s")
+        }
+    };
+    let label = format!(
+        "{kind} model `{arg}` ({} DoF, {})",
+        model.n_dofs(),
+        plural(model.n_inputs(), "road input")
+    );
+    Ok(Some(Other {
+        family,
+        model,
+        label,
+    }))
+}
+
+/// Refuses a study whose vehicle is a quarter car, a half car or a general model: the study
+/// (its cases move the full car's battery) runs the full-car family only.
+pub(crate) fn refuse_in_study(arg: &str, command: &str) -> Result<(), UserError> {
+    let path = Path::new(arg);
+    if !path.is_file() {
+        return Ok(());
+    }
+    let Ok(text) = config::read_text(path) else {
+        return Ok(());
+    };
+    let Ok(table) = toml::from_str::<toml::Table>(&text) else {
+        return Ok(());
+    };
+    match model_key(&table) {
+        Some((prefix, model)) if is_family(&model) => {
+            let doc = Located::new(path, &text);
+            Err(doc.key_error(
+                &format!("{prefix}model"),
+                &format!(
+                    "`ridespec {command}` runs the full-car family only (its cases move the full car's battery); a `{model}` model runs with `ridespec modes`, `frf`, `static` and `simulate --vehicle {arg}`"
+                ),
+            ))
+        }
+        _ => Ok(()),
+    }
+}
+
+/// The vehicle of `ridespec simulate`: the full car with its catalogue, or another family with
+/// its standard quantities.
+pub(crate) struct SimVehicle {
+    /// The linear model.
+    pub model: LinearModel,
+    /// The quantities written, in order.
+    pub rows: Vec<OutputRow>,
+    /// Track distance for the road's coherence; `None` when every input runs in one track.
+    pub track_width_m: Option<f64>,
+    formulation: Formulation,
+    /// The full car and its body points, for its own spectral estimate.
+    car: Option<(FullCar, Vec<BodyPoint>)>,
+    kind: &'static str,
+}
+
+impl SimVehicle {
+    /// The vehicle of `--vehicle`, `--battery`, `--formulation`; the full car's quantities
+    /// include the body points `points`.
+    pub fn new(args: &VehicleArgs, points: &[BodyPoint]) -> Result<SimVehicle, UserError> {
+        if let Some(o) = other_vehicle(args)? {
+            let rows = o.family.quantities()?;
+            return Ok(SimVehicle {
+                track_width_m: o.family.track_width_m(),
+                model: o.model,
+                rows,
+                formulation: args.formulation,
+                car: None,
+                kind: o.family.kind(),
+            });
+        }
+        let (car, model) = super::vehicle_of(args)?;
+        let static_q = ridespec::statics::static_equilibrium(&model)?;
+        let rows = ridespec::model::full_car::outputs::catalogue(&car, &static_q, points);
+        Ok(SimVehicle {
+            track_width_m: Some(car.track_width_m()),
+            model,
+            rows,
+            formulation: args.formulation,
+            car: Some((car, points.to_vec())),
+            kind: "full-car",
+        })
+    }
+
+    /// The spectral RMS of every quantity at `speeds`, `[speed][quantity]`.
+    pub fn spectral_rms(
+        &self,
+        road: &RoadSpectrum,
+        speeds: &[f64],
+    ) -> Result<Vec<Vec<f64>>, ridespec::Error> {
+        match &self.car {
+            Some((car, points)) => {
+                ridespec::sim::spectral_rms(car, self.formulation, road, points, speeds)
+            }
+            None => ridespec::sim::spectral_rms_of(
+                &self.model,
+                self.formulation,
+                road,
+                &self.rows,
+                speeds,
+            ),
+        }
+    }
+
+    /// The quasi-stationary estimate over `range` on `n` speeds.
+    pub fn quasi_stationary(
+        &self,
+        road: &RoadSpectrum,
+        range: (f64, f64),
+        n: usize,
+    ) -> Result<QuasiStationary, ridespec::Error> {
+        match &self.car {
+            Some((car, points)) => {
+                QuasiStationary::new(car, self.formulation, road, points, range, n)
+            }
+            None => QuasiStationary::of(&self.model, self.formulation, road, &self.rows, range, n),
+        }
+    }
+
+    /// The model's family: `full-car`, `quarter-car`, `half-car`, `general`.
+    pub fn kind(&self) -> &'static str {
+        self.kind
+    }
+
+    /// The battery for simulate.json: the full car's, else null.
+    pub fn battery_json(&self) -> serde_json::Value {
+        match &self.car {
+            Some((car, _)) => serde_json::json!({
+                "e_m": car.battery.e_m, "f_m": car.battery.f_m, "mass_kg": car.battery.mass_kg
+            }),
+            None => serde_json::Value::Null,
+        }
+    }
+}
