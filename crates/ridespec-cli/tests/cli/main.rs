@@ -42,6 +42,7 @@ mod flags;
 mod hostile;
 mod init;
 mod map;
+mod models;
 mod paper_cuts;
 mod quick;
 mod road;

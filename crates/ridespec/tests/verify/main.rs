@@ -16,6 +16,7 @@ mod closed_sets;
 mod coherence;
 mod description;
 mod drive;
+mod family;
 mod frf;
 mod modal;
 mod model_props;
