@@ -17,8 +17,10 @@ use std::str::FromStr;
 /// The vehicle of a single-vehicle command.
 #[derive(clap::Args)]
 pub struct VehicleArgs {
-    /// A vehicle preset (`paper-ev`), a vehicle TOML file, or any TOML file with a `[vehicle]`
-    /// table, such as the study file `ridespec init` writes (only its `[vehicle]` is read).
+    /// A vehicle preset (`paper-ev`, `quarter-car`, `half-car`), a vehicle TOML file, or any
+    /// TOML file with a `[vehicle]` table, such as the study file `ridespec init` writes (only
+    /// its `[vehicle]` is read). A file with `model = "quarter-car" | "half-car" | "general"`
+    /// describes one of those models (docs/models.md).
     #[arg(long, default_value = "paper-ev")]
     pub vehicle: String,
     /// Battery position E,F in m (forward, left of the body CG).
