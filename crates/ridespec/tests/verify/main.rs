@@ -17,6 +17,7 @@ mod coherence;
 mod description;
 mod drive;
 mod fatigue;
+mod family;
 mod frf;
 mod modal;
 mod model_props;
