@@ -17,8 +17,11 @@ use std::str::FromStr;
 /// The vehicle of a single-vehicle command.
 #[derive(clap::Args)]
 pub struct VehicleArgs {
-    /// A vehicle preset (`paper-ev`), a vehicle TOML file, or any TOML file with a `[vehicle]`
-    /// table, such as the study file `ridespec init` writes (only its `[vehicle]` is read).
+    /// A vehicle preset (`paper-ev`, or `paper-ev-mounted` with the battery on elastic
+    /// mounts), a vehicle TOML file, or any TOML file with a `[vehicle]` table, such as the study
+    /// file `ridespec init` writes (only its `[vehicle]` is read). The file's `model` key picks
+    /// the model: `full-car`, `full-car-mounted-battery`, `full-car-seat` or
+    /// `full-car-mounted-battery-seat` (docs/conventions.md#family).
     #[arg(long, default_value = "paper-ev")]
     pub vehicle: String,
     /// Battery position E,F in m (forward, left of the body CG).

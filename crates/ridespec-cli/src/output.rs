@@ -8,8 +8,7 @@
 
 use crate::config::StudySource;
 use crate::error::UserError;
-use ridespec::model::full_car::DOF_NAMES;
-use ridespec::model::Unit;
+use ridespec::model::{FullCar, Unit};
 use ridespec::study::{CaseResult, SpeedPsds, Study, StudyResult};
 use std::fmt::Write as _;
 
@@ -71,11 +70,19 @@ pub fn psd_column(name: &str, unit: Unit) -> String {
     }
 }
 
-/// `static.csv`.
-pub fn static_csv(result: &StudyResult) -> String {
-    let mut s = String::from(
-        "case,e_m,f_m,heave_m,roll_rad,pitch_rad,z1_m,z2_m,z3_m,z4_m,tyre_load_fr_n,tyre_load_fl_n,tyre_load_rr_n,tyre_load_rl_n\n",
-    );
+/// `static.csv`: per case the static DoFs (a mounted pack's and a seat's after the 7 of the
+/// full car, [`FullCar::dof_names`]) and the static tyre loads.
+pub fn static_csv(result: &StudyResult, car: &FullCar) -> String {
+    let mut s = String::from("case,e_m,f_m,heave_m,roll_rad,pitch_rad,z1_m,z2_m,z3_m,z4_m");
+    for name in car.dof_names().iter().skip(7) {
+        let unit = if name.ends_with("roll") || name.ends_with("pitch") {
+            "rad"
+        } else {
+            "m"
+        };
+        let _ = write!(s, ",{name}_{unit}");
+    }
+    s.push_str(",tyre_load_fr_n,tyre_load_fl_n,tyre_load_rr_n,tyre_load_rl_n\n");
     for c in &result.cases {
         let mut xs = vec![c.case.e_m, c.case.f_m];
         xs.extend(&c.static_q);
@@ -86,7 +93,8 @@ pub fn static_csv(result: &StudyResult) -> String {
 }
 
 /// `modes.csv`.
-pub fn modes_csv(result: &StudyResult) -> String {
+pub fn modes_csv(result: &StudyResult, car: &FullCar) -> String {
+    let dof_names = car.dof_names();
     let mut s = String::from(
         "case,mode,freq_hz,omega_rad_s,damped_freq_hz,damping_ratio,dominant_dof,dominant_energy_share,eigenvalue_re_per_s,eigenvalue_im_per_s\n",
     );
@@ -97,7 +105,7 @@ pub fn modes_csv(result: &StudyResult) -> String {
                 num(&mut s, x);
                 s.push(',');
             }
-            s.push_str(DOF_NAMES.get(m.dominant_dof).copied().unwrap_or("?"));
+            s.push_str(dof_names.get(m.dominant_dof).copied().unwrap_or("?"));
             for x in [m.dominant_share, m.eigenvalue.re, m.eigenvalue.im] {
                 s.push(',');
                 num(&mut s, x);
@@ -109,13 +117,16 @@ pub fn modes_csv(result: &StudyResult) -> String {
 }
 
 /// `mode_shapes.csv`: the normalised complex mode shapes.
-pub fn mode_shapes_csv(result: &StudyResult) -> String {
+pub fn mode_shapes_csv(result: &StudyResult, car: &FullCar) -> String {
+    let dof_names = car.dof_names();
     let mut s = String::from("case,mode,dof,unit,re,im,magnitude,phase_deg\n");
     for c in &result.cases {
         for (k, m) in c.modal.modes.iter().enumerate() {
             for (i, v) in m.shape.iter().enumerate() {
-                let unit = if i == 1 || i == 2 { "rad" } else { "m" };
-                let _ = write!(s, "{},{},{},{unit}", c.number, k + 1, DOF_NAMES[i]);
+                let name = dof_names.get(i).copied().unwrap_or("?");
+                let rotation = matches!(name, "roll" | "pitch" | "pack_roll" | "pack_pitch");
+                let unit = if rotation { "rad" } else { "m" };
+                let _ = write!(s, "{},{},{},{unit}", c.number, k + 1, name);
                 for x in [v.re, v.im, v.norm(), v.arg().to_degrees()] {
                     s.push(',');
                     num(&mut s, x);

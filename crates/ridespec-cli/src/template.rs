@@ -62,7 +62,11 @@ pub fn study_toml(study: &Study) -> String {
     w("");
     w("[vehicle]");
     w("# Start from a preset and override any key below, or delete `preset` and give them all.");
-    w("# preset = \"paper-ev\"");
+    w("# preset = \"paper-ev\"          # or \"paper-ev-mounted\" (battery on elastic mounts)");
+    w("# The model (docs/conventions.md#family): \"full-car\" (7 DoF, rigid battery),");
+    w("# \"full-car-mounted-battery\" (10 DoF), \"full-car-seat\" (8 DoF),");
+    w("# \"full-car-mounted-battery-seat\" (11 DoF).");
+    w("# model = \"full-car\"");
     w(&format!(
         "body_mass_kg = {}            # Mc, body without battery",
         fmt(v.body_mass_kg)
@@ -110,6 +114,34 @@ pub fn study_toml(study: &Study) -> String {
     w("[vehicle.battery]");
     w("# A point mass rigidly attached in the body's x-y plane; each case below sets its (e, f).");
     w(&format!("mass_kg = {}", fmt(v.battery.mass_kg)));
+    w("# With model = \"full-car-mounted-battery\": the pack's inertias about its CG, its");
+    w("# footprint and at least 3 mounts in the pack frame (docs/conventions.md#mounted-battery).");
+    w("# roll_inertia_kg_m2 = 43");
+    w("# pitch_inertia_kg_m2 = 82");
+    w("# length_m = 1.8");
+    w("# width_m = 1.3");
+    w("# [[vehicle.battery.mounts]]");
+    w("# name = \"fr\"");
+    w("# x_m = 0.7");
+    w("# y_m = -0.5");
+    w("# stiffness_n_per_m = 7.6e5");
+    w("# damping_n_s_per_m = 1500");
+    w("");
+    w("# Payloads: point masses carried by the body, one table each (docs/conventions.md#payloads).");
+    w("# [[vehicle.payload]]");
+    w("# name = \"driver\"");
+    w("# mass_kg = 75");
+    w("# x_m = 0.4");
+    w("# y_m = 0.35");
+    w("");
+    w("# With model = \"full-car-seat\": the seat mass on its cushion (docs/conventions.md#seat);");
+    w("# its acceleration then gives the Wk seat comfort.");
+    w("# [vehicle.seat]");
+    w("# mass_kg = 60");
+    w("# stiffness_n_per_m = 48000");
+    w("# damping_n_s_per_m = 1200");
+    w("# x_m = 0.1");
+    w("# y_m = 0.37");
     w("");
     w("# Battery positions: e forward, f left of the body CG (paper Table 1). Case names must");
     w("# differ from each other (so must point names and index-set names).");

@@ -39,7 +39,10 @@ pub(crate) fn run(a: &FrfArgs) -> Result<(), UserError> {
     let args = &a.vehicle;
     let (freqs, points, out) = (a.freqs.clone(), a.points, a.out.clone());
     let (car, model) = vehicle_of(args)?;
-    let rows = outputs::body_displacements();
+    let rows: Vec<_> = outputs::body_displacements()
+        .into_iter()
+        .map(|r| r.padded(model.n_dofs()))
+        .collect();
     if let Some(n) = points {
         let grid = ridespec::frf::FrequencyGrid::new(0.01, 200.0, n, ridespec::frf::Spacing::Log)
             .map_err(|e| UserError(format!("--points: {e}")))?;

@@ -41,13 +41,27 @@ pub(crate) fn vehicle_of(args: &VehicleArgs) -> Result<(FullCar, LinearModel), U
     Ok((car, model))
 }
 
-/// "battery 300 kg at e = 0 m, f = 0 m; consistent formulation", for the table titles.
+/// "battery 300 kg at e = 0 m, f = 0 m; consistent formulation", for the table titles; a model
+/// other than `full-car` and any payloads are named first.
 fn describe(car: &FullCar, f: Formulation) -> String {
-    format!(
+    let mut s = String::new();
+    let model = car.model_name();
+    if model != ridespec::model::ModelName::FullCar {
+        s.push_str(&format!("model {model} ({} DoF); ", car.n_dofs()));
+    }
+    if !car.payloads.is_empty() {
+        let total: f64 = car.payloads.iter().map(|p| p.mass_kg).sum();
+        s.push_str(&format!(
+            "{} payload(s), {total:.0} kg; ",
+            car.payloads.len()
+        ));
+    }
+    s.push_str(&format!(
         "battery {:.0} kg at e = {} m, f = {} m; {} formulation",
         car.battery.mass_kg,
         car.battery.e_m,
         car.battery.f_m,
         f.name()
-    )
+    ));
+    s
 }

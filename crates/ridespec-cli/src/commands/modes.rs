@@ -4,7 +4,6 @@ use super::{describe, emit, vehicle_of};
 use crate::args::{Quiet, VehicleArgs};
 use crate::error::UserError;
 use crate::table::Table;
-use ridespec::model::full_car::DOF_NAMES;
 
 /// The examples of `ridespec modes --help`.
 pub(crate) const AFTER_HELP: &str = "\
@@ -52,7 +51,10 @@ pub(crate) fn run(a: &ModesArgs) -> Result<(), UserError> {
             format!("{:.3}", m.omega_rad_s),
             format!("{:.4}", m.damped_freq_hz),
             format!("{:.4}", m.damping_ratio),
-            DOF_NAMES[m.dominant_dof].to_string(),
+            model
+                .dofs
+                .get(m.dominant_dof)
+                .map_or("?".to_string(), |d| d.name.clone()),
             format!("{:.0} %", 100.0 * m.dominant_share),
         ]);
     }
@@ -65,9 +67,9 @@ pub(crate) fn run(a: &ModesArgs) -> Result<(), UserError> {
     if a.shapes {
         s.push_str("\nMode shapes (largest component = 1; magnitude and phase in degrees)\n\n");
         let mut header = vec!["mode".to_string()];
-        header.extend(DOF_NAMES.iter().map(|d| d.to_string()));
+        header.extend(model.dofs.iter().map(|d| d.name.clone()));
         let hdr: Vec<&str> = header.iter().map(|h| h.as_str()).collect();
-        let mut t = Table::new(&hdr, &[false; 8]);
+        let mut t = Table::new(&hdr, &vec![false; hdr.len()]);
         for (k, m) in modal.modes.iter().enumerate() {
             let mut row = vec![format!("{}", k + 1)];
             row.extend(

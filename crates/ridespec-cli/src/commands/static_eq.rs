@@ -50,6 +50,27 @@ pub(crate) fn run(a: &StaticArgs) -> Result<(), UserError> {
             "mm".into(),
         ]);
     }
+    if let Some(p) = car.pack_index() {
+        t.row(vec![
+            "pack heave".into(),
+            format!("{:.3}", q[p] * 1e3),
+            "mm".into(),
+        ]);
+        for (k, name) in [(1, "pack roll"), (2, "pack pitch")] {
+            t.row(vec![
+                name.into(),
+                format!("{:.4}", q[p + k].to_degrees()),
+                "deg".into(),
+            ]);
+        }
+    }
+    if let Some(s) = car.seat_index() {
+        t.row(vec![
+            "seat mass".into(),
+            format!("{:.3}", q[s] * 1e3),
+            "mm".into(),
+        ]);
+    }
     for c in Corner::ALL {
         let i = c.index();
         t.row(vec![
@@ -57,6 +78,18 @@ pub(crate) fn run(a: &StaticArgs) -> Result<(), UserError> {
             format!("{:.1}", -car.tyre_stiffness_n_per_m[i] * q[3 + i]),
             "N".into(),
         ]);
+    }
+    if let Some(pack) = &car.battery_mounts {
+        // The static force in each mount, tension positive: negative while it carries the pack.
+        for m in &pack.mounts {
+            let row = car.mount_deflection_row(m);
+            let s: f64 = row.iter().zip(&q).map(|(a, b)| a * b).sum();
+            t.row(vec![
+                format!("mount force {}", m.name),
+                format!("{:.1}", m.stiffness_n_per_m * s),
+                "N".into(),
+            ]);
+        }
     }
     if a.quiet.quiet {
         return Ok(());

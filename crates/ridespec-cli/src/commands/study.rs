@@ -282,9 +282,12 @@ fn run_study(
     bar.finish_and_clear();
 
     let small = [
-        ("static.csv", output::static_csv(&result)),
-        ("modes.csv", output::modes_csv(&result)),
-        ("mode_shapes.csv", output::mode_shapes_csv(&result)),
+        ("static.csv", output::static_csv(&result, &study.vehicle)),
+        ("modes.csv", output::modes_csv(&result, &study.vehicle)),
+        (
+            "mode_shapes.csv",
+            output::mode_shapes_csv(&result, &study.vehicle),
+        ),
         ("charpoly.csv", output::charpoly_csv(&result)),
         ("rms.csv", output::rms_csv(&result)),
         ("index.csv", output::index_csv(&result)),

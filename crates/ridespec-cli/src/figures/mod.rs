@@ -180,7 +180,10 @@ fn psd_map(study: &Study, result: &StudyResult) -> Option<PsdMap> {
     .build()
     .ok()?;
     // Heave, roll and pitch.
-    let quantities = ridespec::model::full_car::outputs::body_displacements();
+    let quantities: Vec<_> = ridespec::model::full_car::outputs::body_displacements()
+        .into_iter()
+        .map(|r| r.padded(model.n_dofs()))
+        .collect();
     let sweep = ridespec::spectral::ResponseSweep::new(
         &model,
         study.formulation,

@@ -47,7 +47,7 @@ pub use map::{
 };
 pub use road::{CoherenceDescription, MeasuredProfile, ProfileSource, RoadDescription};
 pub use study::{IndexDescription, IntegrationDescription, SpeedsDescription, StudyDescription};
-pub use vehicle::{BatteryDescription, VehicleDescription};
+pub use vehicle::{BatteryDescription, SeatDescription, VehicleDescription};
 
 use crate::error::Error;
 

@@ -10,7 +10,7 @@ use crate::model::full_car::outputs::{self, BodyPoint};
 use crate::model::{Formulation, FullCar};
 use crate::road::welch::RoadPsd;
 use crate::study::{
-    battery_comfort_index, paper_cases, paper_index, Aggregation, Case, IndexSet, Study,
+    battery_comfort_index_for, paper_cases, paper_index, Aggregation, Case, IndexSet, Study,
     DEFAULT_REPORT_SPEEDS_MPS,
 };
 
@@ -178,6 +178,7 @@ impl StudyDescription {
             }
         };
         let index = self.index.as_ref();
+        let default_sets = vec![paper_index(), battery_comfort_index_for(&vehicle)];
         let study = Study {
             name: self
                 .name
@@ -206,9 +207,7 @@ impl StudyDescription {
                 .points
                 .clone()
                 .unwrap_or_else(|| vec![outputs::default_seat()]),
-            index_sets: index
-                .and_then(|i| i.sets.clone())
-                .unwrap_or_else(|| vec![paper_index(), battery_comfort_index()]),
+            index_sets: index.and_then(|i| i.sets.clone()).unwrap_or(default_sets),
             allow_outside_footprint: self.allow_outside_footprint.unwrap_or(false),
         };
         study.validate()?;

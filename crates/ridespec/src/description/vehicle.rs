@@ -2,7 +2,7 @@
 
 use super::reason_of;
 use crate::error::{Error, Result};
-use crate::model::{Battery, Formulation, FullCar};
+use crate::model::{Battery, BatteryMounts, Formulation, FullCar, ModelName, Mount, Payload, Seat};
 
 /// A full-car vehicle: an optional `preset` (`paper-ev`) and any [`FullCar`] parameter, by the
 /// same SI-named key. Without a preset every parameter must be given, except `cg_height_m` and
@@ -16,6 +16,11 @@ pub struct VehicleDescription {
     /// The preset the other keys override.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub preset: Option<String>,
+    /// The model of the full-car family (default the preset's, else `full-car`): `full-car`
+    /// (7 DoF, rigid battery), `full-car-mounted-battery` (10 DoF), `full-car-seat` (8 DoF),
+    /// `full-car-mounted-battery-seat` (11 DoF).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub model: Option<ModelName>,
     /// Sprung mass, kg.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub body_mass_kg: Option<f64>,
@@ -58,13 +63,48 @@ pub struct VehicleDescription {
     /// The battery, overriding the preset's.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub battery: Option<BatteryDescription>,
+    /// Point masses carried by the body (`[[vehicle.payload]]`), replacing the preset's.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub payload: Option<Vec<Payload>>,
+    /// The driver seat of the models with a seat, overriding the preset's (or the illustrative
+    /// seat's) values.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub seat: Option<SeatDescription>,
+}
+
+/// The `[vehicle.seat]` table: any key left out is the preset's seat's, else
+/// [`Seat::illustrative`]'s.
+#[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(
+    expecting = "a `[vehicle.seat]` table (`mass_kg`, `stiffness_n_per_m`, `damping_n_s_per_m`, \
+                 `x_m`, `y_m`)",
+    deny_unknown_fields
+)]
+pub struct SeatDescription {
+    /// Seat mass, kg.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub mass_kg: Option<f64>,
+    /// Cushion stiffness, N/m.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub stiffness_n_per_m: Option<f64>,
+    /// Cushion damping, N·s/m.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub damping_n_s_per_m: Option<f64>,
+    /// Attachment point, m forward of the CG.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub x_m: Option<f64>,
+    /// Attachment point, m left of the CG.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub y_m: Option<f64>,
 }
 
 /// The battery of a [`VehicleDescription`]: its mass (the preset's when not given, else none)
 /// and its position (at the CG when not given).
 #[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(
-    expecting = "a `[vehicle.battery]` table (`mass_kg`, `e_m`, `f_m`)",
+    expecting = "a `[vehicle.battery]` table (`mass_kg`, `e_m`, `f_m`; for a mounted battery also \
+                 `roll_inertia_kg_m2`, `pitch_inertia_kg_m2`, `length_m`, `width_m` and \
+                 `[[vehicle.battery.mounts]]`)",
     deny_unknown_fields
 )]
 pub struct BatteryDescription {
@@ -77,6 +117,37 @@ pub struct BatteryDescription {
     /// Lateral offset f from the CG, m (left positive).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub f_m: Option<f64>,
+    /// Mounted battery only: the pack's roll inertia about its own CG, kg·m².
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub roll_inertia_kg_m2: Option<f64>,
+    /// Mounted battery only: the pack's pitch inertia about its own CG, kg·m².
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub pitch_inertia_kg_m2: Option<f64>,
+    /// Mounted battery only: the pack's length (x), m.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub length_m: Option<f64>,
+    /// Mounted battery only: the pack's width (y), m.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub width_m: Option<f64>,
+    /// Mounted battery only: the mounts, in the pack frame, replacing the preset's.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub mounts: Option<Vec<Mount>>,
+}
+
+impl BatteryDescription {
+    /// The first key given that only a mounted battery uses.
+    fn pack_key(&self) -> Option<&'static str> {
+        [
+            ("roll_inertia_kg_m2", self.roll_inertia_kg_m2.is_some()),
+            ("pitch_inertia_kg_m2", self.pitch_inertia_kg_m2.is_some()),
+            ("length_m", self.length_m.is_some()),
+            ("width_m", self.width_m.is_some()),
+            ("mounts", self.mounts.is_some()),
+        ]
+        .iter()
+        .find(|(_, given)| *given)
+        .map(|(k, _)| *k)
+    }
 }
 
 impl VehicleDescription {
@@ -145,7 +216,15 @@ impl VehicleDescription {
                 .unwrap_or([0.0; 4]),
             wheel_mass_kg: get!(wheel_mass_kg),
             battery,
+            payloads: self
+                .payload
+                .clone()
+                .or(base.as_ref().map(|b| b.payloads.clone()))
+                .unwrap_or_default(),
+            battery_mounts: None,
+            seat: None,
         };
+        let car = self.with_model(car, base.as_ref())?;
         car.validate()?;
         // A vehicle that validates can still be singular: values so far apart that M or K is
         // numerically singular (a 1e20 kg body on 45 kg wheels), or so large that they overflow.
@@ -164,6 +243,70 @@ impl VehicleDescription {
             }
         }
         Ok(car)
+    }
+}
+
+impl VehicleDescription {
+    /// `car` made the model the description asks for (`model`, else the preset's, else
+    /// `full-car`), its pack and seat from the description over the preset's (or the
+    /// illustrative ones).
+    fn with_model(&self, car: FullCar, base: Option<&FullCar>) -> Result<FullCar> {
+        let model = self
+            .model
+            .or(base.map(FullCar::model_name))
+            .unwrap_or_default();
+        let bf = self.battery.as_ref();
+        if let Some(key) = bf.and_then(BatteryDescription::pack_key) {
+            if !model.mounted_battery() {
+                return Err(Error::invalid(
+                    format!("battery.{key}"),
+                    format!(
+                        "the model `{model}` has a rigid battery, so `{key}` has no use; set \
+                         `model = \"{}\"` to put the battery on mounts",
+                        ModelName::from_options(true, model.seat())
+                    ),
+                ));
+            }
+        }
+        if self.seat.is_some() && !model.seat() {
+            return Err(Error::invalid(
+                "seat",
+                format!(
+                    "the model `{model}` has no seat mass; set `model = \"{}\"` to use the seat",
+                    ModelName::from_options(model.mounted_battery(), true)
+                ),
+            ));
+        }
+        let mounts = model.mounted_battery().then(|| {
+            let mut pack = base
+                .and_then(|b| b.battery_mounts.clone())
+                .unwrap_or_else(BatteryMounts::illustrative);
+            if let Some(b) = bf {
+                pack.roll_inertia_kg_m2 = b.roll_inertia_kg_m2.unwrap_or(pack.roll_inertia_kg_m2);
+                pack.pitch_inertia_kg_m2 =
+                    b.pitch_inertia_kg_m2.unwrap_or(pack.pitch_inertia_kg_m2);
+                pack.length_m = b.length_m.unwrap_or(pack.length_m);
+                pack.width_m = b.width_m.unwrap_or(pack.width_m);
+                if let Some(m) = &b.mounts {
+                    pack.mounts = m.clone();
+                }
+            }
+            pack
+        });
+        let seat = model.seat().then(|| {
+            let mut seat = base
+                .and_then(|b| b.seat.clone())
+                .unwrap_or_else(Seat::illustrative);
+            if let Some(d) = &self.seat {
+                seat.mass_kg = d.mass_kg.unwrap_or(seat.mass_kg);
+                seat.stiffness_n_per_m = d.stiffness_n_per_m.unwrap_or(seat.stiffness_n_per_m);
+                seat.damping_n_s_per_m = d.damping_n_s_per_m.unwrap_or(seat.damping_n_s_per_m);
+                seat.x_m = d.x_m.unwrap_or(seat.x_m);
+                seat.y_m = d.y_m.unwrap_or(seat.y_m);
+            }
+            seat
+        });
+        Ok(car.as_model(model, mounts, seat))
     }
 }
 

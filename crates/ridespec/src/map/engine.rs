@@ -196,7 +196,8 @@ impl<'s> MapEngine<'s> {
     ///
     /// # Errors
     ///
-    /// Those of [`Study::validate`]; [`Error::InvalidParameter`] naming `formulation` for
+    /// Those of [`Study::validate`]; [`Error::InvalidParameter`] naming `vehicle.model` for a
+    /// mounted battery (the engine moves a rigid point mass); `formulation` for
     /// `paper-as-printed` (its printed mass matrix, without the heave couplings, makes the
     /// battery a rank-two change the engine does not update), `map.quantities[i]` for an unknown quantity,
     /// `map.footprint_m` when no cell is inside the footprint, `index.sets[i]` when a quantity
@@ -205,6 +206,18 @@ impl<'s> MapEngine<'s> {
     pub fn new(study: &'s Study, spec: &MapSpec) -> Result<Self> {
         let t0 = Instant::now();
         study.validate()?;
+        if study.vehicle.battery_mounts.is_some() {
+            // The rank-one update moves a point mass; a mounted pack moves its mounts' springs.
+            return Err(Error::invalid(
+                "vehicle.model",
+                format!(
+                    "a map moves the battery as a rigid point mass (a rank-one change of M), so \
+                     it does not run on `{}`, whose pack sits on mounts that move with it; map \
+                     the `full-car` model, or run `study` with the positions as cases",
+                    study.vehicle.model_name()
+                ),
+            ));
+        }
         let grid = study.grid.build()?;
         let car = &study.vehicle;
         let model = car.linear_model(study.formulation)?;
@@ -654,7 +667,11 @@ impl<'s> MapEngine<'s> {
             .map(|(row, follows)| match *follows {
                 Follows::Fixed => row.clone(),
                 Follows::Battery(order) => motion
-                    .get_or_insert_with(|| outputs::body_point_motion(&battery))
+                    .get_or_insert_with(|| {
+                        let n = car.n_dofs();
+                        let rows = outputs::body_point_motion(&battery);
+                        rows.into_iter().map(|r| r.padded(n)).collect()
+                    })
                     .get(order)
                     .cloned()
                     .unwrap_or_else(|| row.clone()),

@@ -3,6 +3,7 @@
 //! Coordinates `q = [z, φ, θ, z1, z2, z3, z4]` from the unloaded-spring configuration; corner i's
 //! body-side displacement is `t_i·[z, φ, θ]` with `t_i = [1, y_i, −x_i]`.
 
+use super::attachments::{self, BatteryMounts, Payload, Seat};
 use super::{BodyDof, Dof, DofKind, LinearModel, OutputRow, QuantityKind, RoadInput, Unit};
 use crate::conventions::{body_point_row, Corner, GRAVITY};
 use crate::error::{self, Error, Result};
@@ -114,9 +115,25 @@ pub struct FullCar {
     pub wheel_mass_kg: [f64; 4],
     /// The battery; its position (e, f) is usually set per study case.
     pub battery: Battery,
+    /// Point masses carried rigidly by the body besides the battery (passengers, cargo).
+    #[serde(default, rename = "payload", skip_serializing_if = "Vec::is_empty")]
+    pub payloads: Vec<Payload>,
+    /// The battery as a pack on elastic mounts (3 more DoFs); `None` for the rigid point mass.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub battery_mounts: Option<BatteryMounts>,
+    /// A driver seat mass on a cushion (1 more DoF); `None` for none.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub seat: Option<Seat>,
 }
 
-/// The coordinate names, in order.
+/// The names of the pack's coordinates in the mounted-battery models, after the first 7.
+pub const PACK_DOF_NAMES: [&str; 3] = ["pack_heave", "pack_roll", "pack_pitch"];
+
+/// The name of the seat mass's coordinate, the last one, in the models with a seat.
+pub const SEAT_DOF_NAME: &str = "seat";
+
+/// The coordinate names of the 7-DoF car, in order; the other models append theirs
+/// ([`FullCar::dof_names`]).
 pub const DOF_NAMES: [&str; 7] = [
     "heave", "roll", "pitch", "wheel_fr", "wheel_fl", "wheel_rr", "wheel_rl",
 ];
@@ -144,8 +161,24 @@ impl FullCar {
                 e_m: 0.0,
                 f_m: 0.0,
             },
+            payloads: Vec::new(),
+            battery_mounts: None,
+            seat: None,
         }
     }
+
+    /// The embedded preset `paper-ev-mounted`: `paper-ev` with its battery a pack on four
+    /// elastic mounts, with the illustrative values of [`BatteryMounts::illustrative`] (the
+    /// pack's modes at about 15–25 Hz).
+    pub fn paper_ev_mounted() -> Self {
+        FullCar {
+            battery_mounts: Some(BatteryMounts::illustrative()),
+            ..FullCar::paper_ev()
+        }
+    }
+
+    /// The names of the presets.
+    pub const PRESETS: [&'static str; 2] = ["paper-ev", "paper-ev-mounted"];
 
     /// A preset by name.
     ///
@@ -156,14 +189,46 @@ impl FullCar {
     pub fn preset(name: &str) -> Result<Self> {
         match name {
             "paper-ev" => Ok(FullCar::paper_ev()),
+            "paper-ev-mounted" => Ok(FullCar::paper_ev_mounted()),
             _ => Err(Error::invalid(
                 "preset",
-                format!("unknown vehicle preset `{name}`; the presets are: paper-ev"),
+                format!(
+                    "unknown vehicle preset `{name}`; the presets are: {}",
+                    FullCar::PRESETS.join(", ")
+                ),
             )),
         }
     }
 
-    /// The same car with the battery moved to (e, f).
+    /// Number of DoFs: 7, plus 3 for a mounted battery, plus 1 for a seat.
+    pub fn n_dofs(&self) -> usize {
+        self.model_name().n_dofs()
+    }
+
+    /// Index of the pack's heave in `q` (roll and pitch follow), when the battery is mounted.
+    pub fn pack_index(&self) -> Option<usize> {
+        self.battery_mounts.as_ref().map(|_| 7)
+    }
+
+    /// Index of the seat mass in `q`, when there is a seat: the last coordinate.
+    pub fn seat_index(&self) -> Option<usize> {
+        self.seat.as_ref().map(|_| self.n_dofs() - 1)
+    }
+
+    /// The coordinate names, in order: [`DOF_NAMES`], then [`PACK_DOF_NAMES`] for a mounted
+    /// battery, then [`SEAT_DOF_NAME`] for a seat.
+    pub fn dof_names(&self) -> Vec<&'static str> {
+        let mut names = DOF_NAMES.to_vec();
+        if self.battery_mounts.is_some() {
+            names.extend(PACK_DOF_NAMES);
+        }
+        if self.seat.is_some() {
+            names.push(SEAT_DOF_NAME);
+        }
+        names
+    }
+
+    /// The same car with the battery moved to (e, f) (a mounted pack moves with its mounts).
     pub fn with_battery_at(&self, e_m: f64, f_m: f64) -> Self {
         let mut car = self.clone();
         car.battery.e_m = e_m;
@@ -233,6 +298,14 @@ impl FullCar {
         error::non_negative("battery.mass_kg", self.battery.mass_kg)?;
         error::finite("battery.e_m", self.battery.e_m)?;
         error::finite("battery.f_m", self.battery.f_m)?;
+        attachments::validate_payloads(&self.payloads)?;
+        if let Some(pack) = &self.battery_mounts {
+            error::positive("battery.mass_kg", self.battery.mass_kg)?;
+            pack.validate()?;
+        }
+        if let Some(seat) = &self.seat {
+            seat.validate()?;
+        }
         Ok(())
     }
 
@@ -248,52 +321,116 @@ impl FullCar {
             e_m: e,
             f_m: f,
         } = self.battery;
-        let mut mass = Matrix::zeros(7, 7);
-        mass[(0, 0)] = self.body_mass_kg + mb;
-        mass[(1, 1)] = self.roll_inertia_kg_m2 + mb * f * f;
-        mass[(2, 2)] = self.pitch_inertia_kg_m2 + mb * e * e;
-        mass[(1, 2)] = -mb * e * f;
-        mass[(2, 1)] = -mb * e * f;
-        if formulation == Formulation::Consistent {
-            // The battery's vertical displacement is z + f·φ − e·θ, so its kinetic energy
-            // couples heave with roll and pitch (docs/conventions.md#inconsistencies, item 1).
-            mass[(0, 1)] = mb * f;
-            mass[(1, 0)] = mb * f;
-            mass[(0, 2)] = -mb * e;
-            mass[(2, 0)] = -mb * e;
+        let n = self.n_dofs();
+        let mut mass = Matrix::zeros(n, n);
+        let mut gravity_load = vec![0.0; n];
+        if let (Some(pack), Some(p)) = (&self.battery_mounts, self.pack_index()) {
+            // The pack is a body of its own: the car body carries Mc alone, and the pack's
+            // weight acts on its own heave (docs/conventions.md#mounted-battery).
+            mass[(0, 0)] = self.body_mass_kg;
+            mass[(1, 1)] = self.roll_inertia_kg_m2;
+            mass[(2, 2)] = self.pitch_inertia_kg_m2;
+            mass[(p, p)] = mb;
+            mass[(p + 1, p + 1)] = pack.roll_inertia_kg_m2;
+            mass[(p + 2, p + 2)] = pack.pitch_inertia_kg_m2;
+            gravity_load[0] = -self.body_mass_kg * GRAVITY;
+            gravity_load[p] = -mb * GRAVITY;
+        } else {
+            mass[(0, 0)] = self.body_mass_kg + mb;
+            mass[(1, 1)] = self.roll_inertia_kg_m2 + mb * f * f;
+            mass[(2, 2)] = self.pitch_inertia_kg_m2 + mb * e * e;
+            mass[(1, 2)] = -mb * e * f;
+            mass[(2, 1)] = -mb * e * f;
+            if formulation == Formulation::Consistent {
+                // The battery's vertical displacement is z + f·φ − e·θ, so its kinetic energy
+                // couples heave with roll and pitch (docs/conventions.md#inconsistencies, item 1).
+                mass[(0, 1)] = mb * f;
+                mass[(1, 0)] = mb * f;
+                mass[(0, 2)] = -mb * e;
+                mass[(2, 0)] = -mb * e;
+            }
+            // Gravity on the battery at (e, f): moment about +x is −Mb·g·f, about +y is +Mb·g·e
+            // (a forward battery pitches the nose down, docs/conventions.md#inconsistencies,
+            // item 2).
+            gravity_load[0] = -(self.body_mass_kg + mb) * GRAVITY;
+            gravity_load[1] = -mb * GRAVITY * f;
+            gravity_load[2] = match formulation {
+                Formulation::Consistent => mb * GRAVITY * e,
+                Formulation::PaperAsPrinted => -mb * GRAVITY * e,
+            };
+        }
+        // Each payload as the rigid battery is: m·t tᵀ on the body block and −m·g·t in W,
+        // t = (1, y, −x), in the formulation's form (docs/conventions.md#payloads).
+        for p in &self.payloads {
+            let (m, x, y) = (p.mass_kg, p.x_m, p.y_m);
+            mass[(0, 0)] += m;
+            mass[(1, 1)] += m * y * y;
+            mass[(2, 2)] += m * x * x;
+            mass[(1, 2)] += -m * x * y;
+            mass[(2, 1)] += -m * x * y;
+            if formulation == Formulation::Consistent {
+                mass[(0, 1)] += m * y;
+                mass[(1, 0)] += m * y;
+                mass[(0, 2)] += -m * x;
+                mass[(2, 0)] += -m * x;
+            }
+            gravity_load[0] += -m * GRAVITY;
+            gravity_load[1] += -m * GRAVITY * y;
+            gravity_load[2] += match formulation {
+                Formulation::Consistent => m * GRAVITY * x,
+                Formulation::PaperAsPrinted => -m * GRAVITY * x,
+            };
         }
         for i in 0..4 {
             mass[(3 + i, 3 + i)] = self.wheel_mass_kg[i];
+            gravity_load[3 + i] = -self.wheel_mass_kg[i] * GRAVITY;
         }
 
-        let stiffness = self.assemble(&self.spring_n_per_m, &self.tyre_stiffness_n_per_m);
-        let damping = self.assemble(&self.damper_n_s_per_m, &self.tyre_damping_n_s_per_m);
-        let mut input_stiffness = Matrix::zeros(7, 4);
-        let mut input_damping = Matrix::zeros(7, 4);
+        let mut stiffness = self.assemble(n, &self.spring_n_per_m, &self.tyre_stiffness_n_per_m);
+        let mut damping = self.assemble(n, &self.damper_n_s_per_m, &self.tyre_damping_n_s_per_m);
+        // Mounts and the seat cushion: k·v vᵀ and c·v vᵀ, v the element's deflection row.
+        let mut element = |v: &[f64], k: f64, c: f64| {
+            for r in 0..n {
+                if v[r] == 0.0 {
+                    continue;
+                }
+                for col in 0..n {
+                    stiffness[(r, col)] += k * v[r] * v[col];
+                    damping[(r, col)] += c * v[r] * v[col];
+                }
+            }
+        };
+        if let Some(pack) = &self.battery_mounts {
+            for m in &pack.mounts {
+                element(
+                    &self.mount_deflection_row(m),
+                    m.stiffness_n_per_m,
+                    m.damping_n_s_per_m,
+                );
+            }
+        }
+        if let (Some(seat), Some(s)) = (&self.seat, self.seat_index()) {
+            element(
+                &self.seat_deflection_row(),
+                seat.stiffness_n_per_m,
+                seat.damping_n_s_per_m,
+            );
+            mass[(s, s)] = seat.mass_kg;
+            gravity_load[s] = -seat.mass_kg * GRAVITY;
+        }
+        let mut input_stiffness = Matrix::zeros(n, 4);
+        let mut input_damping = Matrix::zeros(n, 4);
         for i in 0..4 {
             input_stiffness[(3 + i, i)] = self.tyre_stiffness_n_per_m[i];
             input_damping[(3 + i, i)] = self.tyre_damping_n_s_per_m[i];
         }
 
-        // Gravity on the battery at (e, f): moment about +x is −Mb·g·f, about +y is +Mb·g·e
-        // (a forward battery pitches the nose down, docs/conventions.md#inconsistencies, item 2).
-        let pitch_load = match formulation {
-            Formulation::Consistent => mb * GRAVITY * e,
-            Formulation::PaperAsPrinted => -mb * GRAVITY * e,
-        };
-        let mut gravity_load = vec![
-            -(self.body_mass_kg + mb) * GRAVITY,
-            -mb * GRAVITY * f,
-            pitch_load,
-        ];
-        gravity_load.extend(self.wheel_mass_kg.iter().map(|m| -m * GRAVITY));
-
-        let dofs = DOF_NAMES
+        let dofs = self
+            .dof_names()
             .iter()
-            .enumerate()
-            .map(|(i, name)| Dof {
+            .map(|name| Dof {
                 name: (*name).into(),
-                kind: if i == 1 || i == 2 {
+                kind: if matches!(*name, "roll" | "pitch" | "pack_roll" | "pack_pitch") {
                     DofKind::Rotation
                 } else {
                     DofKind::Translation
@@ -322,10 +459,41 @@ impl FullCar {
         Ok(model)
     }
 
+    /// The deflection of mount `m` as a row over `q` (extension positive):
+    /// `s = t_bᵀ q_pack − t_cᵀ q_body` with `t_b = (1, y, −x)` and
+    /// `t_c = (1, f + y, −(e + x))` (docs/conventions.md#mounted-battery). All zeros when the
+    /// battery is not mounted.
+    pub fn mount_deflection_row(&self, m: &attachments::Mount) -> Vec<f64> {
+        let mut v = vec![0.0; self.n_dofs()];
+        if let Some(p) = self.pack_index() {
+            let tb = body_point_row(m.x_m, m.y_m);
+            let tc = body_point_row(self.battery.e_m + m.x_m, self.battery.f_m + m.y_m);
+            for r in 0..3 {
+                v[p + r] = tb[r];
+                v[r] = -tc[r];
+            }
+        }
+        v
+    }
+
+    /// The seat cushion's deflection as a row over `q`, `z_s − t_sᵀ q_body` (extension
+    /// positive); all zeros without a seat.
+    pub fn seat_deflection_row(&self) -> Vec<f64> {
+        let mut v = vec![0.0; self.n_dofs()];
+        if let (Some(seat), Some(s)) = (&self.seat, self.seat_index()) {
+            let t = body_point_row(seat.x_m, seat.y_m);
+            v[s] = 1.0;
+            for r in 0..3 {
+                v[r] = -t[r];
+            }
+        }
+        v
+    }
+
     /// `K` or `C` from suspension elements `s` and tyre elements `t`:
     /// `[body,body] = Σ s_i t_i t_iᵀ`, `[body, wheel i] = −s_i t_i`, `[wheel i, wheel i] = s_i + t_i`.
-    fn assemble(&self, s: &[f64; 4], t: &[f64; 4]) -> Matrix {
-        let mut k = Matrix::zeros(7, 7);
+    fn assemble(&self, n: usize, s: &[f64; 4], t: &[f64; 4]) -> Matrix {
+        let mut k = Matrix::zeros(n, n);
         for corner in Corner::ALL {
             let i = corner.index();
             let (x, y) = self.corner_position(corner);
@@ -556,20 +724,21 @@ pub mod outputs {
     ///
     /// [`Error::InvalidParameter`] with key `outputs[i]` for a name that is not in
     /// [`catalogue`]`(car, static_q, points)`, listing the known names; `outputs` when
-    /// `static_q` does not hold the 7 values of the full car's DoFs.
+    /// `static_q` does not hold one value per DoF of the car ([`FullCar::n_dofs`]).
     pub fn select(
         car: &FullCar,
         static_q: &[f64],
         points: &[BodyPoint],
         names: &[&str],
     ) -> Result<Vec<OutputRow>> {
-        if static_q.len() != DOF_NAMES.len() {
+        if static_q.len() != car.n_dofs() {
             return Err(Error::invalid(
                 "outputs",
                 format!(
-                    "the static equilibrium has {} values, the full car {} DoFs",
+                    "the static equilibrium has {} values, the {} model {} DoFs",
                     static_q.len(),
-                    DOF_NAMES.len()
+                    car.model_name(),
+                    car.n_dofs()
                 ),
             ));
         }
@@ -591,12 +760,15 @@ pub mod outputs {
 
     /// Every standard quantity of the car with its battery where it is, in a stable order: body
     /// motion, the body points (the battery CG first, then `points`), and per corner suspension
-    /// travel, tyre deflection, tyre force, load ratio and wheel motion. `static_q` is the static
-    /// equilibrium (for the static tyre loads).
+    /// travel, tyre deflection, tyre force, load ratio and wheel motion; then, for a mounted
+    /// battery, the pack's motion, its corners' accelerations and each mount's deflection and
+    /// force ([`pack_quantities`]); for a seat, the seat mass's motion and the cushion's
+    /// deflection and force ([`seat_quantities`]). Every row spans the car's
+    /// [`FullCar::n_dofs`]. `static_q` is the static equilibrium (for the static tyre loads).
     ///
     /// # Panics
     ///
-    /// When `static_q` has fewer than the 7 values of the full car's DoFs.
+    /// When `static_q` has fewer than the 7 values of the full car's first DoFs.
     pub fn catalogue(car: &FullCar, static_q: &[f64], points: &[BodyPoint]) -> Vec<OutputRow> {
         let mut rows = body_displacements();
         rows.extend(body_rates());
@@ -625,7 +797,157 @@ pub mod outputs {
         for c in Corner::ALL {
             rows.extend(wheel_motion(c));
         }
+        let n = car.n_dofs();
+        let mut rows: Vec<OutputRow> = rows.into_iter().map(|r| r.padded(n)).collect();
+        rows.extend(pack_quantities(car));
+        rows.extend(seat_quantities(car));
         rows
+    }
+
+    /// A row over the car's DoFs reading `coef` at each `(DoF, coefficient)` of `at`, at time
+    /// derivative `order`.
+    fn row_over(
+        car: &FullCar,
+        name: String,
+        unit: Unit,
+        kind: QuantityKind,
+        order: usize,
+        at: &[(usize, f64)],
+    ) -> OutputRow {
+        let mut row = OutputRow::displacement(name, unit, vec![0.0; car.n_dofs()], 4);
+        row.kind = kind;
+        for &(i, c) in at {
+            match order {
+                0 => row.dq[i] += c,
+                1 => row.dv[i] += c,
+                _ => row.da[i] += c,
+            }
+        }
+        row
+    }
+
+    /// The mounted pack's quantities (none when the battery is rigid), every row over the car's
+    /// DoFs:
+    /// - `pack_m`, `pack_vel_m_s`, `pack_acc_m_s2`: the pack CG's vertical motion z_b;
+    /// - `pack_roll_rad`, `pack_roll_acc_rad_s2`, `pack_pitch_rad`, `pack_pitch_acc_rad_s2`;
+    /// - `pack_corner_acc_<fr|fl|rr|rl>_m_s2`: the vertical acceleration of the pack's corners
+    ///   (±length/2, ±width/2) in the pack frame, `z̈_b + y·φ̈_b − x·θ̈_b`;
+    /// - `mount_deflection_<name>_m`: `s_j`, extension positive;
+    /// - `mount_force_<name>_n`: `k_j s_j + c_j ṡ_j`, the dynamic force in the mount, tension
+    ///   positive (it pulls the pack down and the body up).
+    pub fn pack_quantities(car: &FullCar) -> Vec<OutputRow> {
+        let (Some(pack), Some(p)) = (&car.battery_mounts, car.pack_index()) else {
+            return Vec::new();
+        };
+        let mut rows = Vec::new();
+        let pack_kind = |dof: BodyDof, order: u32| QuantityKind::Pack { dof, order };
+        for (order, suffix) in [(0usize, ""), (1, "_vel"), (2, "_acc")] {
+            let unit = Unit::Metre.derivative(order as u32).unwrap_or(Unit::One);
+            rows.push(row_over(
+                car,
+                format!("pack{suffix}_{}", unit.name_suffix()),
+                unit,
+                pack_kind(BodyDof::Heave, order as u32),
+                order,
+                &[(p, 1.0)],
+            ));
+        }
+        for (k, dof) in [(1usize, BodyDof::Roll), (2, BodyDof::Pitch)] {
+            for (order, suffix) in [(0usize, ""), (2, "_acc")] {
+                let unit = Unit::Radian.derivative(order as u32).unwrap_or(Unit::One);
+                rows.push(row_over(
+                    car,
+                    format!("pack_{}{suffix}_{}", dof.name(), unit.name_suffix()),
+                    unit,
+                    pack_kind(dof, order as u32),
+                    order,
+                    &[(p + k, 1.0)],
+                ));
+            }
+        }
+        for (name, (x, y)) in pack.corners() {
+            rows.push(row_over(
+                car,
+                format!("pack_corner_acc_{name}_m_s2"),
+                Unit::MetrePerSecond2,
+                QuantityKind::PackPoint {
+                    point: name.to_string(),
+                    order: 2,
+                },
+                2,
+                &[(p, 1.0), (p + 1, y), (p + 2, -x)],
+            ));
+        }
+        for m in &pack.mounts {
+            let s = car.mount_deflection_row(m);
+            let mut d = OutputRow::displacement(
+                format!("mount_deflection_{}_m", m.name),
+                Unit::Metre,
+                s.clone(),
+                4,
+            );
+            d.kind = QuantityKind::MountDeflection(m.name.clone());
+            let mut f = OutputRow::displacement(
+                format!("mount_force_{}_n", m.name),
+                Unit::Newton,
+                s.iter().map(|v| m.stiffness_n_per_m * v).collect(),
+                4,
+            );
+            f.dv = s.iter().map(|v| m.damping_n_s_per_m * v).collect();
+            f.kind = QuantityKind::MountForce(m.name.clone());
+            rows.push(d);
+            rows.push(f);
+        }
+        rows
+    }
+
+    /// The seat's quantities (none without a seat), every row over the car's DoFs:
+    /// `seat_mass_m`, `seat_mass_vel_m_s`, `seat_mass_acc_m_s2` (the seat mass's vertical
+    /// motion: what the occupant feels, and the seat-surface z axis of the comfort evaluation),
+    /// `seat_cushion_deflection_m` (`z_s − t_sᵀ q_body`, extension positive) and
+    /// `seat_cushion_force_n` (`k_s s + c_s ṡ`, tension positive).
+    pub fn seat_quantities(car: &FullCar) -> Vec<OutputRow> {
+        let (Some(seat), Some(s)) = (&car.seat, car.seat_index()) else {
+            return Vec::new();
+        };
+        let mut rows = Vec::new();
+        for (order, suffix) in [(0usize, ""), (1, "_vel"), (2, "_acc")] {
+            let unit = Unit::Metre.derivative(order as u32).unwrap_or(Unit::One);
+            rows.push(row_over(
+                car,
+                format!("seat_mass{suffix}_{}", unit.name_suffix()),
+                unit,
+                QuantityKind::SeatMass {
+                    order: order as u32,
+                },
+                order,
+                &[(s, 1.0)],
+            ));
+        }
+        let v = car.seat_deflection_row();
+        let mut d = OutputRow::displacement("seat_cushion_deflection_m", Unit::Metre, v.clone(), 4);
+        d.kind = QuantityKind::SeatCushionDeflection;
+        let mut f = OutputRow::displacement(
+            "seat_cushion_force_n",
+            Unit::Newton,
+            v.iter().map(|x| seat.stiffness_n_per_m * x).collect(),
+            4,
+        );
+        f.dv = v.iter().map(|x| seat.damping_n_s_per_m * x).collect();
+        f.kind = QuantityKind::SeatCushionForce;
+        rows.push(d);
+        rows.push(f);
+        rows
+    }
+
+    /// The seat-surface vertical acceleration of the comfort evaluation (ISO 2631-1, Wk): the
+    /// seat mass's acceleration `seat_mass_acc_m_s2` when the car has a seat, else the floor
+    /// point `point`'s, as a row over the car's DoFs.
+    pub fn seat_surface_acceleration(car: &FullCar, point: &BodyPoint) -> OutputRow {
+        match seat_quantities(car).into_iter().nth(2) {
+            Some(row) => row,
+            None => body_point_motion(point).swap_remove(2).padded(car.n_dofs()),
+        }
     }
 }
 

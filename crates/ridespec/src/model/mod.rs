@@ -11,10 +11,14 @@
 //! position), and the gravity load `W`. Every engine downstream (statics, modal analysis, FRF,
 //! spectra, time simulation) takes a `LinearModel` and nothing else.
 
+pub mod attachments;
+pub mod family;
 pub mod full_car;
 pub mod quantity;
 pub mod quarter_car;
 
+pub use attachments::{BatteryMounts, Mount, Payload, Seat};
+pub use family::ModelName;
 pub use full_car::{Battery, Formulation, FullCar};
 pub use quantity::{BodyDof, QuantityKind, Unit};
 pub use quarter_car::QuarterCar;
@@ -110,6 +114,19 @@ impl OutputRow {
 }
 
 impl OutputRow {
+    /// The same quantity over `n_dofs` DoFs: the coefficients of the DoFs past its own are 0.
+    /// This is how a row of the 7-DoF full car ([`full_car::outputs`]) reads the same quantity
+    /// of a car with more DoFs (a mounted battery, a seat), whose first 7 DoFs are the same.
+    /// A row with `n_dofs` DoFs or more is returned as it is.
+    pub fn padded(mut self, n_dofs: usize) -> Self {
+        for v in [&mut self.dq, &mut self.dv, &mut self.da] {
+            if v.len() < n_dofs {
+                v.resize(n_dofs, 0.0);
+            }
+        }
+        self
+    }
+
     /// The row's coefficients by power of `jω`: its FRF is `Σ_p (jω)^p c_p·[H; I]` with
     /// `c_0 = [Dq | Du]`, `c_1 = [Dv | Du̇]`, `c_2 = [Da | 0]`.
     fn by_power(&self) -> [Vec<f64>; 3] {

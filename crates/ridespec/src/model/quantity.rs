@@ -193,6 +193,33 @@ pub enum QuantityKind {
         /// Time derivative.
         order: u32,
     },
+    /// Heave, roll or pitch of the mounted battery pack about its own CG, or its rate.
+    Pack {
+        /// The pack's coordinate.
+        dof: BodyDof,
+        /// Time derivative.
+        order: u32,
+    },
+    /// Vertical motion of a named point of the mounted pack (a corner: `fr`, ...).
+    PackPoint {
+        /// The point's name.
+        point: String,
+        /// Time derivative.
+        order: u32,
+    },
+    /// Deflection of a named battery mount (extension positive).
+    MountDeflection(String),
+    /// Dynamic force in a named battery mount (tension positive).
+    MountForce(String),
+    /// Vertical motion of the seat mass, or its rate.
+    SeatMass {
+        /// Time derivative.
+        order: u32,
+    },
+    /// Deflection of the seat cushion (extension positive).
+    SeatCushionDeflection,
+    /// Dynamic force in the seat cushion (tension positive).
+    SeatCushionForce,
     /// Any other linear combination (a model's own DoF, a user-built row).
     Other,
 }
@@ -269,7 +296,15 @@ mod tests {
                 QuantityKind::SuspensionTravel(c) => {
                     assert_eq!(r.dq[3 + c.index()], -1.0, "{}", r.name);
                 }
-                QuantityKind::Other => unreachable!(),
+                // The mounted pack's and the seat's quantities: their own tests check them.
+                QuantityKind::Pack { .. }
+                | QuantityKind::PackPoint { .. }
+                | QuantityKind::MountDeflection(_)
+                | QuantityKind::MountForce(_)
+                | QuantityKind::SeatMass { .. }
+                | QuantityKind::SeatCushionDeflection
+                | QuantityKind::SeatCushionForce
+                | QuantityKind::Other => unreachable!(),
             }
         }
         let forces: Vec<_> = rows

@@ -93,6 +93,22 @@ pub fn battery_comfort_index() -> IndexSet {
     }
 }
 
+/// The battery and comfort index of `car`'s model: [`battery_comfort_index`], with the pack's
+/// own acceleration `pack_acc_m_s2` for a mounted battery and the seat mass's
+/// `seat_mass_acc_m_s2` for a car with a seat (what the pack and the occupant feel).
+pub fn battery_comfort_index_for(car: &FullCar) -> IndexSet {
+    let mut set = battery_comfort_index();
+    for q in &mut set.quantities {
+        if q == "battery_acc_m_s2" && car.battery_mounts.is_some() {
+            *q = "pack_acc_m_s2".into();
+        }
+        if q == "seat_acc_m_s2" && car.seat.is_some() {
+            *q = "seat_mass_acc_m_s2".into();
+        }
+    }
+    set
+}
+
 /// The paper's nine battery cases (Table 1).
 pub fn paper_cases() -> Vec<Case> {
     [
@@ -416,12 +432,17 @@ impl Study {
             .unwrap_or_else(outputs::default_seat)
     }
 
-    /// The seat-surface comfort quantities of ISO 2631-1, unweighted: the seat point's
-    /// vertical acceleration, roll and pitch angular acceleration, in
-    /// [`COMFORT_COLUMNS`](super::COMFORT_COLUMNS) order.
+    /// The seat-surface comfort quantities of ISO 2631-1, unweighted: the seat's vertical
+    /// acceleration (the seat mass's when the vehicle has a seat, else the seat point's on the
+    /// floor, [`outputs::seat_surface_acceleration`]), roll and pitch angular acceleration, in
+    /// [`COMFORT_COLUMNS`](super::COMFORT_COLUMNS) order, over the vehicle's DoFs.
     pub(crate) fn comfort_rows(&self) -> Result<Vec<OutputRow>> {
-        let seat_acc = outputs::body_point_motion(&self.seat_point()).swap_remove(2);
-        let rates = outputs::body_rates();
+        let n = self.vehicle.n_dofs();
+        let seat_acc = outputs::seat_surface_acceleration(&self.vehicle, &self.seat_point());
+        let rates: Vec<OutputRow> = outputs::body_rates()
+            .into_iter()
+            .map(|r| r.padded(n))
+            .collect();
         let find = |name: &str| {
             rates
                 .iter()

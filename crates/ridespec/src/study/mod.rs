@@ -30,8 +30,8 @@ mod sensitivity;
 pub use crate::frf::GridSpec;
 pub use crate::spectral::SpeedPsds;
 pub use definition::{
-    battery_comfort_index, paper_cases, paper_index, Case, IndexSet, Study,
-    DEFAULT_REPORT_SPEEDS_MPS,
+    battery_comfort_index, battery_comfort_index_for, paper_cases, paper_index, Case, IndexSet,
+    Study, DEFAULT_REPORT_SPEEDS_MPS,
 };
 pub use index::{Aggregation, VibrationIndex};
 pub use ranking::{CaseStability, RankStability, RankingOptions, SetStability};

@@ -174,8 +174,8 @@ impl Study {
                         .map_err(at_case)?;
                     // The paper's FRF rows (heave, roll, pitch) for the files and figures.
                     let body_frf: Vec<OutputFrf> = outputs::body_displacements()
-                        .iter()
-                        .map(|q| frf.output(q))
+                        .into_iter()
+                        .map(|q| frf.output(&q.padded(model.n_dofs())))
                         .collect::<Result<_>>()?;
                     let nq = quantities.len();
                     let mut rms: Vec<Vec<f64>> = Vec::with_capacity(self.speeds_mps.len());

@@ -547,10 +547,24 @@ impl Study {
     ///
     /// # Errors
     ///
-    /// Those of [`Study::validate`]; a position that is not finite (`e_m`, `f_m`); a vehicle
+    /// Those of [`Study::validate`]; [`Error::InvalidParameter`] (`vehicle.model`) for a model
+    /// other than the 7-DoF `full-car`; a position that is not finite (`e_m`, `f_m`); a vehicle
     /// whose tyre lifts off at (e, f) or at case 1; a singular stiffness or dynamic stiffness.
     pub fn sensitivities_at(&self, e_m: f64, f_m: f64) -> Result<Sensitivities> {
         self.validate()?;
+        let model = self.vehicle.model_name();
+        if self.vehicle.n_dofs() != N {
+            // The derivatives below are those of the 7-DoF matrices (payloads, which no
+            // parameter moves, included); a pack or a seat has parameters of its own.
+            return Err(Error::invalid(
+                "vehicle.model",
+                format!(
+                    "sensitivities are computed for the 7-DoF `full-car` model (payloads \
+                     included), not for `{model}`: its pack or seat DoFs and parameters are not \
+                     covered; run them on `model = \"full-car\"`, or compare two studies"
+                ),
+            ));
+        }
         error::finite("e_m", e_m)?;
         error::finite("f_m", f_m)?;
         let grid = self.grid.build()?;

@@ -89,6 +89,9 @@ fn symmetric_full_car_reduces_to_quarter_car() {
             e_m: 0.0,
             f_m: 0.0,
         },
+        payloads: Vec::new(),
+        battery_mounts: None,
+        seat: None,
     };
     let q = QuarterCar {
         sprung_mass_kg: (1400.0 + 320.0) / 4.0,

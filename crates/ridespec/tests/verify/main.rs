@@ -16,6 +16,7 @@ mod closed_sets;
 mod coherence;
 mod description;
 mod drive;
+mod family;
 mod frf;
 mod modal;
 mod model_props;
@@ -176,6 +177,9 @@ pub fn arb_car() -> impl Strategy<Value = FullCar> {
                     e_m: e,
                     f_m: f,
                 },
+                payloads: Vec::new(),
+                battery_mounts: None,
+                seat: None,
             },
         )
 }
@@ -201,6 +205,9 @@ pub fn asymmetric_car() -> FullCar {
             e_m: 0.27,
             f_m: -0.18,
         },
+        payloads: Vec::new(),
+        battery_mounts: None,
+        seat: None,
     }
 }
 

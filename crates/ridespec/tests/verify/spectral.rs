@@ -435,6 +435,9 @@ fn symmetric_car(e: f64) -> FullCar {
             e_m: e,
             f_m: 0.0,
         },
+        payloads: Vec::new(),
+        battery_mounts: None,
+        seat: None,
     }
 }
 
