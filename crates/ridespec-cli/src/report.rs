@@ -274,6 +274,16 @@ fn html(
         study.formulation.name(),
         env!("CARGO_PKG_VERSION"),
     );
+    let model = study.vehicle.model_name();
+    if model != ridespec::model::ModelName::FullCar || !study.vehicle.payloads.is_empty() {
+        // docs/conventions.md#family: which member of the model family ran.
+        let _ = write!(
+            h,
+            "<p>Model <b>{model}</b> ({} DoF), {} payload(s) (docs/conventions.md#family).</p>\n",
+            study.vehicle.n_dofs(),
+            study.vehicle.payloads.len()
+        );
+    }
     h.push_str("<nav><a href=\"#headline\">Headline</a><a href=\"#ranking\">Ranking</a><a href=\"#figures\">Figures</a><a href=\"#inputs\">Inputs</a>");
     if compare.is_some() {
         h.push_str("<a href=\"#formulations\">Formulations</a>");

@@ -176,7 +176,7 @@ impl PyFullCar {
     /// The generalized coordinates, in the order of the matrices' rows.
     #[getter]
     fn dofs(&self) -> Vec<&'static str> {
-        ridespec::model::full_car::DOF_NAMES.to_vec()
+        self.car.dof_names()
     }
 
     /// The road inputs, in the order of F's columns and of `u`'s columns (FR, FL, RR, RL).

@@ -1,4 +1,5 @@
-//! The car seen from above: battery positions, and the body mode shapes.
+//! The car seen from above: battery positions (a mounted pack's outline and mounts), payloads,
+//! the seat, and the body mode shapes.
 
 use super::common::*;
 use super::{DrawResult, Input};
@@ -111,6 +112,69 @@ where
             font(16.0).color(&grey),
         )))?;
     }
+    draw_carried(chart, car)
+}
+
+/// What the body carries besides the battery: each payload as a diamond with its name and
+/// mass, and the seat mass's cushion point as a square.
+fn draw_carried<DB: DrawingBackend>(chart: &mut TopView<'_, DB>, car: &FullCar) -> DrawResult
+where
+    DB::ErrorType: 'static,
+{
+    let ink = RGBColor(120, 60, 150);
+    for p in &car.payloads {
+        let (x, y) = (p.x_m, p.y_m);
+        let r = 0.07;
+        chart.draw_series(std::iter::once(Polygon::new(
+            vec![(x + r, y), (x, y + r), (x - r, y), (x, y - r)],
+            ink.filled(),
+        )))?;
+        chart.draw_series(std::iter::once(Text::new(
+            format!("{} {:.0} kg", p.name, p.mass_kg),
+            (x + 0.1, y + 0.05),
+            font(14.0).color(&ink),
+        )))?;
+    }
+    if let Some(seat) = &car.seat {
+        let (x, y, r) = (seat.x_m, seat.y_m, 0.06);
+        chart.draw_series(std::iter::once(Rectangle::new(
+            [(x - r, y - r), (x + r, y + r)],
+            ink.stroke_width(2),
+        )))?;
+        chart.draw_series(std::iter::once(Text::new(
+            format!("seat {:.0} kg", seat.mass_kg),
+            (x + 0.1, y - 0.1),
+            font(14.0).color(&ink),
+        )))?;
+    }
+    Ok(())
+}
+
+/// A mounted pack at (e, f): its footprint and its mounts (triangles), in `colour`.
+fn draw_pack<DB: DrawingBackend>(
+    chart: &mut TopView<'_, DB>,
+    car: &FullCar,
+    (e, f): (f64, f64),
+    colour: RGBColor,
+) -> DrawResult
+where
+    DB::ErrorType: 'static,
+{
+    let Some(pack) = &car.battery_mounts else {
+        return Ok(());
+    };
+    let (hl, hw) = (0.5 * pack.length_m, 0.5 * pack.width_m);
+    chart.draw_series(std::iter::once(Rectangle::new(
+        [(e - hl, f - hw), (e + hl, f + hw)],
+        colour.mix(0.6).stroke_width(1),
+    )))?;
+    for m in &pack.mounts {
+        chart.draw_series(std::iter::once(TriangleMarker::new(
+            (e + m.x_m, f + m.y_m),
+            6,
+            colour.mix(0.8).filled(),
+        )))?;
+    }
     Ok(())
 }
 
@@ -130,11 +194,18 @@ where
     let mut chart = top_view(
         &root,
         car,
-        "wheels 1 FR, 2 FL, 3 RR, 4 RL; battery at (e, f) from the body CG",
+        if car.battery_mounts.is_some() {
+            "wheels 1 FR, 2 FL, 3 RR, 4 RL; pack CG at (e, f), its outline and mounts (triangles)"
+        } else {
+            "wheels 1 FR, 2 FL, 3 RR, 4 RL; battery at (e, f) from the body CG"
+        },
         0,
     )?;
     draw_car(&mut chart, car)?;
     let cases = &input.result.cases;
+    for (i, c) in cases.iter().enumerate() {
+        draw_pack(&mut chart, car, (c.case.e_m, c.case.f_m), colour(i))?;
+    }
     for (i, c) in cases.iter().enumerate() {
         let (x, y) = (c.case.e_m, c.case.f_m);
         chart.draw_series(std::iter::once(Circle::new((x, y), 15, colour(i).filled())))?;

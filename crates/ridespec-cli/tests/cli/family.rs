@@ -1,0 +1,155 @@
+//! The model family from the command line (docs/conventions.md#family): `model = "..."` and
+//! `[[vehicle.payload]]` in a vehicle or study file, the mounted battery's outputs, the map's
+//! refusal of a mounted pack, and bad values located by file, line, column and key.
+
+use crate::{run_fails, run_ok, table_rows, Csv, TestDir};
+
+/// A small study of `vehicle` (a `[vehicle]` table and what follows it): two cases, two
+/// speeds, a coarse grid.
+fn small_study(vehicle: &str) -> String {
+    format!(
+        "name = \"family\"\n[speeds]\nlist_mps = [10.0, 25.0]\nreport_mps = [10.0]\n\
+         [grid]\nf_min_hz = 0.1\nf_max_hz = 60.0\npoints = 200\n\
+         [[cases]]\nname = \"centre\"\ne_m = 0.0\nf_m = 0.0\n\
+         [[cases]]\nname = \"front right\"\ne_m = 0.3\nf_m = -0.2\n{vehicle}"
+    )
+}
+
+const MOUNTED: &str = "[vehicle]\npreset = \"paper-ev\"\nmodel = \"full-car-mounted-battery\"\n\
+                       [[vehicle.payload]]\nname = \"driver\"\nmass_kg = 75\nx_m = 0.4\ny_m = 0.35\n";
+
+clitest!(
+    /// A mounted-battery study writes the pack's and the mounts' quantities, the pack's static
+    /// coordinates and figures; the battery-comfort index uses the pack's acceleration.
+    mounted_study_writes_pack_and_mount_quantities,
+    |dir, cmd| {
+        let study = dir.write("s.toml", &small_study(MOUNTED));
+        run_ok(cmd.args(["study", study.to_str().unwrap(), "--out", "out"]).args([
+            "--rank-draws",
+            "0",
+            "--figures",
+            "svg",
+        ]));
+        let rms = Csv::read(&dir.join("out/rms.csv"));
+        for q in [
+            "pack_acc_m_s2",
+            "pack_corner_acc_rl_m_s2",
+            "mount_deflection_fr_m",
+            "mount_force_rl_n",
+        ] {
+            let values = rms.f64s(q);
+            assert!(values.iter().all(|v| v.is_finite() && *v > 0.0), "{q}");
+        }
+        let stat = Csv::read(&dir.join("out/static.csv"));
+        stat.assert_header_starts(
+            "static.csv",
+            &[
+                "case", "e_m", "f_m", "heave_m", "roll_rad", "pitch_rad", "z1_m", "z2_m", "z3_m",
+                "z4_m", "pack_heave_m", "pack_roll_rad", "pack_pitch_rad", "tyre_load_fr_n",
+            ],
+        );
+        // The pack hangs lower than the body point under it: its mounts are compressed by
+        // Mb·g / Σk = 300·9.81 / (4·7.6e5) ≈ 0.97 mm.
+        for r in 0..stat.rows.len() {
+            let sag = stat.get(r, "heave_m") + stat.get(r, "f_m") * stat.get(r, "roll_rad")
+                - stat.get(r, "e_m") * stat.get(r, "pitch_rad")
+                - stat.get(r, "pack_heave_m");
+            let want = 300.0 * 9.81 / (4.0 * 7.6e5);
+            assert!((sag - want).abs() < 1e-3 * want, "case {r}: sag {sag} m");
+        }
+        let index = dir.read("out/index.csv");
+        assert!(index.contains("pack_acc_m_s2_aggregated"), "{index}");
+        assert!(dir.join("out/figures/battery_positions.svg").exists());
+    }
+);
+
+clitest!(
+    /// `static` on the mounted preset: the mounts together carry the pack's weight
+    /// (tension positive, so their forces sum to −Mb·g), and `modes` names the pack's DoFs.
+    static_and_modes_on_the_mounted_preset,
+    |dir, cmd| {
+        let out = run_ok(cmd.args(["static", "--vehicle", "paper-ev-mounted"]));
+        let total: f64 = table_rows(&out)
+            .iter()
+            .filter(|r| r.first().is_some_and(|c| c.starts_with("mount force")))
+            .map(|r| r[1].parse::<f64>().unwrap())
+            .sum();
+        assert!((total + 300.0 * 9.81).abs() < 0.5, "{total} N\n{out}");
+        let modes = run_ok(
+            dir.command()
+                .args(["modes", "--vehicle", "paper-ev-mounted"]),
+        );
+        for dof in ["pack_heave", "pack_roll", "pack_pitch"] {
+            assert!(modes.contains(dof), "{dof}\n{modes}");
+        }
+    }
+);
+
+clitest!(
+    /// The map engine moves a rigid point mass: a mounted battery is refused with exit status
+    /// 2, the file, line and column of `model`, and nothing written.
+    map_refuses_a_mounted_battery,
+    |dir, cmd| {
+        let study = dir.write(
+            "s.toml",
+            &format!(
+                "{}[map]\ne_m = [-0.3, 0.3, 3]\nf_m = [-0.2, 0.2, 3]\n",
+                small_study(MOUNTED)
+            ),
+        );
+        let err = run_fails(cmd.args(["map", study.to_str().unwrap(), "--out", "m"]));
+        assert!(err.contains("s.toml:19:"), "{err}");
+        assert!(err.contains("vehicle.model"), "{err}");
+        assert!(err.contains("full-car-mounted-battery"), "{err}");
+        assert!(!dir.join("m").exists());
+    }
+);
+
+clitest!(
+    /// Bad payload and mount values are located: a negative mass, an unknown key, mounts on a
+    /// model without them, an unknown model.
+    bad_family_values_are_located,
+    |dir, cmd| {
+        let negative = dir.write(
+            "neg.toml",
+            "[vehicle]\npreset = \"paper-ev\"\n[[vehicle.payload]]\nname = \"cargo\"\n\
+             mass_kg = -5\nx_m = 0\ny_m = 0\n",
+        );
+        let err = run_fails(cmd.args(["static", "--vehicle", negative.to_str().unwrap()]));
+        assert!(err.contains("neg.toml:5:"), "{err}");
+        assert!(err.contains("vehicle.payload[0].mass_kg"), "{err}");
+
+        let unknown = dir.write(
+            "unknown.toml",
+            "[vehicle]\npreset = \"paper-ev\"\n[[vehicle.payload]]\nname = \"cargo\"\n\
+             mass_kg = 5\nx_m = 0\ny_m = 0\nz_m = 1\n",
+        );
+        let err = run_fails(
+            dir.command()
+                .args(["static", "--vehicle", unknown.to_str().unwrap()]),
+        );
+        assert!(err.contains("unknown.toml:8:"), "{err}");
+        assert!(err.contains("z_m"), "{err}");
+
+        let rigid = dir.write(
+            "rigid.toml",
+            "[vehicle]\npreset = \"paper-ev\"\n[[vehicle.battery.mounts]]\nname = \"a\"\n\
+             x_m = 0\ny_m = 0\nstiffness_n_per_m = 1e6\n",
+        );
+        let err = run_fails(
+            dir.command()
+                .args(["static", "--vehicle", rigid.to_str().unwrap()]),
+        );
+        assert!(err.contains("rigid.toml:"), "{err}");
+        assert!(err.contains("vehicle.battery.mounts"), "{err}");
+        assert!(err.contains("full-car-mounted-battery"), "{err}");
+
+        let model = dir.write("model.toml", "[vehicle]\nmodel = \"tricycle\"\n");
+        let err = run_fails(
+            dir.command()
+                .args(["static", "--vehicle", model.to_str().unwrap()]),
+        );
+        assert!(err.contains("model.toml:2:"), "{err}");
+        assert!(err.contains("full-car-seat"), "{err}");
+    }
+);
