@@ -2,7 +2,7 @@
 //! `[[vehicle.payload]]` in a vehicle or study file, the mounted battery's outputs, the map's
 //! refusal of a mounted pack, and bad values located by file, line, column and key.
 
-use crate::{run_fails, run_ok, table_rows, Csv, TestDir};
+use crate::{run_fails, run_ok, table_rows, Csv};
 
 /// A small study of `vehicle` (a `[vehicle]` table and what follows it): two cases, two
 /// speeds, a coarse grid.
@@ -23,7 +23,8 @@ clitest!(
     /// coordinates and figures; the battery-comfort index uses the pack's acceleration.
     mounted_study_writes_pack_and_mount_quantities,
     |dir, cmd| {
-        let study = dir.write("s.toml", &small_study(MOUNTED));
+        let text = small_study(MOUNTED).replace("name = \"family\"\n", "name = \"family\"\noutputs = [\"all\"]\n");
+        let study = dir.write("s.toml", &text);
         run_ok(cmd.args(["study", study.to_str().unwrap(), "--out", "out"]).args([
             "--rank-draws",
             "0",

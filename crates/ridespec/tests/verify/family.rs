@@ -415,3 +415,61 @@ fn sensitivities_refuse_the_larger_models() {
         Some("vehicle.model")
     );
 }
+
+/// The map moves the battery and leaves the payloads where they are: with payloads and a seat,
+/// each map position equals `Study::run` with that position as a case (mean over speeds of
+/// every quantity's RMS and of the comfort total, which comes from the seat mass), to 1e-9.
+#[test]
+fn a_map_moves_the_battery_while_payloads_and_the_seat_stay() {
+    let mut s = Study::paper();
+    s.vehicle.payloads = passengers();
+    s.vehicle.seat = Some(Seat::illustrative());
+    s.grid.points = 200;
+    s.speeds_mps = vec![8.0, 21.0, 35.0];
+    s.report_speeds_mps = vec![8.0];
+    let positions = [(0.0, 0.0), (0.45, -0.3), (-0.6, 0.2)];
+    s.cases = positions
+        .iter()
+        .map(|&(e, f)| Case {
+            name: format!("{e},{f}"),
+            e_m: e,
+            f_m: f,
+        })
+        .collect();
+    let grid = ridespec::map::MapGrid::from_triples([-0.6, 0.6, 3.0], [-0.3, 0.3, 3.0]).unwrap();
+    let mut spec = ridespec::map::MapSpec::new(grid);
+    spec.quantities = Some(vec![
+        "heave_m".into(),
+        "battery_acc_m_s2".into(),
+        "seat_mass_acc_m_s2".into(),
+        "tyre_load_ratio_rl".into(),
+    ]);
+    let engine = ridespec::map::MapEngine::new(&s, &spec).unwrap();
+    let mut study = s.clone();
+    study.outputs = None;
+    let r = study.run(PsdSpeeds::Report, &|_| {}).unwrap();
+    let mean = |xs: Vec<f64>| xs.iter().sum::<f64>() / xs.len() as f64;
+    for (k, &(e, f)) in positions.iter().enumerate() {
+        let row = engine.evaluate(e, f).unwrap();
+        for (name, &map_rms) in engine.quantities().iter().zip(&row.rms) {
+            let q = r.column(name).unwrap();
+            let want = mean(r.cases[k].rms.iter().map(|x| x[q]).collect());
+            assert!(
+                (map_rms - want).abs() <= 1e-9 * want,
+                "({e}, {f}) {name}: map {map_rms} vs study {want}"
+            );
+        }
+        let total = mean(
+            r.cases[k]
+                .comfort
+                .iter()
+                .map(|c| c.vibration_total_value_m_s2)
+                .collect(),
+        );
+        let map_total = row.comfort_total_m_s2.unwrap();
+        assert!(
+            (map_total - total).abs() <= 1e-9 * total,
+            "({e}, {f}) comfort: map {map_total} vs study {total}"
+        );
+    }
+}
