@@ -17,10 +17,12 @@ use std::str::FromStr;
 /// The vehicle of a single-vehicle command.
 #[derive(clap::Args)]
 pub struct VehicleArgs {
-    /// A vehicle preset (`paper-ev`, `quarter-car`, `half-car`), a vehicle TOML file, or any
-    /// TOML file with a `[vehicle]` table, such as the study file `ridespec init` writes (only
-    /// its `[vehicle]` is read). A file with `model = "quarter-car" | "half-car" | "general"`
-    /// describes one of those models (docs/models.md).
+    /// A vehicle preset (`paper-ev`, `paper-ev-mounted` with the battery on elastic mounts,
+    /// `quarter-car`, `half-car`), a vehicle TOML file, or any TOML file with a `[vehicle]` table,
+    /// such as the study file `ridespec init` writes (only its `[vehicle]` is read). The file's
+    /// `model` key picks the model: `full-car`, `full-car-mounted-battery`, `full-car-seat` or
+    /// `full-car-mounted-battery-seat` (docs/conventions.md#family), or `quarter-car`,
+    /// `half-car`, `general` (docs/models.md).
     #[arg(long, default_value = "paper-ev")]
     pub vehicle: String,
     /// Battery position E,F in m (forward, left of the body CG).

@@ -45,7 +45,11 @@ pub(crate) fn run(a: &FrfArgs) -> Result<(), UserError> {
             let (car, model) = vehicle_of(args)?;
             let what = describe(&car, args.formulation);
             let title = format!("`{}` ({what})", args.vehicle);
-            (title, model, outputs::body_displacements())
+            let rows: Vec<_> = outputs::body_displacements()
+                .into_iter()
+                .map(|r| r.padded(model.n_dofs()))
+                .collect();
+            (title, model, rows)
         }
     };
     if let Some(n) = points {

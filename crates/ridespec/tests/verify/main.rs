@@ -16,9 +16,10 @@ mod closed_sets;
 mod coherence;
 mod description;
 mod drive;
-mod fatigue;
 mod family;
+mod fatigue;
 mod frf;
+mod full_car_family;
 mod modal;
 mod model_props;
 mod multisine;
@@ -178,6 +179,9 @@ pub fn arb_car() -> impl Strategy<Value = FullCar> {
                     e_m: e,
                     f_m: f,
                 },
+                payloads: Vec::new(),
+                battery_mounts: None,
+                seat: None,
             },
         )
 }
@@ -203,6 +207,9 @@ pub fn asymmetric_car() -> FullCar {
             e_m: 0.27,
             f_m: -0.18,
         },
+        payloads: Vec::new(),
+        battery_mounts: None,
+        seat: None,
     }
 }
 
