@@ -102,7 +102,7 @@ mod study;
 mod tests;
 
 pub use methods::{damage_rate, life_s, Method, NARROW_BAND_LIMIT};
-pub use moments::FatigueMoments;
+pub use moments::{FatigueMoments, NEGATIVE_ROUNDING};
 pub use rainflow::{miner_damage, rainflow, Cycle, RainflowCounter};
 pub use sn::SnCurve;
 pub use study::{CaseFatigue, FatigueSpec, StudyFatigue, WeightSource};

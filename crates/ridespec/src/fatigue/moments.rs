@@ -1,7 +1,11 @@
 //! The spectral moments a fatigue estimate needs, from a one-sided PSD on a grid.
 
 use crate::error::{Error, Result};
-use crate::stats::{self, SpectralStats};
+use crate::stats::SpectralStats;
+
+/// Negative PSD values down to this fraction of the largest value are rounding (a response PSD
+/// is a sum of terms that cancel where it is small) and are taken as zero.
+pub const NEGATIVE_ROUNDING: f64 = 1e-9;
 
 /// The spectral moments of a one-sided PSD `G(f)` (unit²/Hz) in the Hz convention of
 /// [`crate::stats`], `m_i = ∫ f^i G(f) df`, including the fractional ones of the α0.75 weighting,
@@ -34,14 +38,15 @@ pub struct FatigueMoments {
 impl FatigueMoments {
     /// The moments of `psd` (one-sided, unit²/Hz) on `freqs_hz` (Hz, not negative) with
     /// quadrature weights `quad_weights` (`∫ G df ≈ Σ_j w_j G_j`; [`crate::spectral::trapezoid_weights`]
-    /// gives the trapezoid rule over a band, as the study's RMS uses). The integer moments are
-    /// [`stats::spectral_stats`]'s.
+    /// gives the trapezoid rule over a band, as the study's RMS uses). The integer moments are the
+    /// sums of [`crate::stats::spectral_moment`]. Negative PSD values of rounding size (above
+    /// [`NEGATIVE_ROUNDING`] times the largest value) are taken as zero.
     ///
     /// # Errors
     ///
     /// [`Error::Length`] when the three slices differ in length; [`Error::InvalidParameter`]
-    /// (`psd`) for an empty PSD, a PSD value that is negative or not finite, a frequency that is
-    /// negative or not finite, or a weight that is negative or not finite.
+    /// (`psd`) for an empty PSD, a PSD value that is not finite or is negative beyond rounding,
+    /// a frequency that is negative or not finite, or a weight that is negative or not finite.
     pub fn from_psd(psd: &[f64], freqs_hz: &[f64], quad_weights: &[f64]) -> Result<Self> {
         if psd.is_empty() {
             return Err(Error::invalid("psd", "the PSD is empty"));
@@ -64,8 +69,9 @@ impl FatigueMoments {
                 format!("{what} {j} is {x}: it must be finite and not negative"),
             )
         };
+        let largest = psd.iter().fold(0.0_f64, |a, &g| a.max(g.abs()));
         for j in 0..psd.len() {
-            if !(psd[j].is_finite() && psd[j] >= 0.0) {
+            if !(psd[j].is_finite() && psd[j] >= -NEGATIVE_ROUNDING * largest) {
                 return Err(bad("PSD value", j, psd[j]));
             }
             if !(freqs_hz[j].is_finite() && freqs_hz[j] >= 0.0) {
@@ -75,24 +81,44 @@ impl FatigueMoments {
                 return Err(bad("quadrature weight", j, quad_weights[j]));
             }
         }
-        let s = stats::spectral_stats(psd, freqs_hz, quad_weights);
-        let (mut m0_75, mut m1_5) = (0.0, 0.0);
-        for ((&g, &f), &w) in psd.iter().zip(freqs_hz).zip(quad_weights) {
-            let a = g * w;
-            if a > 0.0 && f > 0.0 {
-                let f0_75 = f.powf(0.75);
-                m0_75 += a * f0_75;
-                m1_5 += a * f0_75 * f0_75;
+        let f075: Vec<f64> = freqs_hz.iter().map(|f| f.powf(0.75)).collect();
+        Ok(Self::from_checked(psd, freqs_hz, quad_weights, &f075))
+    }
+
+    /// The moments of a PSD whose values, frequencies and weights are checked, with
+    /// `f075[j] = freqs_hz[j]^0.75` given (a study reuses it for every PSD on its grid).
+    /// Negative values are taken as zero; a NaN makes the moments NaN.
+    pub(crate) fn from_checked(
+        psd: &[f64],
+        freqs_hz: &[f64],
+        quad_weights: &[f64],
+        f075: &[f64],
+    ) -> Self {
+        let (mut m0, mut m0_75, mut m1, mut m1_5, mut m2, mut m4) = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+        for j in 0..psd.len() {
+            // Not `max`: a NaN must propagate to the moments, not vanish.
+            let g = if psd[j] < 0.0 { 0.0 } else { psd[j] };
+            let a = g * quad_weights[j];
+            if a == 0.0 {
+                continue;
             }
+            let f = freqs_hz[j];
+            let f2 = f * f;
+            m0 += a;
+            m0_75 += a * f075[j];
+            m1 += a * f;
+            m1_5 += a * f075[j] * f075[j];
+            m2 += a * f2;
+            m4 += a * f2 * f2;
         }
-        Ok(FatigueMoments {
-            m0: s.m0,
+        FatigueMoments {
+            m0,
             m0_75,
-            m1: s.m1,
+            m1,
             m1_5,
-            m2: s.m2,
-            m4: s.m4,
-        })
+            m2,
+            m4,
+        }
     }
 
     /// [`FatigueMoments::from_psd`] with the trapezoid rule over the whole grid.

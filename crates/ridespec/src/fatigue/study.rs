@@ -271,9 +271,12 @@ impl Study {
         let names: Vec<String> = chosen.iter().map(|(n, _)| n.clone()).collect();
         let curves: Vec<SnCurve> = chosen.iter().map(|(_, c)| *c).collect();
         let grid = self.grid.build()?;
-        let road = self.road_sweep(&self.vehicle, &self.road, &grid)?;
+        let mut road = self.road_sweep(&self.vehicle, &self.road, &grid)?;
+        // The road's factors at every speed once, shared by every case.
+        road.keep_psds_at(&(0..self.speeds_mps.len()).collect::<Vec<_>>())?;
         let freqs = road.freqs_hz().to_vec();
         let quad = road.quad_weights().to_vec();
+        let f075: Vec<f64> = freqs.iter().map(|f| f.powf(0.75)).collect();
         let cases = (0..self.cases.len())
             .into_par_iter()
             .map_init(Workspace::new, |ws, i| -> Result<CaseFatigue> {
@@ -288,7 +291,7 @@ impl Study {
                 for s in 0..self.speeds_mps.len() {
                     let psds = sweep.psds(s)?;
                     for q in 0..rows.len() {
-                        let m = FatigueMoments::from_psd(&psds.row(q), &freqs, &quad)?;
+                        let m = FatigueMoments::from_checked(&psds.row(q), &freqs, &quad, &f075);
                         damage[q][s] = spec
                             .methods
                             .iter()

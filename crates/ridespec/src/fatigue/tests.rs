@@ -279,6 +279,14 @@ fn impossible_parameters_are_refused() {
     assert!(FatigueMoments::from_psd_trapezoid(&[], &[]).is_err());
     assert!(FatigueMoments::from_psd_trapezoid(&[1.0, f64::NAN], &[1.0, 2.0]).is_err());
     assert!(FatigueMoments::from_psd_trapezoid(&[1.0, -1.0], &[1.0, 2.0]).is_err());
+    // Rounding-size negative values, as a response PSD has where it cancels, count as zero.
+    let m = FatigueMoments::from_psd_trapezoid(&[1.0, -1e-12], &[1.0, 2.0]).unwrap();
+    assert_eq!(
+        m,
+        FatigueMoments::from_psd_trapezoid(&[1.0, 0.0], &[1.0, 2.0]).unwrap()
+    );
+    let nan = FatigueMoments::from_checked(&[1.0, f64::NAN], &[1.0, 2.0], &[0.5, 0.5], &[1.0, 1.7]);
+    assert!(nan.m0.is_nan());
     assert!(FatigueMoments::from_psd_trapezoid(&[1.0, 1.0], &[1.0]).is_err());
     assert!(FatigueMoments::from_psd(&[1.0, 1.0], &[1.0, 2.0], &[0.5]).is_err());
     let m = FatigueMoments::from_psd_trapezoid(&[0.0; 4], &[1.0, 2.0, 3.0, 4.0]).unwrap();
