@@ -40,23 +40,34 @@ struct PanelSpec {
     series: &'static [(&'static str, &'static str)],
 }
 
-const CORNERS_TRAVEL: [(&str, &str); 4] = [
+// After the full car's corners, the half car's axles and the quarter car's one corner
+// (docs/models.md); a model has the names of one of them.
+const CORNERS_TRAVEL: [(&str, &str); 7] = [
     ("suspension_travel_fr_m", "front right"),
     ("suspension_travel_fl_m", "front left"),
     ("suspension_travel_rr_m", "rear right"),
     ("suspension_travel_rl_m", "rear left"),
+    ("suspension_travel_f_m", "front"),
+    ("suspension_travel_r_m", "rear"),
+    ("suspension_travel_m", "suspension"),
 ];
-const CORNERS_FORCE: [(&str, &str); 4] = [
+const CORNERS_FORCE: [(&str, &str); 7] = [
     ("tyre_force_fr_n", "front right"),
     ("tyre_force_fl_n", "front left"),
     ("tyre_force_rr_n", "rear right"),
     ("tyre_force_rl_n", "rear left"),
+    ("tyre_force_f_n", "front"),
+    ("tyre_force_r_n", "rear"),
+    ("tyre_force_n", "tyre"),
 ];
-const CORNERS_ROAD: [(&str, &str); 4] = [
+const CORNERS_ROAD: [(&str, &str); 7] = [
     ("u_fr_m", "front right"),
     ("u_fl_m", "front left"),
     ("u_rr_m", "rear right"),
     ("u_rl_m", "rear left"),
+    ("u_f_m", "front"),
+    ("u_r_m", "rear"),
+    ("u_m", "road"),
 ];
 
 const PANELS: [PanelSpec; 6] = [
@@ -64,13 +75,23 @@ const PANELS: [PanelSpec; 6] = [
         caption: "(a) body heave",
         y_desc: "Heave (mm)",
         scale: 1e3,
-        series: &[("heave_m", "heave")],
+        // The full car's and half car's heave, a general model's body `body`, the quarter car.
+        series: &[
+            ("heave_m", "heave"),
+            ("body_heave_m", "heave"),
+            ("body_m", "body"),
+        ],
     },
     PanelSpec {
         caption: "(b) body roll and pitch",
         y_desc: "Angle (deg)",
         scale: DEG,
-        series: &[("roll_rad", "roll"), ("pitch_rad", "pitch")],
+        series: &[
+            ("roll_rad", "roll"),
+            ("pitch_rad", "pitch"),
+            ("body_roll_rad", "roll"),
+            ("body_pitch_rad", "pitch"),
+        ],
     },
     PanelSpec {
         caption: "(c) seat and battery vertical acceleration",
@@ -190,13 +211,17 @@ impl Histories {
 
 /// The quantities of the running-RMS figures: column name, axis label (with unit) and
 /// display scale from SI.
-const RUNNING: [(&str, &str, f64); 6] = [
+const RUNNING: [(&str, &str, f64); 9] = [
     ("seat_acc_m_s2", "Seat acc. RMS (m/s²)", 1.0),
     ("battery_acc_m_s2", "Battery acc. RMS (m/s²)", 1.0),
     ("heave_m", "Heave RMS (mm)", 1e3),
     ("pitch_rad", "Pitch RMS (deg)", DEG),
     ("tyre_force_fl_n", "Tyre force FL RMS (N)", 1.0),
     ("suspension_travel_fl_m", "Susp. travel FL RMS (mm)", 1e3),
+    // The half car's and the quarter car's (docs/models.md).
+    ("tyre_force_f_n", "Tyre force front RMS (N)", 1.0),
+    ("body_acc_m_s2", "Body acc. RMS (m/s²)", 1.0),
+    ("tyre_force_n", "Tyre force RMS (N)", 1.0),
 ];
 
 /// Window rows of the running RMS and its quasi-stationary estimate, for the plotted
@@ -380,8 +405,16 @@ where
     let h = input.histories;
     let title = format!("Time histories: {}", input.what);
     let root = root.margin(8, 0, 0, 0).titled(&title, title_font())?;
-    let areas = root.split_evenly((PANELS.len(), 1));
-    for (p, (spec, area)) in PANELS.iter().zip(&areas).enumerate() {
+    // Panels with no series of this model (a quarter car has no roll or pitch) are left out.
+    let mut drawn: Vec<usize> = (0..PANELS.len())
+        .filter(|p| h.channels.iter().any(|c| c.0 == *p))
+        .collect();
+    if drawn.is_empty() {
+        drawn = (0..PANELS.len()).collect();
+    }
+    let areas = root.split_evenly((drawn.len(), 1));
+    for (&p, area) in drawn.iter().zip(&areas) {
+        let spec = &PANELS[p];
         let (chart_area, legend_area) = area.split_horizontally(area.dim_in_pixel().0 - LEGEND_W);
         let series: Vec<(usize, Vec<(f64, f64)>)> = h
             .channels

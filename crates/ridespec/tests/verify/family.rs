@@ -344,3 +344,47 @@ fn general_description_errors_name_the_key_and_the_part() {
         assert!(e.to_string().contains(reason), "{e}");
     }
 }
+
+/// A physical balance, independent of the assembly: at the static equilibrium of the general
+/// full car with its battery payload off centre, the static tyre loads `−k_t·z_w` carry the
+/// whole weight, and their moments about the body CG balance the weights' (Σ F·y = m_b·g·f
+/// about x; Σ F·x = m_b·g·e plus the wheels' m_w·g·x about y), to 1e-9 relative.
+#[test]
+fn general_model_tyre_loads_balance_the_weight_and_the_payload_moment() {
+    let mut description = example("full_car.toml");
+    let (e, f) = (0.45, 0.25);
+    description.bodies[0].payloads[0].x_m = e;
+    description.bodies[0].payloads[0].y_m = f;
+    let g = description.resolve().unwrap();
+    let model = g.linear_model().unwrap();
+    let q = ridespec::statics::static_equilibrium(&model).unwrap();
+    let gravity = ridespec::conventions::GRAVITY;
+    let weight = (1500.0 + 300.0 + 4.0 * 45.0) * gravity;
+    let mb_g = 300.0 * gravity;
+    let (mut total, mut mx, mut my) = (0.0, 0.0, 0.0);
+    for (i, w) in g.wheels.iter().enumerate() {
+        let dof = model.dof_index(&format!("wheel_{}", w.name)).unwrap();
+        let load = -w.tyre_stiffness_n_per_m * q[dof];
+        let y = if w.track == ridespec::conventions::Track::Left {
+            0.8
+        } else {
+            -0.8
+        };
+        total += load;
+        mx += load * y;
+        my += load * w.x_m;
+        assert!(load > 0.0, "wheel {i}");
+    }
+    assert!(
+        (total - weight).abs() <= 1e-9 * weight,
+        "{total} vs {weight}"
+    );
+    assert!(
+        (mx - mb_g * f).abs() <= 1e-9 * weight,
+        "{mx} vs {}",
+        mb_g * f
+    );
+    // The wheels' own weights: two at x = 1.4 m, two at x = −1.7 m.
+    let my_want = mb_g * e + 45.0 * gravity * (2.0 * 1.4 - 2.0 * 1.7);
+    assert!((my - my_want).abs() <= 1e-9 * weight, "{my} vs {my_want}");
+}
