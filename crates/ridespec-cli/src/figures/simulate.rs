@@ -615,6 +615,9 @@ fn output_label(name: &str) -> &'static str {
         "pitch_rad" => "body pitch",
         "tyre_force_fl_n" => "dynamic tyre force, front left",
         "suspension_travel_fl_m" => "suspension travel, front left",
+        "tyre_force_f_n" => "dynamic tyre force, front",
+        "body_acc_m_s2" => "body vertical acceleration",
+        "tyre_force_n" => "dynamic tyre force",
         _ => "",
     }
 }
