@@ -388,3 +388,52 @@ fn general_model_tyre_loads_balance_the_weight_and_the_payload_moment() {
     let my_want = mb_g * e + 45.0 * gravity * (2.0 * 1.4 - 2.0 * 1.7);
     assert!((my - my_want).abs() <= 1e-9 * weight, "{my} vs {my_want}");
 }
+
+/// `examples/models/mounted_battery.toml` (the pack a second rigid body on four mounts) with the
+/// mounts 10⁴× stiffer tends to the 7-DoF car with the battery rigid at (e, f) and the pack's
+/// inertias added to the body's (the stiff-mount limit, docs/models.md): the body's heave, roll and
+/// pitch FRF from every road input agree to 1e-4 relative from 0.2 to 15 Hz (the residual is
+/// of order (f/f_pack)², f_pack ≈ 2 kHz), and the static equilibrium to 1e-6 relative.
+#[test]
+fn general_mounted_battery_with_stiff_mounts_tends_to_the_rigid_battery() {
+    let mut description = example("mounted_battery.toml");
+    for s in description.springs.iter_mut() {
+        if s.name.starts_with("mount_") {
+            s.stiffness_n_per_m *= 1e4;
+        }
+    }
+    let g = description.resolve().unwrap();
+    let gm = g.linear_model().unwrap();
+    let mut car = FullCar::paper_ev().with_battery_at(0.3, -0.2);
+    car.roll_inertia_kg_m2 += 20.0;
+    car.pitch_inertia_kg_m2 += 35.0;
+    let fm = car.linear_model(Formulation::Consistent).unwrap();
+    let grid = FrequencyGrid::new(0.2, 15.0, 80, Spacing::Log).unwrap();
+    let (gf, ff) = (
+        Frf::compute(&gm, &grid).unwrap(),
+        Frf::compute(&fm, &grid).unwrap(),
+    );
+    for k in 0..grid.len() {
+        let (a, b) = (gf.at(k), ff.at(k));
+        for dof in 0..3 {
+            for j in 0..4 {
+                let (x, y) = (a[dof * 4 + j], b[dof * 4 + j]);
+                assert!(
+                    (x - y).norm() <= 1e-4 * y.norm() + 1e-12,
+                    "dof {dof} input {j} at {} Hz: {x} vs {y}",
+                    grid.freqs_hz()[k]
+                );
+            }
+        }
+    }
+    let qg = ridespec::statics::static_equilibrium(&gm).unwrap();
+    let qf = ridespec::statics::static_equilibrium(&fm).unwrap();
+    for (i, name) in ["body_heave", "body_roll", "body_pitch"].iter().enumerate() {
+        let x = qg[gm.dof_index(name).unwrap()];
+        assert!(
+            (x - qf[i]).abs() <= 1e-6 * qf[i].abs(),
+            "{name}: {x} vs {}",
+            qf[i]
+        );
+    }
+}
