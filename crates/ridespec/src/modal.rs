@@ -30,6 +30,41 @@ pub struct Mode {
     pub dominant_dof: usize,
     /// The kinetic-energy share of the dominant DoF, 0…1.
     pub dominant_share: f64,
+    /// What the mode looks like ([`shape_name`]): the dominant DoF's name for a body mode
+    /// (`heave`, `roll`, `pitch`), and for a mode dominated by a wheel of an axle pair its
+    /// shape: `front hop`, `front tramp`, `rear hop`, `rear tramp`.
+    pub shape_name: String,
+}
+
+/// The name of a mode by its shape. When the dominant DoF is a wheel of an axle pair
+/// (`wheel_fr`/`wheel_fl` at the front, `wheel_rr`/`wheel_rl` at the rear) the mode is
+/// `hop` when the two wheels of that axle move in phase (`Re(v_r·conj(v_l)) ≥ 0`: both up
+/// together, which the body feels as heave and pitch) and `tramp` when they move in
+/// antiphase (one up, one down: the body feels roll). Any other mode takes the name of its
+/// dominant DoF.
+pub fn shape_name(dofs: &[crate::model::Dof], shape: &[C64], dominant_dof: usize) -> String {
+    let name = dofs.get(dominant_dof).map_or("", |d| d.name.as_str());
+    let pair = match name {
+        "wheel_fr" | "wheel_fl" => Some(("front", "wheel_fr", "wheel_fl")),
+        "wheel_rr" | "wheel_rl" => Some(("rear", "wheel_rr", "wheel_rl")),
+        _ => None,
+    };
+    let at = |n: &str| {
+        dofs.iter()
+            .position(|d| d.name == n)
+            .and_then(|i| shape.get(i))
+    };
+    match pair.and_then(|(axle, r, l)| Some((axle, at(r)?, at(l)?))) {
+        Some((axle, r, l)) => {
+            let kind = if (r * l.conj()).re >= 0.0 {
+                "hop"
+            } else {
+                "tramp"
+            };
+            format!("{axle} {kind}")
+        }
+        None => name.to_string(),
+    }
 }
 
 /// The result of [`modal_analysis`].
@@ -95,6 +130,7 @@ pub fn modal_analysis(model: &LinearModel) -> Result<ModalAnalysis> {
             .max_by(|&i, &j| energy[i].total_cmp(&energy[j]))
             .unwrap_or(0);
         let omega = lambda.norm();
+        let shape_name = shape_name(&model.dofs, &shape, dominant);
         modes.push(Mode {
             eigenvalue: lambda,
             freq_hz: omega / (2.0 * PI),
@@ -108,6 +144,7 @@ pub fn modal_analysis(model: &LinearModel) -> Result<ModalAnalysis> {
             } else {
                 0.0
             },
+            shape_name,
         });
     }
     modes.sort_by(|x, y| x.freq_hz.total_cmp(&y.freq_hz));
@@ -139,4 +176,61 @@ pub fn polyval(coefficients: &[f64], s: C64) -> C64 {
     coefficients
         .iter()
         .fold(C64::new(0.0, 0.0), |acc, &c| acc * s + c)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::{Formulation, FullCar};
+
+    /// The paper car with the battery at its CG is symmetric left to right: a mode whose front
+    /// (or rear) wheels move in phase cannot roll the body, one whose wheels move in antiphase
+    /// cannot heave it. The four wheel modes are the four shapes, once each, and each is
+    /// carried by the wheels of the axle its name says.
+    #[test]
+    fn wheel_modes_of_the_paper_car_are_named_by_shape() {
+        let model = FullCar::paper_ev()
+            .with_battery_at(0.0, 0.0)
+            .linear_model(Formulation::Consistent)
+            .unwrap();
+        let modal = modal_analysis(&model).unwrap();
+        let mut names: Vec<&str> = modal.modes[3..]
+            .iter()
+            .map(|m| m.shape_name.as_str())
+            .collect();
+        names.sort_unstable();
+        assert_eq!(
+            names,
+            ["front hop", "front tramp", "rear hop", "rear tramp"],
+            "{:?}",
+            modal.modes
+        );
+        let body: Vec<&str> = modal.modes[..3]
+            .iter()
+            .map(|m| m.shape_name.as_str())
+            .collect();
+        let mut body_sorted = body.clone();
+        body_sorted.sort_unstable();
+        assert_eq!(body_sorted, ["heave", "pitch", "roll"]);
+        for m in &modal.modes[3..] {
+            let v = &m.shape;
+            let (front, rear) = (
+                v[3].norm_sqr() + v[4].norm_sqr(),
+                v[5].norm_sqr() + v[6].norm_sqr(),
+            );
+            let (own, other) = if m.shape_name.starts_with("front") {
+                (front, rear)
+            } else {
+                (rear, front)
+            };
+            assert!(own > 3.0 * other, "{}: {own} vs {other}", m.shape_name);
+            // Body motion in the mode, relative to the wheel's (largest component 1).
+            let (heave, roll) = (v[0].norm(), v[1].norm());
+            if m.shape_name.ends_with("hop") {
+                assert!(roll < 1e-9 && heave > 1e-4, "{}: {v:?}", m.shape_name);
+            } else {
+                assert!(heave < 1e-9 && roll > 1e-4, "{}: {v:?}", m.shape_name);
+            }
+        }
+    }
 }

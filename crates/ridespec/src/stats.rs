@@ -246,6 +246,29 @@ pub fn lift_off_probability(sigma_dyn_n: f64, static_load_n: f64) -> f64 {
     prob_below(sigma_dyn_n, -static_load_n)
 }
 
+/// The road-holding margin `F_static / σ_F`: the static wheel load in units of the RMS of the
+/// dynamic tyre force, i.e. how many standard deviations the dynamic force must fall before the
+/// wheel lifts off. Under the Gaussian assumption the lift-off probability is
+/// `½·erfc(margin/√2)` ([`lift_off_probability`]); its inverse `σ_F / F_static` is the dynamic
+/// load coefficient. `sigma_dyn_n = 0` gives +∞ (the load never varies); NaN propagates.
+pub fn road_holding_margin(sigma_dyn_n: f64, static_load_n: f64) -> f64 {
+    let sigma = sigma_dyn_n.abs();
+    if sigma == 0.0 {
+        return if static_load_n.is_nan() {
+            f64::NAN
+        } else {
+            f64::INFINITY
+        };
+    }
+    static_load_n / sigma
+}
+
+/// The dynamic load coefficient `σ_F / F_static` (dimensionless): the RMS of the dynamic tyre
+/// force relative to the static wheel load; 1 / [`road_holding_margin`].
+pub fn dynamic_load_coefficient(sigma_dyn_n: f64, static_load_n: f64) -> f64 {
+    sigma_dyn_n.abs() / static_load_n
+}
+
 /// Davenport's peak factor `g(n) = √(2 ln n) + γ/√(2 ln n)`, the expected largest peak over `n`
 /// mean zero up-crossings (`n = ν0+·T`) in units of σ.
 ///
@@ -462,5 +485,27 @@ mod tests {
         // The expected largest peak over T = 1000/ν0+.
         let got = expected_largest_peak(2.0, 1.5, 1000.0 / 1.5);
         assert!(close(got, 2.0 * davenport_peak_factor(1000.0), 1e-12));
+    }
+
+    /// The road-holding margin against the standard normal tail: margins of 1, 2, 3 σ leave
+    /// the published one-sided tails Φ(−1) = 0.158 655 3, Φ(−2) = 0.022 750 13,
+    /// Φ(−3) = 0.001 349 898 as lift-off probabilities; the load coefficient is its inverse.
+    #[test]
+    fn road_holding_margin_against_the_normal_tail() {
+        let load = 4000.0;
+        for (k, tail) in [
+            (1.0, 0.158_655_253_931_457),
+            (2.0, 0.022_750_131_948_179_2),
+            (3.0, 0.001_349_898_031_630_1),
+        ] {
+            let sigma = load / k;
+            assert!(close(road_holding_margin(sigma, load), k, 1e-15));
+            assert!(close(dynamic_load_coefficient(sigma, load), 1.0 / k, 1e-15));
+            assert!(close(lift_off_probability(sigma, load), tail, 1e-9), "{k}σ");
+        }
+        assert_eq!(road_holding_margin(0.0, load), f64::INFINITY);
+        assert_eq!(road_holding_margin(-1000.0, load), 4.0);
+        assert!(road_holding_margin(0.0, f64::NAN).is_nan());
+        assert_eq!(dynamic_load_coefficient(0.0, load), 0.0);
     }
 }

@@ -18,7 +18,8 @@
 //! - `sensitivity`: [`Study::sensitivities`], analytic derivatives of aggregated RMS and
 //!   indices with respect to every vehicle [`Parameter`];
 //! - `ranking`: [`Study::rank_stability`], how often each case keeps its rank;
-//! - `results`: [`StudyResult`], [`CaseResult`], [`ComfortRow`], [`QuantityStats`].
+//! - `results`: [`StudyResult`], [`CaseResult`], [`ComfortRow`], [`RoadHoldingRow`],
+//!   [`QuantityStats`].
 
 mod definition;
 mod index;
@@ -36,8 +37,8 @@ pub use definition::{
 pub use index::{Aggregation, VibrationIndex};
 pub use ranking::{CaseStability, RankStability, RankingOptions, SetStability};
 pub use results::{
-    CaseResult, ComfortRow, QuantityStats, StudyResult, ACC_THRESHOLD_M_S2, COMFORT_COLUMNS,
-    STATS_EXPOSURE_S,
+    CaseResult, ComfortRow, QuantityStats, RoadHoldingRow, StudyResult, ACC_THRESHOLD_M_S2,
+    COMFORT_COLUMNS, STATS_EXPOSURE_S,
 };
 pub use run::PsdSpeeds;
 pub use sensitivity::{Parameter, ParameterValue, Sensitivities};

@@ -55,6 +55,63 @@ impl ComfortRow {
     }
 }
 
+/// Road holding at one speed, per corner (fr, fl, rr, rl): the RMS of the suspension travel
+/// and of the dynamic tyre force, and what the tyre force means for grip under a zero-mean
+/// Gaussian assumption ([`stats::road_holding_margin`], [`stats::lift_off_probability`]).
+/// Every study computes it, whatever its `outputs`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RoadHoldingRow {
+    /// The speed, m/s.
+    pub speed_mps: f64,
+    /// RMS of the suspension travel `t_i·[z, φ, θ] − z_i`, m.
+    pub suspension_travel_rms_m: [f64; 4],
+    /// RMS of the dynamic tyre force, N.
+    pub tyre_force_rms_n: [f64; 4],
+    /// `σ_F / F_static` ([`stats::dynamic_load_coefficient`]).
+    pub dynamic_load_coefficient: [f64; 4],
+    /// `F_static / σ_F` ([`stats::road_holding_margin`]), in standard deviations.
+    pub road_holding_margin: [f64; 4],
+    /// `P(F_dyn < −F_static)` ([`stats::lift_off_probability`]).
+    pub lift_off_probability: [f64; 4],
+}
+
+impl RoadHoldingRow {
+    /// The row from the RMS values and the case's static tyre loads (N, per corner).
+    pub fn new(
+        speed_mps: f64,
+        suspension_travel_rms_m: [f64; 4],
+        tyre_force_rms_n: [f64; 4],
+        static_tyre_loads_n: &[f64],
+    ) -> Self {
+        let load = |c: usize| static_tyre_loads_n.get(c).copied().unwrap_or(f64::NAN);
+        RoadHoldingRow {
+            speed_mps,
+            suspension_travel_rms_m,
+            tyre_force_rms_n,
+            dynamic_load_coefficient: std::array::from_fn(|c| {
+                stats::dynamic_load_coefficient(tyre_force_rms_n[c], load(c))
+            }),
+            road_holding_margin: std::array::from_fn(|c| {
+                stats::road_holding_margin(tyre_force_rms_n[c], load(c))
+            }),
+            lift_off_probability: std::array::from_fn(|c| {
+                stats::lift_off_probability(tyre_force_rms_n[c], load(c))
+            }),
+        }
+    }
+
+    /// The corner with the smallest road-holding margin (the first of equal ones).
+    pub fn worst_corner(&self) -> usize {
+        (0..4).fold(0, |w, c| {
+            if self.road_holding_margin[c] < self.road_holding_margin[w] {
+                c
+            } else {
+                w
+            }
+        })
+    }
+}
+
 /// The exposure over which [`QuantityStats::expected_peak`] is the expected largest peak, s.
 pub const STATS_EXPOSURE_S: f64 = 3600.0;
 
@@ -141,6 +198,8 @@ pub struct CaseResult {
     pub psd: Vec<SpeedPsds>,
     /// The ISO 2631-1 seat comfort evaluation at every speed of the sweep.
     pub comfort: Vec<ComfortRow>,
+    /// Suspension travel and dynamic tyre load at every speed of the sweep.
+    pub road_holding: Vec<RoadHoldingRow>,
     /// Spectral statistics at the speeds whose PSDs are kept: `(speed, [quantity])`.
     pub stats: Vec<(f64, Vec<QuantityStats>)>,
 }

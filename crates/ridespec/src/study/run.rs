@@ -3,7 +3,8 @@
 
 use super::definition::{prefix, Study};
 use super::index::{Aggregation, VibrationIndex};
-use super::results::{CaseResult, ComfortRow, QuantityStats, StudyResult};
+use super::results::{CaseResult, ComfortRow, QuantityStats, RoadHoldingRow, StudyResult};
+use crate::conventions::Corner;
 use crate::error::{Error, Result};
 use crate::frf::OutputFrf;
 use crate::modal::modal_analysis;
@@ -121,6 +122,25 @@ impl Study {
             .zip(self.comfort_factors(freqs)?)
             .map(|(quantity, gain_sq)| WeightedQuantity { quantity, gain_sq })
             .collect();
+        // Then the road-holding quantities, unweighted: the four suspension travels and the four
+        // dynamic tyre forces (they do not depend on the battery position).
+        let extras: Vec<WeightedQuantity> = comfort
+            .into_iter()
+            .chain(
+                Corner::ALL
+                    .iter()
+                    .map(|&c| outputs::suspension_deflection(&self.vehicle, c))
+                    .chain(
+                        Corner::ALL
+                            .iter()
+                            .map(|&c| outputs::tyre_force(&self.vehicle, c)),
+                    )
+                    .map(|quantity| WeightedQuantity {
+                        quantity,
+                        gain_sq: vec![1.0; freqs.len()],
+                    }),
+            )
+            .collect();
         let done = std::sync::atomic::AtomicUsize::new(0);
         // Each wave's results are kept in order, so that the error reported is the first
         // case's whatever the number of threads.
@@ -170,7 +190,7 @@ impl Study {
                     let modal = modal_analysis(&model).map_err(at_case)?;
                     // Each worker keeps its workspace (kernel coefficients, FRF) from case to case.
                     let frf = ws.frf(&model, &grid).map_err(at_case)?;
-                    let sweep = ResponseSweep::from_frf_in(&road, &frf, &quantities, &comfort, ws)
+                    let sweep = ResponseSweep::from_frf_in(&road, &frf, &quantities, &extras, ws)
                         .map_err(at_case)?;
                     // The paper's FRF rows (heave, roll, pitch) for the files and figures.
                     let body_frf: Vec<OutputFrf> = outputs::body_displacements()
@@ -180,8 +200,18 @@ impl Study {
                     let nq = quantities.len();
                     let mut rms: Vec<Vec<f64>> = Vec::with_capacity(self.speeds_mps.len());
                     let mut comfort = Vec::with_capacity(self.speeds_mps.len());
+                    let mut road_holding = Vec::with_capacity(self.speeds_mps.len());
                     for (root, &v) in sweep.rms().into_iter().zip(&self.speeds_mps) {
                         comfort.push(ComfortRow::new(v, root[nq], root[nq + 1], root[nq + 2]));
+                        let at = |k: usize| -> [f64; 4] {
+                            std::array::from_fn(|c| root[nq + 3 + 4 * k + c])
+                        };
+                        road_holding.push(RoadHoldingRow::new(
+                            v,
+                            at(0),
+                            at(1),
+                            &static_tyre_loads_n,
+                        ));
                         rms.push(root[..nq].to_vec());
                     }
                     if rms.iter().flatten().any(|v| !v.is_finite()) {
@@ -219,6 +249,7 @@ impl Study {
                         rms,
                         psd,
                         comfort,
+                        road_holding,
                         stats,
                     })
                 })

@@ -434,3 +434,117 @@ fn run_streaming_hands_cases_in_order() {
     assert_eq!(err, Stop::Sink(3));
     assert_eq!(calls, 3, "no case after the failing one reaches the sink");
 }
+
+/// Road holding (every study computes it): the suspension travel and the dynamic tyre force
+/// of each corner recomputed by hand from the FRF of the body and wheel coordinates (travel
+/// `z + y·φ − x·θ − z_i`, force `(kt + jω·ct)·(u_i − z_i)`) and the input spectral matrix
+/// written out; the margin is `F_static / σ_F` and the lift-off probability the Gaussian tail
+/// `½·erfc(margin/√2)`.
+#[test]
+fn road_holding_recomputed_by_hand() {
+    let r = paper_result();
+    let study = Study::paper();
+    let case = &r.cases[1];
+    assert_eq!(case.road_holding.len(), r.speeds_mps.len());
+    let car = study.vehicle.with_battery_at(case.case.e_m, case.case.f_m);
+    let model = car.linear_model(study.formulation).unwrap();
+    let grid = study.grid.build().unwrap();
+    let frf = Frf::compute(&model, &grid).unwrap();
+    let body: Vec<_> = outputs::body_displacements()
+        .iter()
+        .map(|q| frf.output(q).unwrap())
+        .collect();
+    let f = grid.freqs_hz();
+    let wheelbase = car.a_m + car.b_m;
+    let corners = [
+        ("wheel_fr", car.a_m, -car.c_m),
+        ("wheel_fl", car.a_m, car.d_m),
+        ("wheel_rr", -car.b_m, -car.c_m),
+        ("wheel_rl", -car.b_m, car.d_m),
+    ];
+    for (s, v) in [(9usize, 10.0), (26, 27.0)] {
+        let row = &case.road_holding[s];
+        assert_eq!(row.speed_mps, v);
+        for (c, &(wheel, x, y)) in corners.iter().enumerate() {
+            let w = frf.output(&model.dof_output(wheel).unwrap()).unwrap();
+            let (kt, ct) = (car.tyre_stiffness_n_per_m[c], car.tyre_damping_n_s_per_m[c]);
+            // The RMS of a quantity whose FRF to the four inputs is h(k).
+            let rms = |h: &dyn Fn(usize) -> [C64; 4]| -> f64 {
+                let g: Vec<f64> = (0..f.len())
+                    .map(|k| {
+                        let n = f[k] / v;
+                        if !(0.011..=2.83).contains(&n) {
+                            return 0.0;
+                        }
+                        let gd = 16e-6 * (n / 0.1f64).powi(-2) / v;
+                        let rho = isotropic(2.0 * PI * n * 1.6, 2.0);
+                        let h = h(k);
+                        let e = C64::from_polar(1.0, -2.0 * PI * f[k] * wheelbase / v);
+                        let a = h[0] + h[2] * e;
+                        let bl = h[1] + h[3] * e;
+                        gd * (a.norm_sqr() + bl.norm_sqr() + 2.0 * rho * (bl * a.conj()).re)
+                    })
+                    .collect();
+                (1..f.len())
+                    .map(|k| 0.5 * (f[k] - f[k - 1]) * (g[k] + g[k - 1]))
+                    .sum::<f64>()
+                    .sqrt()
+            };
+            let travel = rms(&|k| {
+                std::array::from_fn(|j| {
+                    body[0].at(k)[j] + y * body[1].at(k)[j] - x * body[2].at(k)[j] - w.at(k)[j]
+                })
+            });
+            let force = rms(&|k| {
+                let jw = C64::new(kt, 2.0 * PI * f[k] * ct);
+                std::array::from_fn(|j| {
+                    let u = if j == c { 1.0 } else { 0.0 };
+                    jw * (C64::new(u, 0.0) - w.at(k)[j])
+                })
+            });
+            let got = (row.suspension_travel_rms_m[c], row.tyre_force_rms_n[c]);
+            assert!(
+                (got.0 - travel).abs() <= 1e-9 * travel,
+                "{v} m/s corner {c}: travel {} vs {travel}",
+                got.0
+            );
+            assert!(
+                (got.1 - force).abs() <= 1e-9 * force,
+                "{v} m/s corner {c}: force {} vs {force}",
+                got.1
+            );
+            let load = -kt * case.static_q[3 + c];
+            let margin = load / force;
+            assert!((row.road_holding_margin[c] - margin).abs() <= 1e-9 * margin);
+            assert!((row.dynamic_load_coefficient[c] - 1.0 / margin).abs() <= 1e-9 / margin);
+            let tail = 0.5 * erfc_by_series(margin / 2f64.sqrt());
+            assert!(
+                (row.lift_off_probability[c] - tail).abs() <= 1e-6 * tail + 1e-300,
+                "{} vs {tail}",
+                row.lift_off_probability[c]
+            );
+        }
+        let worst = row.worst_corner();
+        assert!((0..4).all(|c| row.road_holding_margin[worst] <= row.road_holding_margin[c]));
+    }
+}
+
+/// erfc by its continued fraction (Lentz), independent of the library's: for x > 2 the
+/// fraction converges quickly, below that the Maclaurin series of erf does.
+fn erfc_by_series(x: f64) -> f64 {
+    if x < 2.0 {
+        let mut term = x;
+        let mut sum = x;
+        for n in 1..200 {
+            term *= -x * x / n as f64;
+            sum += term / (2 * n + 1) as f64;
+        }
+        return 1.0 - 2.0 / PI.sqrt() * sum;
+    }
+    // erfc(x) = exp(−x²)/√π · 1/(x + 1/2/(x + 1/(x + 3/2/(x + …)))).
+    let mut frac = x;
+    for k in (1..200).rev() {
+        frac = x + (k as f64 / 2.0) / frac;
+    }
+    (-x * x).exp() / PI.sqrt() / frac
+}
