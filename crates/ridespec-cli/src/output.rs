@@ -254,6 +254,42 @@ pub fn comfort_csv(result: &StudyResult) -> String {
     s
 }
 
+/// `road_holding.csv`: per case and speed, per corner (fr, fl, rr, rl) the RMS suspension
+/// travel (m) and dynamic tyre force (N), the dynamic load coefficient σ_F/F_static, the
+/// road-holding margin F_static/σ_F and the Gaussian lift-off probability.
+pub fn road_holding_csv(result: &StudyResult) -> String {
+    const TAGS: [&str; 4] = ["fr", "fl", "rr", "rl"];
+    let mut s = String::from("case,speed_mps");
+    for (what, unit) in [
+        ("suspension_travel", "_rms_m"),
+        ("tyre_force", "_rms_n"),
+        ("dynamic_load_coefficient", ""),
+        ("road_holding_margin", "_sigma"),
+        ("lift_off_probability", ""),
+    ] {
+        for t in TAGS {
+            let _ = write!(s, ",{what}_{t}{unit}");
+        }
+    }
+    s.push('\n');
+    for c in &result.cases {
+        for r in &c.road_holding {
+            let mut xs = vec![r.speed_mps];
+            for a in [
+                &r.suspension_travel_rms_m,
+                &r.tyre_force_rms_n,
+                &r.dynamic_load_coefficient,
+                &r.road_holding_margin,
+                &r.lift_off_probability,
+            ] {
+                xs.extend_from_slice(a);
+            }
+            line(&mut s, c.number, &xs);
+        }
+    }
+    s
+}
+
 /// The header of `battery_test.csv`.
 pub const BATTERY_TEST_HEADER: &str =
     "case,speed_mps,f_lo_hz,f_hi_hz,vehicle_g_rms,test_g_rms,ratio";
@@ -305,6 +341,27 @@ impl<'a> BatteryTest<'a> {
             column,
             bands,
         })
+    }
+
+    /// The band ratios of one case at every PSD speed it keeps: `(speed, bands)`.
+    ///
+    /// # Errors
+    /// As [`ridespec::battery_test::compare`].
+    pub fn compare_case(
+        &self,
+        c: &CaseResult,
+        freqs_hz: &[f64],
+    ) -> Result<Vec<(f64, Vec<ridespec::battery_test::BandRatio>)>, UserError> {
+        c.psd
+            .iter()
+            .map(|p| {
+                let psd = p.row(self.column);
+                Ok((
+                    p.speed_mps,
+                    ridespec::battery_test::compare(self.table, freqs_hz, &psd, &self.bands)?,
+                ))
+            })
+            .collect()
     }
 
     /// The rows of one case, every PSD speed it keeps.

@@ -11,6 +11,37 @@ use ridespec::model::Formulation;
 use ridespec::study::{Study, StudyResult};
 use std::fmt::Write as _;
 
+mod decisions;
+
+pub use decisions::{sig, BatteryTestReport};
+
+/// What the study run hands the report besides its result: the rank stability
+/// (ranking.csv), the battery test comparison (with `--battery-test`) and the study under the
+/// other formulation (with `--compare-formulations`).
+#[derive(Clone, Copy, Default)]
+pub struct Extras<'a> {
+    /// Rank stability of every index set.
+    pub stability: Option<&'a ridespec::study::RankStability>,
+    /// The battery against its test profile.
+    pub battery_test: Option<&'a BatteryTestReport>,
+    /// The study under the other formulation.
+    pub other: Option<&'a StudyResult>,
+}
+
+/// The study under the other formulation when `--compare-formulations` asks for it.
+///
+/// # Errors
+/// The other formulation's run fails.
+pub fn other_formulation(study: &Study, opts: Options) -> Result<Option<StudyResult>, UserError> {
+    if !opts.compare {
+        return Ok(None);
+    }
+    study
+        .run_other_formulation(ridespec::study::PsdSpeeds::Report, &|_| {})
+        .map(Some)
+        .map_err(|e| UserError(format!("--compare-formulations: {e}")))
+}
+
 /// What to write besides the CSV files.
 #[derive(Debug, Clone, Copy)]
 pub struct Options {
@@ -30,20 +61,12 @@ pub fn write(
     profile: Option<&ProfileInfo>,
     result: &StudyResult,
     opts: Options,
+    extras: Extras,
 ) -> Result<Vec<String>, UserError> {
-    let other = if opts.compare {
-        Some(
-            study
-                .run_other_formulation(ridespec::study::PsdSpeeds::Report, &|_| {})
-                .map_err(|e| UserError(format!("--compare-formulations: {e}")))?,
-        )
-    } else {
-        None
-    };
-    let compare = other.as_ref();
+    let compare = extras.other;
     let mut names = Vec::new();
     let rendered = if opts.figures {
-        let input = figures::Input::new(study, result, profile, compare);
+        let input = figures::Input::new(study, result, profile, compare, extras.stability);
         let rendered = figures::render_all(&input, opts.formats).map_err(UserError)?;
         let mut files: Vec<(String, &[u8])> = Vec::new();
         for r in &rendered {
@@ -64,7 +87,7 @@ pub fn write(
     } else {
         Vec::new()
     };
-    let html = html(study, profile, result, compare, &rendered);
+    let html = html(study, profile, result, extras, &rendered);
     set.write("report.html", html.as_bytes())?;
     names.push("report.html".into());
     Ok(names)
@@ -115,7 +138,7 @@ fn fig_text(kind: Kind, profile: bool) -> FigText {
     match kind {
         Kind::Road if profile => FigText {
             title: "The road (paper Fig. 2)",
-            caption: "Both tracks of the measured profile (min/max envelope per pixel column) and their Welch spatial PSDs over the ISO 8608 class bands (class k spans half to twice its mean, slope −2). Read the class from the band the PSD sits in; where the two tracks differ the road excites roll.",
+            caption: "Both tracks of the profile (min/max envelope per pixel column) and their Welch spatial PSDs over the ISO 8608 class bands (class k spans half to twice its mean, slope −2). Read the class from the band the PSD sits in; where the two tracks differ the road excites roll.",
         },
         Kind::Road => FigText {
             title: "The road (paper Fig. 2)",
@@ -127,7 +150,7 @@ fn fig_text(kind: Kind, profile: bool) -> FigText {
         },
         Kind::PsdSpeeds => FigText {
             title: "Response PSD at the report speeds (paper Figs. 5 and 7)",
-            caption: "Heave, roll and pitch PSD of case 1, one line per report speed, log–log. Dashed verticals are the body natural frequencies. The response is large at low frequency (the road's PSD falls as 1/n²) and falls with speed at a fixed frequency; peaks that stay at one frequency for every speed are vehicle resonances.",
+            caption: "Heave, roll and pitch PSD of case 1, one line per report speed, log–log. Dashed verticals are the body natural frequencies, dotted brown ones the wheel hop and tramp modes (about 10 Hz). The response is large at low frequency (the road's PSD falls as 1/n²) and falls with speed at a fixed frequency; peaks that stay at one frequency for every speed are vehicle resonances.",
         },
         Kind::PsdMap => FigText {
             title: "Response PSD over speed and frequency (paper Fig. 5, as a map)",
@@ -135,19 +158,35 @@ fn fig_text(kind: Kind, profile: bool) -> FigText {
         },
         Kind::Frf => FigText {
             title: "Frequency response (paper Fig. 6)",
-            caption: "FRF magnitude of heave (m/m), roll and pitch (rad/m) of case 1 from each road input u1…u4, log–log, with the body natural frequencies dashed. Mirror-image inputs (u1/u2, u3/u4) coincide in heave and pitch on a symmetric car and are drawn dashed for the second of each pair; they are opposite in roll.",
+            caption: "FRF magnitude of heave (m/m), roll and pitch (rad/m) of case 1 from each road input u1…u4, log–log, with the body natural frequencies dashed and the wheel hop and tramp modes dotted. Mirror-image inputs (u1/u2, u3/u4) coincide in heave and pitch on a symmetric car and are drawn dashed for the second of each pair; they are opposite in roll.",
         },
         Kind::RmsVsSpeed => FigText {
             title: "RMS against speed (paper Fig. 8)",
-            caption: "RMS about the static equilibrium against speed, one line per battery case. Read which speeds excite the body modes (local maxima) and how the battery position changes heave, roll and pitch. On a car symmetric about its x-axis, mirror-image batteries (f → −f) give the same heave and pitch and their lines coincide, so one hides the other.",
+            caption: "RMS about the static equilibrium against speed, one line per battery case. Read which speeds excite the body modes (local maxima) and how the battery position changes heave, roll and pitch. On a car symmetric about its x-axis, mirror-image batteries (f → −f) give the same heave and pitch and their lines coincide: the second of each pair is marked with circles, and the legend says which case it equals.",
         },
         Kind::StaticRms => FigText {
             title: "Static equilibrium and RMS per case (paper Fig. 9)",
-            caption: "(a) the static equilibrium δ = K⁻¹W of heave, roll and pitch (from the unloaded springs; pitch nose-down positive, roll right-side-down positive) and (b) the RMS about it, mean over speeds. Lateral offsets (f ≠ 0) shift roll; longitudinal ones (e) shift pitch.",
+            caption: "(a)–(c) the static equilibrium δ = K⁻¹W of heave, roll and pitch as the difference from case 1 (case 1's value in each panel's title; from the unloaded springs, pitch nose-down positive, roll right-side-down positive) and (d)–(f) the change of the RMS about it (mean over speeds) against case 1, percent. Lateral offsets (f ≠ 0) shift roll; longitudinal ones (e) shift pitch.",
         },
         Kind::Index => FigText {
             title: "Compound vibration index, ranked (paper Fig. 10)",
             caption: "Each bar sums the normalised RMS (x − min)/(max − min) of heave, roll and pitch; its segments show each quantity's share. Rank 1 (top) has the least vibration. Mirror-image cases share a rank.",
+        },
+        Kind::BatteryComfort => FigText {
+            title: "Battery and comfort index, ranked",
+            caption: "The second index set (battery acceleration and seat acceleration), in the paper's min–max form: each segment is one quantity's (x − min)/(max − min) across these cases. The normalisation stretches any spread to 0–1; the table above gives the absolute spread and each case's change against case 1.",
+        },
+        Kind::Comfort => FigText {
+            title: "Seat comfort against speed (ISO 2631-1)",
+            caption: "(a) The vibration total value of the seat surface (Wk vertical, We roll and pitch, factors 1, 0.63, 0.4) over the Annex C categories, whose bands are shaded; (b) the Wk-weighted vertical seat acceleration alone. One line per case; a case that coincides with an earlier one (a mirror image) is marked with circles.",
+        },
+        Kind::RoadHolding => FigText {
+            title: "Road holding against speed",
+            caption: "(a) The road-holding margin F_static/σ_F of the tyre with the smallest one: the static load in standard deviations of the dynamic tyre force (a margin of 3 is a lift-off probability of 0.13 % under a Gaussian load); (b) the RMS suspension travel of the corner that travels most. Low margins and large travel are where grip and the bump stops decide.",
+        },
+        Kind::RankStability => FigText {
+            title: "Rank stability of every index set",
+            caption: "One panel per index set: for each case, the fraction of perturbations (one other case left out, the road band's lower edge, the road class, random vehicles) under which it keeps its rank under the paper's min–max index. A ~ before the case marks a rank that is not stable (ranking.csv).",
         },
         Kind::ModeShapes => FigText {
             title: "Body mode shapes",
@@ -188,6 +227,7 @@ figcaption { font-size:0.92em; color:var(--muted); margin-top:6px; }
 figcaption b { color:var(--ink); }
 code { font-family:"DejaVu Sans Mono",monospace; background:#f3f5f8; padding:0 3px; }
 ul.conv li { margin:0.25em 0; }
+p.caveat { border-left:4px solid #e0a030; background:#fdf7ec; padding:6px 10px; }
 @media (max-width: 900px) { main { padding:14px; } body { font-size:14px; } }
 @media print {
   @page { size:A4; margin:14mm; }
@@ -214,7 +254,7 @@ fn road_text(study: &Study, profile: Option<&ProfileInfo>) -> String {
     let road = output::road_json(study, profile);
     let class = match profile {
         Some(p) => format!(
-            "measured two-track profile <code>{}</code> ({:.0} m at {} m spacing, SHA-256 {}…), Welch spectra over {} segments of {} m",
+            "two-track profile <code>{}</code> ({:.0} m at {} m spacing, SHA-256 {}…), Welch spectra over {} segments of {} m",
             esc(&p.path.display().to_string()),
             p.length_m,
             p.dx_m,
@@ -234,7 +274,7 @@ fn road_text(study: &Study, profile: Option<&ProfileInfo>) -> String {
         study.road.band_cpm.0,
         study.road.band_cpm.1,
         if profile.is_some() && coh == "table" {
-            "measured (complex)"
+            "estimated from the profile (complex)"
         } else {
             coh
         }
@@ -245,9 +285,10 @@ fn html(
     study: &Study,
     profile: Option<&ProfileInfo>,
     r: &StudyResult,
-    compare: Option<&StudyResult>,
+    extras: Extras,
     figs: &[Rendered],
 ) -> String {
+    let compare = extras.other;
     let idx = r.index();
     let car = &study.vehicle;
     let cols = [
@@ -274,7 +315,7 @@ fn html(
         study.formulation.name(),
         env!("CARGO_PKG_VERSION"),
     );
-    h.push_str("<nav><a href=\"#headline\">Headline</a><a href=\"#ranking\">Ranking</a><a href=\"#figures\">Figures</a><a href=\"#inputs\">Inputs</a>");
+    h.push_str("<nav><a href=\"#headline\">Headline</a><a href=\"#ranking\">Ranking</a><a href=\"#comfort\">Comfort</a><a href=\"#road-holding\">Road holding</a><a href=\"#rank-stability\">Rank stability</a><a href=\"#modes\">Modes</a><a href=\"#figures\">Figures</a><a href=\"#inputs\">Inputs</a>");
     if compare.is_some() {
         h.push_str("<a href=\"#formulations\">Formulations</a>");
     }
@@ -346,7 +387,9 @@ fn html(
 <div class=\"card\"><div class=\"k\">Case 1 peak heave RMS</div><div class=\"v\">{ph}</div></div>\
 <div class=\"card\"><div class=\"k\">Case 1 peak roll / pitch RMS</div><div class=\"v\">{pr}; {pp}</div></div>\
 <div class=\"card\"><div class=\"k\">Case 1 body modes</div><div class=\"v\">{modes}</div></div>\
-</div>\n<p>The index sums, over heave, roll and pitch, each case's RMS ({agg} over speeds) normalised across the cases as (x − min)/(max − min); rank 1 has the least vibration. RMS is about the static equilibrium.</p>\n",
+<div class=\"card\"><div class=\"k\">Case 1 seat comfort at {hv} m/s (ISO 2631-1)</div><div class=\"v\">{comfort}</div></div>\
+<div class=\"card\"><div class=\"k\">Smallest road-holding margin, case 1</div><div class=\"v\">{margin}</div></div>\
+</div>\n<p>The index sums, over heave, roll and pitch, each case's RMS ({agg} over speeds) normalised across the cases as (x − min)/(max − min); rank 1 has the least vibration. <b>It is min–max normalised across this case set</b>, so it stretches any spread to the range 0–1: the cases' heave, roll and pitch RMS differ by at most {spread} (<a href=\"#index-spread\">absolute spread</a>). RMS is about the static equilibrium.</p>\n",
         set = esc(&idx.set),
         best = list(&best),
         worst = list(&worst),
@@ -354,12 +397,47 @@ fn html(
         pr = peak(1),
         pp = peak(2),
         agg = idx.aggregation.name(),
+        hv = sig(study.headline_speed_mps(), 3),
+        comfort = r
+            .speeds_mps
+            .iter()
+            .position(|&v| (v - study.headline_speed_mps()).abs() < 1e-9 * v.abs().max(1.0))
+            .and_then(|s| r.cases.first().and_then(|c| c.comfort.get(s)))
+            .map_or("–".into(), |x| format!(
+                "{} m/s², {}",
+                sig(x.vibration_total_value_m_s2, 3),
+                x.category.label()
+            )),
+        margin = r.cases.first().map_or("–".into(), |c| {
+            let (m, v) = c.road_holding.iter().fold((f64::INFINITY, 0.0), |acc, row| {
+                let m = row.road_holding_margin[row.worst_corner()];
+                if m < acc.0 {
+                    (m, row.speed_mps)
+                } else {
+                    acc
+                }
+            });
+            format!("{} σ at {} m/s", sig(m, 3), sig(v, 3))
+        }),
+        spread = idx
+            .quantities
+            .iter()
+            .zip(idx.spread())
+            .map(|(q, sp)| format!(
+                "{} {} %",
+                r.column(q)
+                    .and_then(|k| r.units.get(k).copied())
+                    .map_or(q.clone(), |u| output::base_name(q, u)),
+                sig(sp.pct_of_case_1, 2)
+            ))
+            .collect::<Vec<_>>()
+            .join(", "),
     );
 
     // Ranked table.
     let mut order: Vec<usize> = (0..r.cases.len()).collect();
     order.sort_by(|&a, &b| idx.rank[a].cmp(&idx.rank[b]).then(a.cmp(&b)));
-    h.push_str("<h2 id=\"ranking\">Cases ranked</h2>\n<div class=\"scroll\"><table id=\"table-ranking\">\n<tr><th>rank</th><th>case</th><th class=\"l\">battery position</th><th>e (m)</th><th>f (m)</th><th>static heave (mm)</th><th>static pitch (deg)</th><th>heave RMS (mm)</th><th>roll RMS (deg)</th><th>pitch RMS (deg)</th><th>index</th><th>Δ heave (%)</th><th>Δ roll (%)</th><th>Δ pitch (%)</th></tr>\n");
+    h.push_str("<h2 id=\"ranking\">Cases ranked</h2>\n<div class=\"scroll\"><table id=\"table-ranking\">\n<tr><th>rank</th><th>case</th><th class=\"l\">battery position</th><th>e (m)</th><th>f (m)</th><th>static heave (mm)</th><th>static roll (deg)</th><th>static pitch (deg)</th><th>heave RMS (mm)</th><th>roll RMS (deg)</th><th>pitch RMS (deg)</th><th>index</th><th>Δ heave (%)</th><th>Δ roll (%)</th><th>Δ pitch (%)</th></tr>\n");
     for &c in &order {
         let cr = &r.cases[c];
         let pct = |q: usize| {
@@ -370,7 +448,7 @@ fn html(
         };
         let _ = writeln!(
             h,
-            "<tr{}><td>{}</td><td>{}</td><td class=\"l\">{}</td><td>{:.2}</td><td>{:.2}</td><td>{:.2}</td><td>{:.4}</td><td>{:.3}</td><td>{:.4}</td><td>{:.4}</td><td>{:.3}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
+            "<tr{}><td>{}</td><td>{}</td><td class=\"l\">{}</td><td>{:.2}</td><td>{:.2}</td><td>{:.2}</td><td>{:.4}</td><td>{:.4}</td><td>{:.3}</td><td>{:.4}</td><td>{:.4}</td><td>{:.3}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
             if idx.rank[c] == 1 { " class=\"best\"" } else { "" },
             idx.rank[c],
             cr.number,
@@ -378,6 +456,7 @@ fn html(
             cr.case.e_m,
             cr.case.f_m,
             1e3 * cr.static_q[0],
+            DEG * cr.static_q[1],
             DEG * cr.static_q[2],
             1e3 * mean_rms(r, c, cols[0]),
             DEG * mean_rms(r, c, cols[1]),
@@ -393,6 +472,15 @@ fn html(
         "</table></div>\n<p>RMS columns are the {} over speeds; Δ columns are the change of that RMS against case 1, in percent, which does not depend on which cases are in the set.</p>",
         idx.aggregation.name()
     );
+    decisions::spread(&mut h, r);
+    decisions::comfort(&mut h, study, r);
+    decisions::battery_comfort(&mut h, r, figures::second_index(r));
+    decisions::battery_test(&mut h, extras.battery_test);
+    decisions::road_holding(&mut h, r);
+    decisions::exceedance(&mut h, study, r);
+    decisions::modes(&mut h, r);
+    decisions::outputs(&mut h, r);
+    decisions::rank_stability(&mut h, r, extras.stability);
 
     // Figures.
     h.push_str("<h2 id=\"figures\">Figures</h2>\n");
@@ -590,7 +678,7 @@ const CONVENTIONS: &str = "<h2 id=\"conventions\">Conventions in force (docs/con
 <li>Spectra are one-sided in Hz, RMS² = ∫ G(f) df. Road spatial PSDs Gd(n) in m³ against cycles/m; at speed v the temporal PSD is G(f) = Gd(f/v)/v.</li>\n\
 <li>Cross-spectra G_xy ∝ E[X·Y*], so that G_yy = H G_uu Hᴴ. The rear wheels see the front wheels' track delayed by L/v.</li>\n\
 <li>RMS is about the static equilibrium; the static equilibrium itself is δ = K⁻¹W (static.csv).</li>\n\
-</ul>\n<p>The numbers behind every figure are in the CSV files beside this report (rms.csv, psd.csv, frf.csv, static.csv, modes.csv, index.csv).</p>\n";
+</ul>\n<p>The numbers behind every figure are in the CSV files beside this report (rms.csv, psd.csv, frf.csv, static.csv, modes.csv, index.csv, comfort.csv, road_holding.csv, stats.csv, ranking.csv).</p>\n";
 
 /// Writes the map's figures under `dir/figures/` (as `--figures` asks; the SVG is always
 /// inlined) and `dir/report.html`, in the style of a study's report. Returns the paths written,

@@ -6,7 +6,7 @@ use super::emit;
 use crate::args::{DefaultDir, FigureArgs, OutDirArg, Quiet};
 use crate::config::{self, Located, StudySource};
 use crate::error::UserError;
-use crate::figures::map::{Elasticity, HeatMap, MapFigures, Stability};
+use crate::figures::map::{Elasticity, HeatMap, MapFigures};
 use crate::figures::Formats;
 use crate::map_output::{self, csv_line, map_columns, map_values};
 use crate::output;
@@ -373,34 +373,14 @@ pub(crate) fn run(a: &MapArgs) -> Result<(), UserError> {
         elasticities: sens.as_ref().map_or(Vec::new(), elasticities),
         elasticity_title: sens.as_ref().map_or(String::new(), |s| {
             format!(
-                "index `{}` at its optimum e = {:.3} m, f = {:.3} m",
+                "index {} at its optimum e = {:.3} m, f = {:.3} m",
                 s.index_sets.first().map_or("", String::as_str),
                 s.e_m,
                 s.f_m
             )
         }),
-        families: vec![
-            "leave one case out".into(),
-            "band lower edge".into(),
-            "road class".into(),
-            format!("vehicle ±{:.0} %", 100.0 * stability.options.spread),
-        ],
-        stability: stability.sets.first().map_or(Vec::new(), |set| {
-            set.min_max
-                .iter()
-                .zip(&map_study.cases)
-                .enumerate()
-                .map(|(i, (cs, case))| Stability {
-                    label: format!(
-                        "{}case {} {}",
-                        if cs.stable { "" } else { "~ " },
-                        i + 1,
-                        case.name
-                    ),
-                    kept: vec![cs.leave_one_out, cs.band_edge, cs.road_class, cs.vehicle],
-                })
-                .collect()
-        }),
+        families: crate::figures::map::stability_families(&stability),
+        stability: crate::figures::map::stability_sets(&stability, &map_study.cases),
     };
     let rendered = if figures_on {
         crate::figures::map::render_all(&fig_input, a.figures.figures != Formats::Svg)

@@ -27,11 +27,13 @@ Examples:
 STUDY is `paper` (the embedded study, docs/conventions.md#paper-study) or a TOML file (see
 `ridespec init`).
 Files written to --out: static.csv modes.csv mode_shapes.csv charpoly.csv frf.csv psd.csv
-rms.csv index.csv ranking.csv comfort.csv stats.csv summary.json, battery_test.csv with --battery-test,
+rms.csv index.csv ranking.csv comfort.csv road_holding.csv stats.csv summary.json, battery_test.csv
+with --battery-test,
 sensitivity.csv with --sensitivities;
 report.html (self-contained: tables and every figure inline) and figures/*.svg, figures/*.png:
 road, battery_positions, psd_speeds, psd_map, frf_bode, rms_vs_speed, static_rms, index_ranked,
-mode_shapes, and formulations with --compare-formulations.";
+battery_comfort, comfort, road_holding, rank_stability, mode_shapes, and formulations with
+--compare-formulations.";
 
 /// `results`, the default `--out` of a study.
 #[derive(Clone)]
@@ -217,6 +219,8 @@ fn run_study(
         None => None,
     };
     let tc = Instant::now();
+    // The battery test's band ratios, for the report.
+    let mut bt_rows: Vec<(usize, f64, Vec<ridespec::battery_test::BandRatio>)> = Vec::new();
     let mut sink = |c: &mut ridespec::study::CaseResult| -> Result<(), Stream> {
         let ((frf, stats), bt) = rayon::join(
             || {
@@ -231,6 +235,11 @@ fn run_study(
         stats_csv.write_str(&stats)?;
         if let (Some(f), Some(rows)) = (battery_csv.as_mut(), bt?) {
             f.write_str(&rows)?;
+        }
+        if let Some(b) = &battery {
+            for (v, bands) in b.compare_case(c, &freqs)? {
+                bt_rows.push((c.number, v, bands));
+            }
         }
         // A few speeds at a time, formatted in parallel: a bounded buffer.
         for chunk in c.psd.chunks(PSD_SPEEDS_AT_ONCE) {
@@ -289,6 +298,7 @@ fn run_study(
         ("rms.csv", output::rms_csv(&result)),
         ("index.csv", output::index_csv(&result)),
         ("comfort.csv", output::comfort_csv(&result)),
+        ("road_holding.csv", output::road_holding_csv(&result)),
         (
             "ranking.csv",
             crate::map_output::ranking_csv(&result, &stability),
@@ -323,12 +333,22 @@ fn run_study(
         );
     }
     let tr = Instant::now();
+    let other = report::other_formulation(&study, report_opts)?;
+    let bt_report = battery_test.map(|p| report::BatteryTestReport {
+        path: p.display().to_string(),
+        rows: bt_rows,
+    });
     names.extend(report::write(
         &set,
         &study,
         profile.as_ref(),
         &result,
         report_opts,
+        report::Extras {
+            stability: Some(&stability),
+            battery_test: bt_report.as_ref(),
+            other: other.as_ref(),
+        },
     )?);
     let report_ms = tr.elapsed().as_secs_f64() * 1e3;
     if std::env::var_os("RIDESPEC_TIMINGS").is_some() {
@@ -357,6 +377,9 @@ fn run_study(
             out,
             t0,
         ));
+        if let Some(o) = &other {
+            emit(&formulation_table(&study, &result, o));
+        }
     }
     if std::env::var_os("RIDESPEC_TIMINGS").is_some() {
         eprintln!(
@@ -422,7 +445,7 @@ fn summary_table(
         study.road.band_cpm.0, study.road.band_cpm.1,
     ));
     s.push_str(&format!(
-        "Index `{}` over {} ({} over speeds, normalised across cases; rank 1 = least vibration){}.\n\n",
+        "Index `{}` over {} ({} over speeds, min–max normalised across these cases: it stretches any spread to 0–1; rank 1 = least vibration){}.\nΔ: change of the mean RMS against case 1; comfort: ISO 2631-1 seat total value and Annex C category.\n\n",
         idx.set,
         idx.quantities.join(", "),
         idx.aggregation.name(),
@@ -446,9 +469,31 @@ fn summary_table(
         header.push(format!("{} index", b.set));
         header.push("rank".into());
     }
+    let hv = study.headline_speed_mps();
+    let hs = result
+        .speeds_mps
+        .iter()
+        .position(|&v| (v - hv).abs() <= 1e-9 * v.abs().max(1.0));
+    header.extend([
+        "Δheave %".to_string(),
+        "Δroll %".to_string(),
+        "Δpitch %".to_string(),
+        format!("comfort at {} m/s", report::sig(hv, 3)),
+    ]);
+    let pct: Vec<Vec<f64>> = ["heave_m", "roll_rad", "pitch_rad"]
+        .iter()
+        .map(|q| {
+            result
+                .column(q)
+                .map_or(vec![f64::NAN; result.cases.len()], |k| {
+                    result.change_vs_case_1_pct(k)
+                })
+        })
+        .collect();
     let hdr: Vec<&str> = header.iter().map(String::as_str).collect();
     let mut left = vec![false; hdr.len()];
     left[1] = true;
+    left[hdr.len() - 1] = true;
     let mut t = Table::new(&hdr, &left);
     for (c, r) in result.cases.iter().enumerate() {
         let rms_mean = |q: &str, scale: f64, digits: usize| -> String {
@@ -474,6 +519,16 @@ fn summary_table(
             row.push(format!("{:.3}", b.index[c]));
             row.push(format!("{}{}", mark(&b.set, c), b.rank[c]));
         }
+        for p in &pct {
+            row.push(format!("{:+.2}", p[c]));
+        }
+        row.push(hs.and_then(|s| r.comfort.get(s)).map_or("-".into(), |x| {
+            format!(
+                "{} m/s² {}",
+                report::sig(x.vibration_total_value_m_s2, 3),
+                x.category.label()
+            )
+        }));
         t.row(row);
     }
     s.push_str(&t.render());
@@ -501,4 +556,56 @@ fn summary_table(
         names.join(" ")
     ));
     s
+}
+
+/// `--compare-formulations`: per case the mean RMS of heave, roll and pitch under both
+/// formulations, the change, and both ranks.
+fn formulation_table(
+    study: &Study,
+    result: &ridespec::study::StudyResult,
+    other: &ridespec::study::StudyResult,
+) -> String {
+    let (cons, printed) = if study.formulation == Formulation::Consistent {
+        (result, other)
+    } else {
+        (other, result)
+    };
+    let (ic, ip) = (cons.index(), printed.index());
+    let mut t = Table::new(
+        &[
+            "case",
+            "heave mm",
+            "printed",
+            "Δ %",
+            "roll deg",
+            "printed",
+            "Δ %",
+            "pitch deg",
+            "printed",
+            "Δ %",
+            "rank",
+            "printed",
+        ],
+        &[false; 12],
+    );
+    let deg = 180.0 / std::f64::consts::PI;
+    for c in 0..cons.cases.len().min(printed.cases.len()) {
+        let mut row = vec![cons.cases[c].number.to_string()];
+        for (q, scale) in [("heave_m", 1e3), ("roll_rad", deg), ("pitch_rad", deg)] {
+            let a = cons.column(q).map_or(f64::NAN, |k| cons.mean_rms(c, k));
+            let b = printed
+                .column(q)
+                .map_or(f64::NAN, |k| printed.mean_rms(c, k));
+            row.push(report::sig(scale * a, 4));
+            row.push(report::sig(scale * b, 4));
+            row.push(format!("{:+.1}", 100.0 * (b - a) / a));
+        }
+        row.push(ic.rank[c].to_string());
+        row.push(ip.rank[c].to_string());
+        t.row(row);
+    }
+    format!(
+        "\nFormulations: consistent against paper-as-printed (mean RMS over speeds; report.html has the details)\n\n{}",
+        t.render()
+    )
 }

@@ -25,8 +25,24 @@ where
         "RMS about static equilibrium against speed, every case",
         title_font(),
     )?;
-    let (plots, legend) = root.split_horizontally(root.dim_in_pixel().0 as i32 - 150);
-    side_legend(&legend, "Battery", &case_legend(r))?;
+    let (plots, legend) = root.split_horizontally(root.dim_in_pixel().0 as i32 - 270);
+    // Mirror-image batteries give the same heave and pitch on a symmetric car: their lines
+    // coincide, so the second of each pair gets hollow markers and says whom it equals.
+    let heave: Vec<Vec<f64>> = r
+        .column("heave_m")
+        .map(|k| {
+            r.cases
+                .iter()
+                .map(|c| c.rms.iter().map(|row| row[k]).collect())
+                .collect()
+        })
+        .unwrap_or_default();
+    let entries = if heave.len() == r.cases.len() {
+        super::decisions::legend_entries(r, &heave)
+    } else {
+        case_legend(r)
+    };
+    side_legend(&legend, "Battery", &entries)?;
     let v = &r.speeds_mps;
     let xr = lin_range(v.iter().copied(), false);
     for (p, (q, panel)) in BODY.iter().zip(&plots.split_evenly((3, 1))).enumerate() {
@@ -58,6 +74,11 @@ where
             .y_label_formatter(&|v| fmt_tick(*v))
             .light_line_style(RGBColor(235, 235, 235))
             .draw()?;
+        let series: Vec<Vec<f64>> = r
+            .cases
+            .iter()
+            .map(|c| c.rms.iter().map(|row| row[col]).collect())
+            .collect();
         for (i, c) in r.cases.iter().enumerate() {
             let pts = v
                 .iter()
@@ -66,7 +87,13 @@ where
             chart.draw_series(LineSeries::new(pts.clone(), colour(i).stroke_width(2)))?;
             // A short sweep (one speed, say) would be an invisible line: mark its points.
             if v.len() <= 12 {
-                chart.draw_series(pts.map(|p| Circle::new(p, 5, colour(i).filled())))?;
+                chart.draw_series(pts.clone().map(|p| Circle::new(p, 5, colour(i).filled())))?;
+            }
+            if super::decisions::coincides_with_earlier(&series, i) {
+                chart.draw_series(
+                    pts.step_by(v.len().div_ceil(12).max(1))
+                        .map(|p| Circle::new(p, 7, colour(i).stroke_width(2))),
+                )?;
             }
         }
     }
@@ -123,38 +150,66 @@ fn mean_rms(r: &StudyResult, case: usize, col: usize) -> f64 {
     rows.iter().map(|row| row[col]).sum::<f64>() / rows.len().max(1) as f64
 }
 
-/// Static equilibrium and mean RMS per case (paper Fig. 9).
+/// Static equilibrium and mean RMS per case (paper Fig. 9), both as the difference from case
+/// 1: the static heave of every case is dominated by the common sag, and the RMS of the cases
+/// differ by a few percent, so bars from zero would hide what the battery position changes.
+/// Panels (a)–(c) static heave, roll, pitch; (d)–(f) RMS.
 pub fn static_rms<DB: DrawingBackend>(input: &Input, root: &DrawingArea<DB, Shift>) -> DrawResult
 where
     DB::ErrorType: 'static,
 {
     let r = input.result;
     let root = root.titled(
-        "Static equilibrium and RMS (mean over speeds) per case",
+        "Static equilibrium and RMS (mean over speeds), difference from case 1",
         title_font(),
     )?;
     let panels = root.split_evenly((2, 3));
+    let letter = |k: usize| (b'a' + k as u8) as char;
     for (j, q) in BODY.iter().enumerate() {
-        let stat: Vec<f64> = r.cases.iter().map(|c| q.scale * c.static_q[j]).collect();
+        let base = r.cases.first().map_or(0.0, |c| q.scale * c.static_q[j]);
+        let stat: Vec<f64> = r
+            .cases
+            .iter()
+            .map(|c| q.scale * c.static_q[j] - base)
+            .collect();
         case_bars(
             &panels[j],
-            &format!("(a) static equilibrium, {}", q.label.to_lowercase()),
-            &format!("Static {} ({})", q.label.to_lowercase(), q.unit),
+            &format!(
+                "({}) static {}, case 1 = {} {}",
+                letter(j),
+                q.label.to_lowercase(),
+                fmt_sig(base),
+                q.unit
+            ),
+            &format!("Δ static {} ({})", q.label.to_lowercase(), q.unit),
             &stat,
         )?;
         if let Some(col) = r.column(q.column) {
-            let rms: Vec<f64> = (0..r.cases.len())
-                .map(|c| q.scale * mean_rms(r, c, col))
-                .collect();
+            let pct = r.change_vs_case_1_pct(col);
             case_bars(
                 &panels[3 + j],
-                &format!("(b) RMS, {}", q.label.to_lowercase()),
-                &format!("{} RMS ({})", q.label, q.unit),
-                &rms,
+                &format!(
+                    "({}) RMS {}, case 1 = {} {}",
+                    letter(3 + j),
+                    q.label.to_lowercase(),
+                    fmt_sig(q.scale * r.mean_rms(0, col)),
+                    q.unit
+                ),
+                &format!("Δ {} RMS vs case 1 (%)", q.label.to_lowercase()),
+                &pct,
             )?;
         }
     }
     Ok(())
+}
+
+/// Four significant figures, no exponent for everyday magnitudes.
+fn fmt_sig(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() {
+        return fmt_tick(v);
+    }
+    let digits = (3 - v.abs().log10().floor() as i32).clamp(0, 8) as usize;
+    format!("{v:.digits$}").replace('-', "−")
 }
 
 /// The compound vibration index per case, ranked, with each quantity's share (paper Fig. 10).
@@ -162,11 +217,41 @@ pub fn index<DB: DrawingBackend>(input: &Input, root: &DrawingArea<DB, Shift>) -
 where
     DB::ErrorType: 'static,
 {
-    let r = input.result;
-    let idx = r.index();
+    index_of(input.result, input.result.index(), root)
+}
+
+/// The second index set (the battery-and-comfort index of the paper study), ranked.
+pub fn battery_comfort<DB: DrawingBackend>(
+    input: &Input,
+    root: &DrawingArea<DB, Shift>,
+) -> DrawResult
+where
+    DB::ErrorType: 'static,
+{
+    match super::second_index(input.result) {
+        Some(idx) => index_of(input.result, idx, root),
+        None => Ok(()),
+    }
+}
+
+/// The quantity's name without its unit suffix, for a legend: `heave_m` → `heave`,
+/// `battery_acc_m_s2` → `battery acc`.
+fn short_label(name: &str, unit: Option<ridespec::model::Unit>) -> String {
+    let base = unit.map_or(name.to_string(), |u| crate::output::base_name(name, u));
+    base.replace('_', " ")
+}
+
+fn index_of<DB: DrawingBackend>(
+    r: &StudyResult,
+    idx: &ridespec::study::VibrationIndex,
+    root: &DrawingArea<DB, Shift>,
+) -> DrawResult
+where
+    DB::ErrorType: 'static,
+{
     let root = root.titled(
         &format!(
-            "Compound vibration index `{}` ({} over speeds), ranked",
+            "Compound vibration index {} ({} over speeds), ranked",
             idx.set,
             idx.aggregation.name()
         ),
@@ -204,7 +289,7 @@ where
                 String::new()
             }
         })
-        .x_desc("Index = Σ normalised RMS (x − min)/(max − min)")
+        .x_desc("Index = Σ normalised RMS (x − min)/(max − min) across these cases")
         .y_desc("Rank and case")
         .label_style(tick_font())
         .axis_desc_style(label_font())
@@ -225,7 +310,10 @@ where
                     c.filled(),
                 )
             }))?
-            .label(format!("normalised {name}"))
+            .label(format!(
+                "normalised {}",
+                short_label(name, r.column(name).and_then(|k| r.units.get(k).copied()))
+            ))
             .legend(move |(x, y)| Rectangle::new([(x, y - 7), (x + 22, y + 7)], c.filled()));
     }
     chart.draw_series(order.iter().enumerate().map(|(pos, &cs)| {

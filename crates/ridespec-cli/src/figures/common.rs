@@ -162,6 +162,25 @@ pub fn fmt_log_tick(v: f64) -> String {
     }
 }
 
+/// Log-axis tick labels for an axis of a few decades (frequency): the decades and the 2 and 5
+/// between them (0.1, 0.2, 0.5, 1, 2, 5, 10, …), so a value can be read off without counting
+/// minor lines.
+pub fn fmt_log_tick_125(v: f64) -> String {
+    if v <= 0.0 || !v.is_finite() {
+        return String::new();
+    }
+    let e = v.log10().floor();
+    let m = v / 10f64.powf(e);
+    let near = |k: f64| (m - k).abs() < 1e-6 * k || (m - 10.0 * k).abs() < 1e-5 * k;
+    if near(1.0) {
+        fmt_log_tick(10f64.powf(v.log10().round()))
+    } else if near(2.0) || near(5.0) {
+        fmt_tick((v * 1e9).round() / 1e9)
+    } else {
+        String::new()
+    }
+}
+
 /// The body modes (dominant DoF heave, roll or pitch) of a modal analysis, lowest first.
 pub fn body_modes(modal: &ridespec::modal::ModalAnalysis) -> Vec<&ridespec::modal::Mode> {
     modal
@@ -169,6 +188,27 @@ pub fn body_modes(modal: &ridespec::modal::ModalAnalysis) -> Vec<&ridespec::moda
         .iter()
         .filter(|m| m.dominant_dof < 3 && m.freq_hz > 0.0)
         .collect()
+}
+
+/// The wheel modes (dominant DoF a wheel), lowest first.
+pub fn wheel_modes(modal: &ridespec::modal::ModalAnalysis) -> Vec<&ridespec::modal::Mode> {
+    modal
+        .modes
+        .iter()
+        .filter(|m| m.dominant_dof >= 3 && m.freq_hz > 0.0)
+        .collect()
+}
+
+/// "9.9–10.4 Hz" for the wheel modes (empty without any).
+pub fn wheel_mode_range(modal: &ridespec::modal::ModalAnalysis) -> String {
+    let w = wheel_modes(modal);
+    match (w.first(), w.last()) {
+        (Some(a), Some(b)) if (b.freq_hz - a.freq_hz) > 0.005 => {
+            format!("{:.1}–{:.1} Hz", a.freq_hz, b.freq_hz)
+        }
+        (Some(a), _) => format!("{:.1} Hz", a.freq_hz),
+        _ => String::new(),
+    }
 }
 
 /// "heave 1.11 Hz, roll 1.41 Hz, pitch 1.77 Hz" for the body modes.
@@ -181,18 +221,67 @@ pub fn mode_list(modal: &ridespec::modal::ModalAnalysis) -> String {
         .join(", ")
 }
 
-/// Encodes an RGB buffer as PNG (fast compression: the figures are flat colours).
+/// Encodes an RGB buffer as PNG. A figure of at most 256 distinct colours (flat fills and
+/// unsmoothed lines) is written as an indexed PNG, one byte a pixel instead of three; any
+/// other as RGB. Both with the best compression and adaptive filtering: the figures are large
+/// flat areas, which deflate well, and the encoder's time is small against the drawing's.
 pub fn encode_png(rgb: &[u8], (w, h): (u32, u32)) -> Result<Vec<u8>, png::EncodingError> {
-    let mut out = Vec::with_capacity(rgb.len() / 8);
+    let mut out = Vec::with_capacity(rgb.len() / 16);
     {
         let mut enc = png::Encoder::new(&mut out, w, h);
-        enc.set_color(png::ColorType::Rgb);
         enc.set_depth(png::BitDepth::Eight);
-        enc.set_compression(png::Compression::Fast);
-        let mut writer = enc.write_header()?;
-        writer.write_image_data(rgb)?;
+        enc.set_compression(png::Compression::Best);
+        enc.set_adaptive_filter(png::AdaptiveFilterType::Adaptive);
+        match palette(rgb) {
+            Some((pal, idx)) => {
+                enc.set_color(png::ColorType::Indexed);
+                enc.set_palette(pal);
+                // Indices are not smooth: the "none" filter deflates them best.
+                enc.set_adaptive_filter(png::AdaptiveFilterType::NonAdaptive);
+                enc.set_filter(png::FilterType::NoFilter);
+                let mut writer = enc.write_header()?;
+                writer.write_image_data(&idx)?;
+            }
+            None => {
+                enc.set_color(png::ColorType::Rgb);
+                let mut writer = enc.write_header()?;
+                writer.write_image_data(rgb)?;
+            }
+        }
     }
     Ok(out)
+}
+
+/// The palette (RGB triples) and per-pixel indices of an RGB buffer with at most 256 colours.
+fn palette(rgb: &[u8]) -> Option<(Vec<u8>, Vec<u8>)> {
+    let mut map: std::collections::HashMap<[u8; 3], u8> = std::collections::HashMap::new();
+    let mut pal = Vec::new();
+    let mut idx = Vec::with_capacity(rgb.len() / 3);
+    let mut last: Option<([u8; 3], u8)> = None;
+    for p in rgb.chunks_exact(3) {
+        let c = [p[0], p[1], p[2]];
+        if let Some((lc, li)) = last {
+            if lc == c {
+                idx.push(li);
+                continue;
+            }
+        }
+        let i = match map.get(&c) {
+            Some(&i) => i,
+            None => {
+                if map.len() == 256 {
+                    return None;
+                }
+                let i = map.len() as u8;
+                map.insert(c, i);
+                pal.extend_from_slice(&c);
+                i
+            }
+        };
+        last = Some((c, i));
+        idx.push(i);
+    }
+    Some((pal, idx))
 }
 
 /// Legend entries drawn as a column of coloured lines and labels, in an area of its own, so

@@ -68,8 +68,8 @@ pub struct MapFigures<'a> {
     pub elasticity_title: String,
     /// The perturbation families' names and each case's stability.
     pub families: Vec<String>,
-    /// Per case.
-    pub stability: Vec<Stability>,
+    /// Per index set: its name and, per case, the stability of its rank.
+    pub stability: Vec<(String, Vec<Stability>)>,
 }
 
 /// One rendered map figure.
@@ -122,7 +122,7 @@ fn size(which: &Which, input: &MapFigures) -> (u32, u32) {
     match which {
         Which::Heat(_) => (1200, 780),
         Which::Tornado => (1200, 700),
-        Which::Stability => (1200, (220 + 46 * input.stability.len() as u32).max(500)),
+        Which::Stability => stability_size(&input.stability),
     }
 }
 
@@ -445,50 +445,126 @@ fn stability<DB: DrawingBackend>(input: &MapFigures, root: &DrawingArea<DB, Shif
 where
     DB::ErrorType: 'static,
 {
+    rank_stability(root, &input.families, &input.stability)
+}
+
+/// The perturbation families of [`ridespec::study::RankStability`], as the figure names them.
+pub fn stability_families(stability: &ridespec::study::RankStability) -> Vec<String> {
+    vec![
+        "leave one case out".into(),
+        "band lower edge".into(),
+        "road class".into(),
+        format!("vehicle ±{:.0} %", 100.0 * stability.options.spread),
+    ]
+}
+
+/// Every index set's per-case stability of the paper's min–max rank, labelled `case N name`
+/// (with `~ ` before a rank that is not stable).
+pub fn stability_sets(
+    stability: &ridespec::study::RankStability,
+    cases: &[ridespec::study::Case],
+) -> Vec<(String, Vec<Stability>)> {
+    stability
+        .sets
+        .iter()
+        .map(|set| {
+            let rows = set
+                .min_max
+                .iter()
+                .zip(cases)
+                .enumerate()
+                .map(|(i, (cs, case))| Stability {
+                    label: format!(
+                        "{}case {} {}",
+                        if cs.stable { "" } else { "~ " },
+                        i + 1,
+                        case.name
+                    ),
+                    kept: vec![cs.leave_one_out, cs.band_edge, cs.road_class, cs.vehicle],
+                })
+                .collect();
+            (set.set.clone(), rows)
+        })
+        .collect()
+}
+
+/// The pixel size of [`rank_stability`] for these sets: a row of bars per case and set.
+pub fn stability_size(sets: &[(String, Vec<Stability>)]) -> (u32, u32) {
+    let rows: u32 = sets.iter().map(|(_, s)| 90 + 46 * s.len() as u32).sum();
+    (1200, (150 + rows).max(500))
+}
+
+/// Rank stability, one panel per index set (letters (a), (b), … in set order): per case a
+/// group of bars, one per perturbation family, the fraction under which the case keeps its
+/// rank. `~` before a case marks a rank that is not stable.
+pub fn rank_stability<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    families: &[String],
+    sets: &[(String, Vec<Stability>)],
+) -> DrawResult
+where
+    DB::ErrorType: 'static,
+{
     let root = root.titled(
         "Rank stability: how often each case keeps its rank",
         title_font(),
     )?;
     let (w, _) = root.dim_in_pixel();
-    let (panel, legend) = root.split_horizontally(w as i32 - 300);
-    let n = input.stability.len();
-    let nf = input.families.len();
-    let mut chart = ChartBuilder::on(&panel)
-        .margin(14)
-        .caption(
-            "fraction of perturbations under which the case keeps its rank (1 = always)",
-            label_font(),
-        )
-        .x_label_area_size(54)
-        .y_label_area_size(340)
-        .build_cartesian_2d(0.0..1.0, 0.0..n as f64)?;
-    chart
-        .configure_mesh()
-        .disable_y_mesh()
-        .x_desc("fraction keeping the rank")
-        .label_style(tick_font())
-        .axis_desc_style(label_font())
-        .x_label_formatter(&|v| fmt_tick(*v))
-        .y_labels(0)
-        .draw()?;
-    let h = 0.8 / nf as f64;
-    for (k, s) in input.stability.iter().enumerate() {
-        let y0 = (n - 1 - k) as f64 + 0.1;
-        for (j, &x) in s.kept.iter().enumerate().take(nf) {
-            let y = y0 + h * j as f64;
-            chart.draw_series(std::iter::once(Rectangle::new(
-                [(0.0, y), (x.clamp(0.0, 1.0), y + h * 0.9)],
-                colour(j).filled(),
+    let (panels, legend) = root.split_horizontally(w as i32 - 300);
+    let nf = families.len().max(1);
+    let heights: Vec<u32> = sets.iter().map(|(_, s)| 90 + 46 * s.len() as u32).collect();
+    let total: u32 = heights.iter().sum::<u32>().max(1);
+    let ph = panels.dim_in_pixel().1;
+    let mut rest = panels;
+    for (p, ((set, cases), hgt)) in sets.iter().zip(&heights).enumerate() {
+        let cut = (u64::from(*hgt) * u64::from(ph) / u64::from(total)) as i32;
+        let (panel, below) = if p + 1 < sets.len() {
+            rest.split_vertically(cut)
+        } else {
+            let h = rest.dim_in_pixel().1 as i32;
+            rest.split_vertically(h)
+        };
+        rest = below;
+        let n = cases.len();
+        let mut chart = ChartBuilder::on(&panel)
+            .margin(14)
+            .caption(
+                format!(
+                    "({}) index {set}: fraction of perturbations keeping the rank",
+                    (b'a' + (p % 26) as u8) as char
+                ),
+                label_font(),
+            )
+            .x_label_area_size(54)
+            .y_label_area_size(340)
+            .build_cartesian_2d(0.0..1.0, 0.0..n.max(1) as f64)?;
+        chart
+            .configure_mesh()
+            .disable_y_mesh()
+            .x_desc("fraction keeping the rank")
+            .label_style(tick_font())
+            .axis_desc_style(label_font())
+            .x_label_formatter(&|v| fmt_tick(*v))
+            .y_labels(0)
+            .draw()?;
+        let h = 0.8 / nf as f64;
+        for (k, s) in cases.iter().enumerate() {
+            let y0 = (n - 1 - k) as f64 + 0.1;
+            for (j, &x) in s.kept.iter().enumerate().take(nf) {
+                let y = y0 + h * j as f64;
+                chart.draw_series(std::iter::once(Rectangle::new(
+                    [(0.0, y), (x.clamp(0.0, 1.0), y + h * 0.9)],
+                    colour(j).filled(),
+                )))?;
+            }
+            chart.draw_series(std::iter::once(Text::new(
+                s.label.clone(),
+                (-0.015, y0 + 0.4),
+                font(17.0).pos(Pos::new(HPos::Right, VPos::Center)),
             )))?;
         }
-        chart.draw_series(std::iter::once(Text::new(
-            s.label.clone(),
-            (-0.015, y0 + 0.4),
-            font(17.0).pos(Pos::new(HPos::Right, VPos::Center)),
-        )))?;
     }
-    let entries: Vec<(String, RGBColor)> = input
-        .families
+    let entries: Vec<(String, RGBColor)> = families
         .iter()
         .enumerate()
         .map(|(j, f)| (f.clone(), colour(j)))

@@ -8,6 +8,7 @@
 mod bars;
 mod car;
 mod common;
+mod decisions;
 mod font;
 pub mod map;
 mod road;
@@ -45,13 +46,17 @@ pub enum Kind {
     RmsVsSpeed,
     StaticRms,
     Index,
+    BatteryComfort,
+    Comfort,
+    RoadHolding,
+    RankStability,
     ModeShapes,
     Formulations,
 }
 
 impl Kind {
     /// Every figure ridespec draws.
-    pub const ALL: [Kind; 10] = [
+    pub const ALL: [Kind; 14] = [
         Kind::Road,
         Kind::BatteryPositions,
         Kind::PsdSpeeds,
@@ -60,6 +65,10 @@ impl Kind {
         Kind::RmsVsSpeed,
         Kind::StaticRms,
         Kind::Index,
+        Kind::BatteryComfort,
+        Kind::Comfort,
+        Kind::RoadHolding,
+        Kind::RankStability,
         Kind::ModeShapes,
         Kind::Formulations,
     ];
@@ -75,6 +84,10 @@ impl Kind {
             Kind::RmsVsSpeed => "rms_vs_speed",
             Kind::StaticRms => "static_rms",
             Kind::Index => "index_ranked",
+            Kind::BatteryComfort => "battery_comfort",
+            Kind::Comfort => "comfort",
+            Kind::RoadHolding => "road_holding",
+            Kind::RankStability => "rank_stability",
             Kind::ModeShapes => "mode_shapes",
             Kind::Formulations => "formulations",
         }
@@ -88,7 +101,15 @@ impl Kind {
             Kind::BatteryPositions => (1200, 760),
             Kind::PsdSpeeds | Kind::PsdMap | Kind::Frf | Kind::RmsVsSpeed => (1200, 1150),
             Kind::StaticRms => (1200, 800),
-            Kind::Index => (1200, 720),
+            Kind::Index | Kind::BatteryComfort => (1200, 720),
+            Kind::Comfort | Kind::RoadHolding => (1200, 900),
+            Kind::RankStability => {
+                let cases: Vec<ridespec::study::Case> =
+                    input.result.cases.iter().map(|c| c.case.clone()).collect();
+                input.stability.map_or((1200, 500), |st| {
+                    map::stability_size(&map::stability_sets(st, &cases))
+                })
+            }
             Kind::ModeShapes => (1000, 1150),
             Kind::Formulations => (1200, 700),
         }
@@ -113,6 +134,8 @@ pub struct Input<'a> {
     pub map: Option<PsdMap>,
     /// The same study under the other formulation, with `--compare-formulations`.
     pub compare: Option<&'a StudyResult>,
+    /// The rank stability of every index set (ranking.csv).
+    pub stability: Option<&'a ridespec::study::RankStability>,
 }
 
 /// One rendered figure.
@@ -125,7 +148,7 @@ pub struct Rendered {
 /// Frequencies of the heat map: log-spaced over the band where the body and wheel resonances
 /// and the road's speed-dependent features show. Fewer columns than the study grid keep the
 /// SVG small; they are still finer than the map's pixels.
-const MAP_POINTS: usize = 72;
+const MAP_POINTS: usize = 128;
 const MAP_BAND_HZ: (f64, f64) = (0.2, 25.0);
 
 impl<'a> Input<'a> {
@@ -136,6 +159,7 @@ impl<'a> Input<'a> {
         result: &'a StudyResult,
         profile: Option<&'a ProfileInfo>,
         compare: Option<&'a StudyResult>,
+        stability: Option<&'a ridespec::study::RankStability>,
     ) -> Self {
         let map = psd_map(study, result);
         Input {
@@ -144,6 +168,7 @@ impl<'a> Input<'a> {
             profile,
             map,
             compare,
+            stability,
         }
     }
 
@@ -154,10 +179,21 @@ impl<'a> Input<'a> {
             .filter(|&k| match k {
                 Kind::PsdMap => self.map.is_some(),
                 Kind::Formulations => self.compare.is_some(),
+                Kind::BatteryComfort => second_index(self.result).is_some(),
+                Kind::RankStability => self.stability.is_some_and(|s| !s.sets.is_empty()),
                 _ => true,
             })
             .collect()
     }
+}
+
+/// The second index set under the study's aggregation (the battery-and-comfort index of the
+/// paper study), when there is one.
+pub fn second_index(r: &StudyResult) -> Option<&ridespec::study::VibrationIndex> {
+    let first = &r.index().set;
+    r.indices
+        .iter()
+        .find(|i| &i.set != first && i.aggregation == r.aggregation)
 }
 
 fn psd_map(study: &Study, result: &StudyResult) -> Option<PsdMap> {
@@ -221,6 +257,10 @@ where
         Kind::RmsVsSpeed => bars::rms_vs_speed(input, root),
         Kind::StaticRms => bars::static_rms(input, root),
         Kind::Index => bars::index(input, root),
+        Kind::BatteryComfort => bars::battery_comfort(input, root),
+        Kind::Comfort => decisions::comfort(input, root),
+        Kind::RoadHolding => decisions::road_holding(input, root),
+        Kind::RankStability => decisions::rank_stability(input, root),
         Kind::ModeShapes => car::mode_shapes(input, root),
         Kind::Formulations => bars::formulations(input, root),
     }

@@ -48,7 +48,7 @@ where
     let road = &input.study.road;
     let title = match input.profile {
         Some(p) => format!(
-            "Road: measured profile {} and its Welch spectra",
+            "Road: profile {} and its Welch spectra",
             p.path
                 .file_name()
                 .map_or(String::new(), |n| n.to_string_lossy().into_owned())
@@ -164,7 +164,8 @@ where
         .y_desc("Track PSD Gd(n) (m³)")
         .label_style(tick_font())
         .axis_desc_style(label_font())
-        .x_label_formatter(&|v| fmt_log_tick(*v))
+        .x_labels(30)
+        .x_label_formatter(&|v| fmt_log_tick_125(*v))
         .y_label_formatter(&|v| fmt_log_tick(*v))
         .light_line_style(RGBColor(225, 225, 225))
         .draw()?;

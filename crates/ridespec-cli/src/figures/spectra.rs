@@ -40,6 +40,28 @@ where
             grey.stroke_width(1),
         ))?;
     }
+    // Wheel hop and tramp (the paper discusses them near 10 Hz): dotted, in brown.
+    let brown = RGBColor(140, 86, 75);
+    for m in wheel_modes(&case.modal) {
+        chart.draw_series(DashedLineSeries::new(
+            vec![(m.freq_hz, y.0), (m.freq_hz, y.1)],
+            2,
+            4,
+            brown.stroke_width(2),
+        ))?;
+    }
+    if let Some(m) = wheel_modes(&case.modal).first() {
+        chart.draw_series(std::iter::once(Text::new(
+            "wheel hop / tramp",
+            (m.freq_hz * 0.97, y.1 / 1.6),
+            font(16.0)
+                .color(&brown)
+                .pos(plotters::style::text_anchor::Pos::new(
+                    plotters::style::text_anchor::HPos::Right,
+                    plotters::style::text_anchor::VPos::Top,
+                )),
+        )))?;
+    }
     Ok(())
 }
 
@@ -61,10 +83,11 @@ where
         .margin_right(24)
         .caption(
             format!(
-                "({}) {}; dashed: body modes {}",
+                "({}) {}; dashed: body {}; dotted: wheels {}",
                 (b'a' + p as u8) as char,
                 q.label,
-                mode_list(&case.modal)
+                mode_list(&case.modal),
+                wheel_mode_range(&case.modal)
             ),
             label_font(),
         )
@@ -77,7 +100,8 @@ where
         .y_desc(y_desc)
         .label_style(tick_font())
         .axis_desc_style(label_font())
-        .x_label_formatter(&|v| fmt_log_tick(*v))
+        .x_labels(30)
+        .x_label_formatter(&|v| fmt_log_tick_125(*v))
         .y_label_formatter(&|v| fmt_log_tick(*v))
         .light_line_style(RGBColor(235, 235, 235))
         .draw()?;
@@ -281,7 +305,8 @@ where
             .y_label_formatter(&|v| fmt_tick(*v))
             .label_style(tick_font())
             .axis_desc_style(label_font())
-            .x_label_formatter(&|x| fmt_log_tick(*x))
+            .x_labels(30)
+            .x_label_formatter(&|x| fmt_log_tick_125(*x))
             .draw()?;
         // Vehicle resonances stand still: vertical lines at the body modes.
         for m in &modes {

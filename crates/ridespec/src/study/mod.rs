@@ -37,7 +37,7 @@ pub use definition::{
 pub use index::{Aggregation, VibrationIndex};
 pub use ranking::{CaseStability, RankStability, RankingOptions, SetStability};
 pub use results::{
-    CaseResult, ComfortRow, QuantityStats, RoadHoldingRow, StudyResult, ACC_THRESHOLD_M_S2,
+    CaseResult, ComfortRow, QuantityStats, RoadHoldingRow, Spread, StudyResult, ACC_THRESHOLD_M_S2,
     COMFORT_COLUMNS, STATS_EXPOSURE_S,
 };
 pub use run::PsdSpeeds;

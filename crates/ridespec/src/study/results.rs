@@ -243,3 +243,92 @@ impl StudyResult {
         self.quantities.iter().position(|q| q == quantity)
     }
 }
+
+impl StudyResult {
+    /// The mean over speeds of case `case`'s RMS of the quantity at column `col` (NaN for a
+    /// column or case that does not exist).
+    pub fn mean_rms(&self, case: usize, col: usize) -> f64 {
+        let Some(c) = self.cases.get(case) else {
+            return f64::NAN;
+        };
+        let xs: Vec<f64> = c
+            .rms
+            .iter()
+            .filter_map(|row| row.get(col).copied())
+            .collect();
+        if xs.len() != c.rms.len() || xs.is_empty() {
+            return f64::NAN;
+        }
+        xs.iter().sum::<f64>() / xs.len() as f64
+    }
+
+    /// Per case, the change of [`StudyResult::mean_rms`] against case 1, percent (0 for case
+    /// 1; NaN where case 1's value is 0).
+    pub fn change_vs_case_1_pct(&self, col: usize) -> Vec<f64> {
+        let base = self.mean_rms(0, col);
+        (0..self.cases.len())
+            .map(|c| {
+                if base == 0.0 {
+                    f64::NAN
+                } else {
+                    100.0 * (self.mean_rms(c, col) - base) / base
+                }
+            })
+            .collect()
+    }
+}
+
+/// The spread of one index quantity across the cases: what the min–max normalisation of
+/// the paper's index hides.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Spread {
+    /// Smallest aggregated RMS over the cases, in the quantity's unit.
+    pub min: f64,
+    /// Largest aggregated RMS over the cases.
+    pub max: f64,
+    /// `max − min`.
+    pub absolute: f64,
+    /// `100·(max − min) / A(case 1)`, percent (NaN when case 1's value is 0).
+    pub pct_of_case_1: f64,
+}
+
+impl VibrationIndex {
+    /// Per index quantity, the spread of the aggregated RMS across the cases. The index maps
+    /// each quantity's `[min, max]` onto `[0, 1]` whatever its width: a spread of 0.2 % and one
+    /// of 20 % give the same index range.
+    pub fn spread(&self) -> Vec<Spread> {
+        let nq = self.quantities.len();
+        (0..nq)
+            .map(|q| {
+                let col = self.aggregated.iter().filter_map(|a| a.get(q).copied());
+                let min = col.clone().fold(f64::INFINITY, f64::min);
+                let max = col.fold(f64::NEG_INFINITY, f64::max);
+                let base = self.aggregated.first().and_then(|a| a.get(q)).copied();
+                let absolute = max - min;
+                Spread {
+                    min,
+                    max,
+                    absolute,
+                    pct_of_case_1: match base {
+                        Some(b) if b != 0.0 => 100.0 * absolute / b,
+                        _ => f64::NAN,
+                    },
+                }
+            })
+            .collect()
+    }
+}
+
+impl super::Study {
+    /// The speed at which one-line summaries quote per-speed values (the comfort category):
+    /// the middle report speed (the lower of the two middle ones), or the middle speed of the
+    /// sweep when there are no report speeds, m/s.
+    pub fn headline_speed_mps(&self) -> f64 {
+        let pick = |v: &[f64]| v.get(v.len().saturating_sub(1) / 2).copied();
+        let mut report = self.report_speeds_mps.clone();
+        report.sort_by(f64::total_cmp);
+        pick(&report)
+            .or_else(|| pick(&self.speeds_mps))
+            .unwrap_or(f64::NAN)
+    }
+}
