@@ -228,7 +228,7 @@ figcaption b { color:var(--ink); }
 code { font-family:"DejaVu Sans Mono",monospace; background:#f3f5f8; padding:0 3px; }
 ul.conv li { margin:0.25em 0; }
 p.caveat { border-left:4px solid #e0a030; background:#fdf7ec; padding:6px 10px; }
-@media (max-width: 900px) { main { padding:14px; } body { font-size:14px; } }
+@media (max-width: 900px) { main { padding:14px; } body { font-size:14px; } table { font-size:0.8em; } th, td { padding:3px 4px; } td.l { min-width:7em; } }
 @media print {
   @page { size:A4; margin:14mm; }
   body { font-size:10.5pt; }
@@ -444,7 +444,7 @@ fn html(
             idx.change_pct
                 .get(c)
                 .and_then(|v| v.get(q))
-                .map_or("–".into(), |p| format!("{p:+.1}"))
+                .map_or("–".into(), |p| format!("{p:+.2}"))
         };
         let _ = writeln!(
             h,

@@ -23,6 +23,10 @@ fn in_file(path: &Path, e: ridespec::Error) -> UserError {
     UserError(format!("{}: {e}", path.display()))
 }
 
+/// The track spacing of the isotropic coherence drawn beside the profile's in road_psd.svg
+/// (the paper car's c + d; a profile file does not record it), m.
+const ROAD_PSD_TRACK_SPACING_M: f64 = 1.6;
+
 /// `ridespec road psd`.
 pub fn psd(
     file: &Path,
@@ -98,8 +102,40 @@ pub fn psd(
         "right": fit_json(&fits.right),
         "left": if p.single_track { serde_json::Value::Null } else { fit_json(&fits.left) },
     });
+    let coherence: Vec<f64> = est.coherence.iter().map(|c| c.norm()).collect();
+    let mut fit_lines = vec![(
+        "right".to_string(),
+        fits.right.gd_n0_m3,
+        fits.right.waviness,
+    )];
+    if !p.single_track {
+        fit_lines.push(("left".to_string(), fits.left.gd_n0_m3, fits.left.waviness));
+    }
+    let (svg, png) = crate::figures::road::render_road_psd(&crate::figures::road::RoadPsdFigure {
+        name: file
+            .file_name()
+            .map_or(String::new(), |n| n.to_string_lossy().into_owned()),
+        n_cpm: &est.n_cpm[..],
+        gll_m3: if p.single_track {
+            &[][..]
+        } else {
+            &est.gll_m3[..]
+        },
+        grr_m3: &est.grr_m3[..],
+        coherence: if p.single_track {
+            &[][..]
+        } else {
+            &coherence[..]
+        },
+        fits: fit_lines,
+        fit_band,
+        isotropic: (ROAD_PSD_TRACK_SPACING_M, fits.right.waviness),
+    })
+    .map_err(UserError)?;
     let dir = OutputSet::create(out)?;
     dir.write("road_psd.csv", csv.as_bytes())?;
+    dir.write("road_psd.svg", svg.as_bytes())?;
+    dir.write("road_psd.png", &png)?;
     dir.write(
         "road_fit.json",
         serde_json::to_string_pretty(&json)
@@ -143,7 +179,7 @@ pub fn psd(
     }
     Ok(format!(
         "Road PSD of {} ({} samples at dx = {} m, {:.1} m{}): Welch, {} segments of {:.1} m, {:.0} % overlap, Hann, linear detrend\n\
-         ISO 8608 fit over {}–{} cycles/m, n0 = 0.1 cycles/m:\n\n{}\nWrote road_psd.csv and road_fit.json to {}/\n",
+         ISO 8608 fit over {}–{} cycles/m, n0 = 0.1 cycles/m:\n\n{}\nWrote road_psd.csv, road_fit.json and the figure road_psd.svg, .png to {}/\n",
         file.display(),
         p.len(),
         p.dx_m,
@@ -345,7 +381,9 @@ Examples:
   ridespec road psd examples/roads/class_b_2km.erd --out road
   ridespec road psd profile.csv --segment-m 204.8 --overlap 0.5 --fit-band 0.05,2
 
-Writes road_psd.csv (n_cpm,gll_m3,grr_m3,glr_re_m3,glr_im_m3,coherence,msc) and road_fit.json.")]
+Writes road_psd.csv (n_cpm,gll_m3,grr_m3,glr_re_m3,glr_im_m3,coherence,msc), road_fit.json and
+road_psd.svg, road_psd.png (both tracks' PSDs over the ISO 8608 class bands with the fit lines,
+and the coherence against the isotropic model for B = 1.6 m).")]
     Psd(PsdArgs),
     /// Synthesise a two-track profile from an ISO 8608 class or a power law (seeded).
     #[command(after_help = "\

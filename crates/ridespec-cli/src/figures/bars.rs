@@ -166,7 +166,9 @@ where
     let panels = root.split_evenly((2, 3));
     let letter = |k: usize| (b'a' + k as u8) as char;
     for (j, q) in BODY.iter().enumerate() {
+        // A static roll of 1e-17 rad is a rounding error of a symmetric car's zero.
         let base = r.cases.first().map_or(0.0, |c| q.scale * c.static_q[j]);
+        let base = if base.abs() < 1e-9 { 0.0 } else { base };
         let stat: Vec<f64> = r
             .cases
             .iter()

@@ -179,10 +179,7 @@ where
     let car = &input.study.vehicle;
     let case = &input.result.cases[0];
     let root = root.titled(
-        &format!(
-            "Body mode shapes of case 1, {}, seen from above",
-            case.case.name
-        ),
+        &format!("Body mode shapes of case 1 ({}), top view", case.case.name),
         title_font(),
     )?;
     let (panels, bar) = root.split_horizontally(root.dim_in_pixel().0 as i32 - 150);

@@ -34,26 +34,51 @@ where
         .x_label_area_size(52)
         .y_label_area_size(100)
         .build_cartesian_2d(xr.0..xr.1, y.0..y.1)?;
-    // Bands behind the lines (the comfort categories' lower limits).
+    // Bands behind the lines (the comfort categories), each boundary a dashed line labelled
+    // at the right with the categories on either side.
     if let Some((_, bands)) = floor {
-        for (k, &(lo, name)) in bands.iter().enumerate() {
+        for (k, &(lo, _)) in bands.iter().enumerate() {
             if lo > y.1 {
                 break;
             }
             let hi = bands.get(k + 1).map_or(y.1, |b| b.0.min(y.1));
             let shade = if k % 2 == 0 {
-                RGBColor(244, 246, 250)
+                RGBColor(240, 244, 250)
             } else {
-                RGBColor(252, 247, 238)
+                RGBColor(252, 244, 230)
             };
             chart.draw_series(std::iter::once(Rectangle::new(
                 [(xr.0, lo.max(y.0)), (xr.1, hi)],
                 shade.filled(),
             )))?;
+        }
+        for w in bands.windows(2) {
+            let (b, below, above) = (w[1].0, w[0].1, w[1].1);
+            if b > y.1 {
+                break;
+            }
+            chart.draw_series(DashedLineSeries::new(
+                vec![(xr.0, b), (xr.1, b)],
+                8,
+                5,
+                RGBColor(150, 150, 170).stroke_width(1),
+            ))?;
+            let at = xr.1 - 0.01 * (xr.1 - xr.0);
+            let grey = RGBColor(100, 100, 120);
+            use plotters::style::text_anchor::{HPos, Pos, VPos};
             chart.draw_series(std::iter::once(Text::new(
-                name.to_string(),
-                (xr.0 + 0.01 * (xr.1 - xr.0), hi),
-                font(15.0).color(&RGBColor(110, 110, 130)),
+                format!("{above} ↑"),
+                (at, b),
+                font(15.0)
+                    .color(&grey)
+                    .pos(Pos::new(HPos::Right, VPos::Bottom)),
+            )))?;
+            chart.draw_series(std::iter::once(Text::new(
+                format!("{below} ↓  ({} m/s²)", fmt_tick(b)),
+                (at, b),
+                font(15.0)
+                    .color(&grey)
+                    .pos(Pos::new(HPos::Right, VPos::Top)),
             )))?;
         }
     }
@@ -173,7 +198,7 @@ where
         "Total value (m/s²)",
         r,
         &total,
-        Some((next * 1.05, &bands)),
+        Some((next * 1.12, &bands)),
     )?;
     case_lines(
         &panels[1],

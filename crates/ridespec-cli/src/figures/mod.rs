@@ -11,7 +11,7 @@ mod common;
 mod decisions;
 mod font;
 pub mod map;
-mod road;
+pub mod road;
 pub mod simulate;
 mod spectra;
 
@@ -110,7 +110,7 @@ impl Kind {
                     map::stability_size(&map::stability_sets(st, &cases))
                 })
             }
-            Kind::ModeShapes => (1000, 1150),
+            Kind::ModeShapes => (1100, 1450),
             Kind::Formulations => (1200, 700),
         }
     }

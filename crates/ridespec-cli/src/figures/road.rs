@@ -123,41 +123,7 @@ where
         .x_label_area_size(52)
         .y_label_area_size(100)
         .build_cartesian_2d((N_RANGE.0..N_RANGE.1).log_scale(), (y.0..y.1).log_scale())?;
-    // Class bands behind: class k spans [Gd/2, 2·Gd] of its mean at n0, slope −2.
-    let band_line = |g0: f64| -> Vec<(f64, f64)> {
-        (0..=60)
-            .map(|i| {
-                let n = N_RANGE.0 * (N_RANGE.1 / N_RANGE.0).powf(i as f64 / 60.0);
-                (n, (g0 * (n / ISO_N0_CPM).powi(-2)).clamp(y.0, y.1))
-            })
-            .collect()
-    };
-    for (k, class) in IsoClass::ALL.iter().enumerate() {
-        let g = class.mean_gd_n0_m3();
-        let (lo, hi) = (band_line(g / 2.0), band_line(g * 2.0));
-        let mut poly = lo.clone();
-        poly.extend(hi.iter().rev());
-        let shade = if k % 2 == 0 {
-            RGBColor(236, 240, 247)
-        } else {
-            RGBColor(250, 244, 232)
-        };
-        chart.draw_series(std::iter::once(Polygon::new(poly, shade.filled())))?;
-    }
-    // Labels after every band, so no band covers a label.
-    for class in IsoClass::ALL {
-        let g = class.mean_gd_n0_m3();
-        // In the upper half of the band, so the study's own line (a class mean) stays clear.
-        let nl = 0.5;
-        let gl = 1.75 * g * (nl / ISO_N0_CPM).powi(-2);
-        if gl > y.0 * 1.5 && gl < y.1 / 1.5 {
-            chart.draw_series(std::iter::once(Text::new(
-                format!("class {}", class.letter()),
-                (nl, gl),
-                font(16.0).color(&RGBColor(120, 120, 140)),
-            )))?;
-        }
-    }
+    class_bands(&mut chart, y)?;
     chart
         .configure_mesh()
         .x_desc("Spatial frequency n (cycles/m)")
@@ -200,4 +166,264 @@ where
         .border_style(RGBColor(180, 180, 180))
         .draw()?;
     Ok(())
+}
+
+/// A log–log chart over spatial frequency.
+type PsdChart<'a, DB> = ChartContext<
+    'a,
+    DB,
+    Cartesian2d<
+        plotters::coord::combinators::LogCoord<f64>,
+        plotters::coord::combinators::LogCoord<f64>,
+    >,
+>;
+
+/// The ISO 8608 class bands behind a spatial PSD (class k spans [Gd/2, 2·Gd] of its mean at
+/// n0, slope −2), labelled after every band so no band covers a label.
+fn class_bands<DB: DrawingBackend>(chart: &mut PsdChart<'_, DB>, y: (f64, f64)) -> DrawResult
+where
+    DB::ErrorType: 'static,
+{
+    // Class bands behind: class k spans [Gd/2, 2·Gd] of its mean at n0, slope −2.
+    let band_line = |g0: f64| -> Vec<(f64, f64)> {
+        (0..=60)
+            .map(|i| {
+                let n = N_RANGE.0 * (N_RANGE.1 / N_RANGE.0).powf(i as f64 / 60.0);
+                (n, (g0 * (n / ISO_N0_CPM).powi(-2)).clamp(y.0, y.1))
+            })
+            .collect()
+    };
+    for (k, class) in IsoClass::ALL.iter().enumerate() {
+        let g = class.mean_gd_n0_m3();
+        let (lo, hi) = (band_line(g / 2.0), band_line(g * 2.0));
+        let mut poly = lo.clone();
+        poly.extend(hi.iter().rev());
+        let shade = if k % 2 == 0 {
+            RGBColor(236, 240, 247)
+        } else {
+            RGBColor(250, 244, 232)
+        };
+        chart.draw_series(std::iter::once(Polygon::new(poly, shade.filled())))?;
+    }
+    // Labels after every band, so no band covers a label.
+    for class in IsoClass::ALL {
+        let g = class.mean_gd_n0_m3();
+        // In the upper half of the band, so the study's own line (a class mean) stays clear.
+        let nl = 0.5;
+        let gl = 1.75 * g * (nl / ISO_N0_CPM).powi(-2);
+        if gl > y.0 * 1.5 && gl < y.1 / 1.5 {
+            chart.draw_series(std::iter::once(Text::new(
+                format!("class {}", class.letter()),
+                (nl, gl),
+                font(16.0).color(&RGBColor(120, 120, 140)),
+            )))?;
+        }
+    }
+    Ok(())
+}
+
+/// What `ridespec road psd` draws: the profile's spectra, its ISO 8608 fits and the coherence.
+pub struct RoadPsdFigure<'a> {
+    /// The profile file's name, for the title.
+    pub name: String,
+    /// Spatial frequencies of the estimate, cycles/m.
+    pub n_cpm: &'a [f64],
+    /// Left and right track PSDs, m³.
+    pub gll_m3: &'a [f64],
+    pub grr_m3: &'a [f64],
+    /// |coherence| between the tracks.
+    pub coherence: &'a [f64],
+    /// Per track: label, fitted Gd(n0) (m³) and waviness.
+    pub fits: Vec<(String, f64, f64)>,
+    /// The fit band, cycles/m.
+    pub fit_band: (f64, f64),
+    /// Track spacing B (m) and waviness of the isotropic coherence model drawn for comparison.
+    pub isotropic: (f64, f64),
+}
+
+/// Pixel size of the `road psd` figure.
+pub const ROAD_PSD_SIZE: (u32, u32) = (1200, 1100);
+
+/// `road_psd.svg` and `.png`: (a) both tracks' PSDs over the class bands with their fit lines,
+/// (b) the coherence against the isotropic model.
+pub fn road_psd<DB: DrawingBackend>(f: &RoadPsdFigure, root: &DrawingArea<DB, Shift>) -> DrawResult
+where
+    DB::ErrorType: 'static,
+{
+    root.fill(&WHITE)?;
+    let root = root.titled(
+        &format!("Road profile {}: spectra and coherence", f.name),
+        title_font(),
+    )?;
+    let (top, bottom) = root.split_vertically(root.dim_in_pixel().1 as i32 * 3 / 5);
+    let pts = |g: &[f64]| -> Vec<(f64, f64)> {
+        f.n_cpm
+            .iter()
+            .zip(g)
+            .filter(|(n, g)| **n >= N_RANGE.0 && **n <= N_RANGE.1 && **g > 0.0)
+            .map(|(&n, &g)| (n, g))
+            .collect()
+    };
+    let (right, left) = (pts(f.grr_m3), pts(f.gll_m3));
+    let y = log_range(right.iter().chain(&left).map(|p| p.1), 8.0);
+    let y = (y.0 / 10.0, y.1 * 10.0);
+    let mut chart = ChartBuilder::on(&top)
+        .margin(6)
+        .margin_right(24)
+        .caption(
+            "(a) spatial PSD of both tracks over the ISO 8608 class bands, with the fits",
+            label_font(),
+        )
+        .x_label_area_size(52)
+        .y_label_area_size(100)
+        .build_cartesian_2d((N_RANGE.0..N_RANGE.1).log_scale(), (y.0..y.1).log_scale())?;
+    class_bands(&mut chart, y)?;
+    chart
+        .configure_mesh()
+        .x_desc("Spatial frequency n (cycles/m)")
+        .y_desc("Track PSD Gd(n) (m³)")
+        .label_style(tick_font())
+        .axis_desc_style(label_font())
+        .x_labels(30)
+        .x_label_formatter(&|v| fmt_log_tick_125(*v))
+        .y_label_formatter(&|v| fmt_log_tick(*v))
+        .light_line_style(RGBColor(225, 225, 225))
+        .draw()?;
+    let rc = RGBColor(214, 39, 40);
+    let lc = RGBColor(31, 119, 180);
+    let clamp = |v: Vec<(f64, f64)>| -> Vec<(f64, f64)> {
+        v.into_iter().map(|(n, g)| (n, g.clamp(y.0, y.1))).collect()
+    };
+    chart
+        .draw_series(LineSeries::new(clamp(right), rc.stroke_width(2)))?
+        .label("right track")
+        .legend(move |(x, yy)| PathElement::new(vec![(x, yy), (x + 20, yy)], rc.stroke_width(3)));
+    if !left.is_empty() {
+        chart
+            .draw_series(LineSeries::new(clamp(left), lc.stroke_width(2)))?
+            .label("left track")
+            .legend(move |(x, yy)| {
+                PathElement::new(vec![(x, yy), (x + 20, yy)], lc.stroke_width(3))
+            });
+    }
+    for (k, (label, g0, w)) in f.fits.iter().enumerate() {
+        let c = if k == 0 { rc } else { lc };
+        let line: Vec<(f64, f64)> = (0..=40)
+            .map(|i| {
+                let n = f.fit_band.0 * (f.fit_band.1 / f.fit_band.0).powf(f64::from(i) / 40.0);
+                (n, (g0 * (n / ISO_N0_CPM).powf(-w)).clamp(y.0, y.1))
+            })
+            .collect();
+        chart
+            .draw_series(DashedLineSeries::new(line, 12, 6, BLACK.stroke_width(2)))?
+            .label(format!(
+                "{label} fit: Gd(n0) = {} m³, w = {:.2}",
+                fmt_tick(*g0),
+                w
+            ))
+            .legend(move |(x, yy)| {
+                plotters::element::DashedPathElement::new(
+                    vec![(x, yy), (x + 20, yy)],
+                    6,
+                    3,
+                    c.stroke_width(2),
+                )
+            });
+    }
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperRight)
+        .label_font(font(17.0))
+        .background_style(WHITE.mix(0.9))
+        .border_style(RGBColor(180, 180, 180))
+        .draw()?;
+
+    let (b, w) = f.isotropic;
+    let mut chart = ChartBuilder::on(&bottom)
+        .margin(6)
+        .margin_right(24)
+        .caption(
+            format!("(b) coherence of the tracks, estimated from the profile, and the isotropic model (B = {} m, w = {})", fmt_tick(b), fmt_tick(w)),
+            label_font(),
+        )
+        .x_label_area_size(52)
+        .y_label_area_size(100)
+        .build_cartesian_2d((N_RANGE.0..N_RANGE.1).log_scale(), 0.0..1.05)?;
+    chart
+        .configure_mesh()
+        .x_desc("Spatial frequency n (cycles/m)")
+        .y_desc("Coherence |γ|")
+        .label_style(tick_font())
+        .axis_desc_style(label_font())
+        .x_labels(30)
+        .x_label_formatter(&|v| fmt_log_tick_125(*v))
+        .y_label_formatter(&|v| fmt_tick(*v))
+        .light_line_style(RGBColor(225, 225, 225))
+        .draw()?;
+    let est: Vec<(f64, f64)> = f
+        .n_cpm
+        .iter()
+        .zip(f.coherence)
+        .filter(|(n, c)| **n >= N_RANGE.0 && **n <= N_RANGE.1 && c.is_finite())
+        .map(|(&n, &c)| (n, c.clamp(0.0, 1.05)))
+        .collect();
+    let ec = RGBColor(44, 160, 44);
+    chart
+        .draw_series(LineSeries::new(est, ec.stroke_width(2)))?
+        .label("estimated from the profile")
+        .legend(move |(x, yy)| PathElement::new(vec![(x, yy), (x + 20, yy)], ec.stroke_width(3)));
+    let model: Vec<(f64, f64)> = (0..=200)
+        .map(|i| {
+            let n = N_RANGE.0 * (N_RANGE.1 / N_RANGE.0).powf(f64::from(i) / 200.0);
+            (
+                n,
+                ridespec::road::coherence::isotropic(2.0 * std::f64::consts::PI * n * b, w),
+            )
+        })
+        .filter(|p| p.1.is_finite())
+        .collect();
+    chart
+        .draw_series(DashedLineSeries::new(model, 12, 6, BLACK.stroke_width(2)))?
+        .label("isotropic model")
+        .legend(|(x, yy)| {
+            plotters::element::DashedPathElement::new(
+                vec![(x, yy), (x + 20, yy)],
+                6,
+                3,
+                BLACK.stroke_width(2),
+            )
+        });
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperRight)
+        .label_font(font(17.0))
+        .background_style(WHITE.mix(0.9))
+        .border_style(RGBColor(180, 180, 180))
+        .draw()?;
+    Ok(())
+}
+
+/// Renders [`road_psd`] as SVG and PNG.
+///
+/// # Errors
+/// A drawing error, as text.
+pub fn render_road_psd(f: &RoadPsdFigure) -> Result<(String, Vec<u8>), String> {
+    register_font();
+    let size = ROAD_PSD_SIZE;
+    let fail = |e: Box<dyn std::error::Error>| format!("figure road_psd: {e}");
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
+        road_psd(f, &root).map_err(fail)?;
+        root.present().map_err(|e| fail(e.into()))?;
+    }
+    super::finish_svg(&mut svg);
+    let mut rgb = vec![0u8; size.0 as usize * size.1 as usize * 3];
+    {
+        let root = BitMapBackend::with_buffer(&mut rgb, size).into_drawing_area();
+        road_psd(f, &root).map_err(fail)?;
+        root.present().map_err(|e| fail(e.into()))?;
+    }
+    let png = encode_png(&rgb, size).map_err(|e| fail(e.into()))?;
+    Ok((svg, png))
 }

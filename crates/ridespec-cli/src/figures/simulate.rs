@@ -116,13 +116,29 @@ const EMPTY: Bucket = Bucket {
     y_max: f64::NEG_INFINITY,
 };
 
-/// The min/max envelope of the plotted histories, filled sample by sample.
+/// Longest zoom window of the history figure, s.
+pub const ZOOM_S: f64 = 4.0;
+
+/// Most samples a channel keeps in the zoom window (halving its resolution when full).
+pub const MAX_ZOOM_POINTS: usize = 1500;
+
+/// The min/max envelope of the plotted histories, filled sample by sample, with each
+/// channel's mean square over the whole run and its samples in a short zoom window in the
+/// middle of the run (where the envelope of a long run is a band, the window shows the wave).
 pub struct Histories {
     duration_s: f64,
     /// `(panel, series in panel, source)` of each channel.
     channels: Vec<(usize, usize, Source)>,
     /// `[channel * BUCKETS + bucket]`.
     buckets: Vec<Bucket>,
+    /// Per channel: Σ y² and the number of samples.
+    sum_sq: Vec<(f64, u64)>,
+    /// The zoom window, s.
+    zoom: (f64, f64),
+    /// Per channel the samples in the zoom window, every `zoom_stride`-th.
+    zoomed: Vec<Vec<(f64, f64)>>,
+    zoom_stride: u64,
+    zoom_seen: u64,
 }
 
 impl Histories {
@@ -142,21 +158,50 @@ impl Histories {
                 channels.push((p, s, src));
             }
         }
+        let d = duration_s.max(f64::MIN_POSITIVE);
+        let half = 0.5 * ZOOM_S.min(d);
+        let n = channels.len();
         Histories {
-            duration_s: duration_s.max(f64::MIN_POSITIVE),
-            buckets: vec![EMPTY; channels.len() * BUCKETS],
+            duration_s: d,
+            buckets: vec![EMPTY; n * BUCKETS],
             channels,
+            sum_sq: vec![(0.0, 0); n],
+            zoom: (0.5 * d - half, 0.5 * d + half),
+            zoomed: vec![Vec::new(); n],
+            zoom_stride: 1,
+            zoom_seen: 0,
+        }
+    }
+
+    /// The RMS of channel `c` over every sample pushed, in SI units.
+    fn rms(&self, c: usize) -> f64 {
+        let (s, n) = self.sum_sq[c];
+        if n == 0 {
+            f64::NAN
+        } else {
+            (s / n as f64).sqrt()
         }
     }
 
     /// Adds one sample.
     pub fn push(&mut self, t: f64, outputs: &[f64], inputs: &[f64]) {
         let b = ((t / self.duration_s * BUCKETS as f64) as usize).min(BUCKETS - 1);
+        let in_zoom = t >= self.zoom.0 && t <= self.zoom.1;
+        let keep = in_zoom && self.zoom_seen.is_multiple_of(self.zoom_stride);
+        if in_zoom {
+            self.zoom_seen += 1;
+        }
         for (c, &(_, _, src)) in self.channels.iter().enumerate() {
             let y = match src {
                 Source::Output(i) => outputs[i],
                 Source::Input(i) => inputs[i],
             };
+            let acc = &mut self.sum_sq[c];
+            acc.0 += y * y;
+            acc.1 += 1;
+            if keep {
+                self.zoomed[c].push((t, y));
+            }
             let k = &mut self.buckets[c * BUCKETS + b];
             k.n += 1;
             if y < k.y_min {
@@ -167,6 +212,21 @@ impl Histories {
                 k.y_max = y;
                 k.t_max = t;
             }
+        }
+        if keep
+            && self
+                .zoomed
+                .first()
+                .is_some_and(|z| z.len() >= MAX_ZOOM_POINTS)
+        {
+            for z in &mut self.zoomed {
+                let mut j = 0;
+                z.retain(|_| {
+                    j += 1;
+                    j % 2 == 1
+                });
+            }
+            self.zoom_stride *= 2;
         }
     }
 
@@ -287,7 +347,7 @@ impl Fig {
 
     fn size(self) -> (u32, u32) {
         match self {
-            Fig::Histories => (1400, 2000),
+            Fig::Histories => (1600, 2000),
             Fig::RunningTime | Fig::RunningSpeed => (1400, 1350),
         }
     }
@@ -371,7 +431,7 @@ where
 }
 
 /// Width of the legend column right of each history panel, px.
-const LEGEND_W: u32 = 210;
+const LEGEND_W: u32 = 290;
 
 fn histories<DB: DrawingBackend>(input: &SimInput, root: &DrawingArea<DB, Shift>) -> DrawResult
 where
@@ -382,43 +442,110 @@ where
     let root = root.margin(8, 0, 0, 0).titled(&title, title_font())?;
     let areas = root.split_evenly((PANELS.len(), 1));
     for (p, (spec, area)) in PANELS.iter().zip(&areas).enumerate() {
-        let (chart_area, legend_area) = area.split_horizontally(area.dim_in_pixel().0 - LEGEND_W);
-        let series: Vec<(usize, Vec<(f64, f64)>)> = h
+        let (charts, legend_area) = area.split_horizontally(area.dim_in_pixel().0 - LEGEND_W);
+        // The whole run on the left, the zoom window on the right.
+        let (whole_area, zoom_area) = charts.split_horizontally(charts.dim_in_pixel().0 * 3 / 5);
+        let chans: Vec<(usize, usize)> = h
             .channels
             .iter()
             .enumerate()
             .filter(|(_, ch)| ch.0 == p)
-            .map(|(c, ch)| (ch.1, h.points(c, spec.scale)))
+            .map(|(c, ch)| (c, ch.1))
+            .collect();
+        let series: Vec<(usize, Vec<(f64, f64)>)> = chans
+            .iter()
+            .map(|&(c, s)| (s, h.points(c, spec.scale)))
+            .collect();
+        let zoomed: Vec<(usize, Vec<(f64, f64)>)> = chans
+            .iter()
+            .map(|&(c, s)| {
+                (
+                    s,
+                    h.zoomed[c]
+                        .iter()
+                        .map(|&(t, y)| (t, spec.scale * y))
+                        .collect(),
+                )
+            })
             .collect();
         let yr = lin_range(series.iter().flat_map(|s| s.1.iter().map(|q| q.1)), true);
-        let mut chart = ChartBuilder::on(&chart_area)
-            .margin(6)
-            .margin_right(16)
-            .caption(spec.caption, label_font())
-            .x_label_area_size(48)
-            .y_label_area_size(100)
-            .build_cartesian_2d(0.0..h.duration_s, yr.0..yr.1)?;
-        chart
-            .configure_mesh()
-            .x_desc("Time (s)")
-            .y_desc(spec.y_desc)
-            .x_labels(12)
-            .y_labels(6)
-            .x_label_formatter(&|v| fmt_tick(*v))
-            .y_label_formatter(&|v| fmt_tick(*v))
-            .label_style(tick_font())
-            .axis_desc_style(label_font())
-            .light_line_style(RGBColor(235, 235, 235))
-            .draw()?;
-        let mut entries = Vec::new();
+        let zr = lin_range(zoomed.iter().flat_map(|s| s.1.iter().map(|q| q.1)), true);
         // Over a long run the corners' envelopes overlap almost everywhere: translucent lines
         // let the ones drawn first show through the last.
         let alpha = if spec.series.len() > 1 { 0.6 } else { 1.0 };
-        for (s, pts) in series {
-            let c = colour(s);
-            chart.draw_series(LineSeries::new(pts, c.mix(alpha).stroke_width(1)))?;
-            entries.push((spec.series[s].1.to_string(), c));
+        let letter = spec.caption.get(..3).unwrap_or("");
+        let panels = [
+            (
+                &whole_area,
+                spec.caption.to_string(),
+                (0.0, h.duration_s),
+                yr,
+                &series,
+                12,
+            ),
+            (
+                &zoom_area,
+                format!(
+                    "{letter} zoom, {}–{} s",
+                    fmt_tick(h.zoom.0),
+                    fmt_tick(h.zoom.1)
+                ),
+                h.zoom,
+                zr,
+                &zoomed,
+                5,
+            ),
+        ];
+        for (k, (a, caption, xr, yr, data, xl)) in panels.into_iter().enumerate() {
+            let mut chart = ChartBuilder::on(a)
+                .margin(6)
+                .margin_right(16)
+                .caption(caption, label_font())
+                .x_label_area_size(48)
+                .y_label_area_size(if k == 0 { 100 } else { 80 })
+                .build_cartesian_2d(xr.0..xr.1.max(xr.0 + 1e-9), yr.0..yr.1)?;
+            chart
+                .configure_mesh()
+                .x_desc("Time (s)")
+                .y_desc(if k == 0 { spec.y_desc } else { "" })
+                .x_labels(xl)
+                .y_labels(6)
+                .x_label_formatter(&|v| fmt_tick(*v))
+                .y_label_formatter(&|v| fmt_tick(*v))
+                .label_style(tick_font())
+                .axis_desc_style(label_font())
+                .light_line_style(RGBColor(235, 235, 235))
+                .draw()?;
+            for (s, pts) in data.iter() {
+                if pts.len() < 2 {
+                    continue;
+                }
+                let c = colour(*s);
+                let width = if k == 0 { 1 } else { 2 };
+                chart.draw_series(LineSeries::new(
+                    pts.clone(),
+                    c.mix(alpha).stroke_width(width),
+                ))?;
+            }
         }
+        // The legend names each series with its RMS over the whole run.
+        let unit = spec
+            .y_desc
+            .rsplit_once('(')
+            .map_or("", |(_, u)| u.trim_end_matches(')'));
+        let entries: Vec<(String, RGBColor)> = chans
+            .iter()
+            .map(|&(c, s)| {
+                (
+                    format!(
+                        "{} RMS {} {unit}",
+                        spec.series[s].1,
+                        crate::report::sig(spec.scale * h.rms(c), 3)
+                    ),
+                    colour(s),
+                )
+            })
+            .collect();
         side_legend(&legend_area.margin(40, 0, 0, 0), "", &entries)?;
     }
     Ok(())
@@ -467,7 +594,7 @@ where
     );
     let root = root.margin(8, 0, 0, 0).titled(&title, title_font())?;
     // One legend for every panel, in a strip of its own under the title.
-    let (legend, grid) = root.split_vertically(76);
+    let (legend, grid) = root.split_vertically(if against_speed { 104 } else { 76 });
     let centre = legend.dim_in_pixel().0 as i32 / 2;
     legend.draw(&Text::new(
         input.what.clone(),
@@ -499,7 +626,24 @@ where
     } else {
         legend.draw(&PathElement::new(sample, QS_COLOUR.stroke_width(3)))?;
     }
-    legend.draw(&Text::new(qs_label, (x1 + 54, y - 11), f))?;
+    legend.draw(&Text::new(qs_label, (x1 + 54, y - 11), f.clone()))?;
+    if against_speed {
+        // The running RMS's colour says the branch.
+        let mut x = 240;
+        legend.draw(&Text::new(
+            "running RMS by branch:",
+            (x - 230, y + 20),
+            font(16.0),
+        ))?;
+        for (c, name) in BRANCH_COLOURS.iter().zip(BRANCH_NAMES) {
+            legend.draw(&PathElement::new(
+                vec![(x, y + 29), (x + 30, y + 29)],
+                c.stroke_width(3),
+            ))?;
+            legend.draw(&Text::new(name, (x + 36, y + 20), font(16.0)))?;
+            x += 170;
+        }
+    }
 
     let (xi, x_desc) = if against_speed {
         (1, "Speed (m/s)")
@@ -550,8 +694,19 @@ where
             .axis_desc_style(label_font())
             .light_line_style(RGBColor(235, 235, 235))
             .draw()?;
-        for s in segments(run()) {
-            chart.draw_series(LineSeries::new(s, RUN_COLOUR.stroke_width(2)))?;
+        if against_speed {
+            // Up, cruise and down branches apart: the running RMS lags the speed, so the
+            // branches of one speed differ, and one colour would hide which is which.
+            for (branch, pts) in branches(r, k, scale) {
+                for s in segments(pts.into_iter()) {
+                    chart
+                        .draw_series(LineSeries::new(s, BRANCH_COLOURS[branch].stroke_width(2)))?;
+                }
+            }
+        } else {
+            for s in segments(run()) {
+                chart.draw_series(LineSeries::new(s, RUN_COLOUR.stroke_width(2)))?;
+            }
         }
         // Against speed the estimate is a function of speed: drawn once, in speed order (a
         // profile that passes a speed twice would otherwise overlay its dashes out of phase).
@@ -572,6 +727,43 @@ where
         }
     }
     Ok(())
+}
+
+/// Colours of the accelerating, cruising and decelerating branches against speed.
+const BRANCH_COLOURS: [RGBColor; 3] = [PALETTE[0], PALETTE[2], PALETTE[4]];
+/// Their names, for the legend.
+const BRANCH_NAMES: [&str; 3] = ["accelerating", "cruising", "braking"];
+
+/// The running RMS of column `k` (display scale `scale`) against speed, cut into runs of one
+/// branch each: 0 where the speed rises, 1 where it holds (within 0.1 % of the top speed),
+/// 2 where it falls. Each run repeats the point where it starts, so the line is unbroken.
+fn branches(r: &RunningSeries, k: usize, scale: f64) -> Vec<(usize, Vec<(f64, f64)>)> {
+    let v: Vec<f64> = r.rows.iter().map(|row| row[1]).collect();
+    let top = v.iter().fold(0.0_f64, |m, x| m.max(x.abs())).max(1e-9);
+    let branch = |i: usize| {
+        let (a, b) = (v[i.saturating_sub(1)], v[(i + 1).min(v.len() - 1)]);
+        if b - a > 1e-3 * top {
+            0
+        } else if a - b > 1e-3 * top {
+            2
+        } else {
+            1
+        }
+    };
+    let mut out: Vec<(usize, Vec<(f64, f64)>)> = Vec::new();
+    for (i, row) in r.rows.iter().enumerate() {
+        let p = (row[1], scale * row[2 + 2 * k]);
+        let b = branch(i);
+        match out.last_mut() {
+            Some((lb, pts)) if *lb == b => pts.push(p),
+            Some((_, pts)) => {
+                let last = pts.last().copied();
+                out.push((b, last.into_iter().chain([p]).collect()));
+            }
+            None => out.push((b, vec![p])),
+        }
+    }
+    out
 }
 
 fn output_label(name: &str) -> &'static str {

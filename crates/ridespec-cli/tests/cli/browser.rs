@@ -98,6 +98,8 @@ clitest!(report_renders_in_a_real_browser, |dir, cmd| {
         "out",
         "-q",
         "--compare-formulations",
+        "--rank-draws",
+        "0",
     ]));
     let report = std::fs::canonicalize(dir.join("out/report.html")).expect("report.html");
     let url = format!("file://{}", report.display());
@@ -141,14 +143,88 @@ clitest!(report_renders_in_a_real_browser, |dir, cmd| {
             "the rendered DOM lacks #{id}"
         );
     }
-    assert_eq!(dom.matches("<figure").count(), 10, "ten figures in the DOM");
+    let figures = crate::figures::FIGURES.len() + 1;
+    assert_eq!(
+        dom.matches("<figure").count(),
+        figures,
+        "every figure in the DOM"
+    );
     assert_eq!(
         dom.matches("<svg").count(),
-        10,
-        "ten inline SVGs in the DOM"
+        figures,
+        "every figure an inline SVG in the DOM"
     );
     assert!(
-        dom.matches("<table").count() >= 4,
-        "ranking, vehicle, cases, formulations"
+        dom.matches("<table").count() >= 12,
+        "ranking, spread, comfort, battery-comfort, road holding, exceedance, modes, outputs, \
+         rank stability, vehicle, cases, formulations"
     );
+    // The decision quantities in words, as a reader finds them.
+    for text in [
+        "Seat comfort (ISO 2631-1)",
+        "not uncomfortable",
+        "min–max normalised across the case set",
+        "absolute spread",
+        "battery acc. RMS (mean, g)",
+        "road-holding margin",
+        "lift-off probability",
+        "static roll (deg)",
+        "front hop",
+        "rear tramp",
+        "Rank stability",
+    ] {
+        assert!(dom.contains(text), "the rendered DOM lacks `{text}`");
+    }
+
+    // No horizontal overflow at either width: a copy of the report with a script that writes
+    // the page's scroll width and the rightmost edge of any element outside a scrolling table
+    // into the DOM (a figure counts as its whole <svg>, which clips what is drawn in it).
+    // (The report itself has no scripts.)
+    let probe = dir.join("out/probe.html");
+    let html = std::fs::read_to_string(&report).expect("report.html");
+    let script = "<script>window.addEventListener('load', () => { \
+        const d = document.documentElement; let worst = ''; let right = 0; \
+        for (const e of document.querySelectorAll('main *')) { \
+          if (e.closest('.scroll') || (e.closest('svg') && e.tagName !== 'svg')) continue; const r = e.getBoundingClientRect().right; \
+          if (r > right) { right = r; worst = e.tagName + '#' + e.id; } } \
+        const p = document.createElement('pre'); p.id = 'probe'; \
+        p.textContent = 'scroll=' + d.scrollWidth + ' client=' + d.clientWidth + \
+          ' right=' + Math.ceil(right) + ' worst=' + worst; document.body.appendChild(p); });\
+        </script>";
+    std::fs::write(&probe, html.replace("</body>", &format!("{script}</body>"))).unwrap();
+    let probe_url = format!("file://{}", probe.display());
+    for w in [1280, 800] {
+        let profile = TestDir::new(&format!("chromium-profile-probe-{w}"));
+        let out = browse(
+            &browser,
+            profile.path(),
+            &[
+                format!("--window-size={w},2000"),
+                "--virtual-time-budget=5000".to_string(),
+                "--dump-dom".to_string(),
+            ],
+            &probe_url,
+        );
+        let dom = String::from_utf8_lossy(&out.stdout);
+        let line = dom
+            .split("id=\"probe\">")
+            .nth(1)
+            .and_then(|s| s.split('<').next())
+            .unwrap_or_else(|| panic!("no probe output at {w} px: {dom:.300}"))
+            .to_string();
+        let field = |k: &str| -> i64 {
+            line.split_whitespace()
+                .find_map(|f| f.strip_prefix(&format!("{k}=")))
+                .and_then(|v| v.parse().ok())
+                .unwrap_or_else(|| panic!("no {k} in `{line}`"))
+        };
+        assert!(
+            field("scroll") <= field("client"),
+            "horizontal overflow at {w} px: {line}"
+        );
+        assert!(
+            field("right") <= field("client"),
+            "an element sticks out at {w} px: {line}"
+        );
+    }
 });

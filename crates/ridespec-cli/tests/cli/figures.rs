@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 
 /// The figures of `study paper`, with texts each must contain (title words, axis labels with
 /// units).
-pub const FIGURES: [(&str, &[&str]); 9] = [
+pub const FIGURES: [(&str, &[&str]); 13] = [
     (
         "road",
         &[
@@ -56,6 +56,8 @@ pub const FIGURES: [(&str, &[&str]); 9] = [
             "|H| roll (rad/m)",
             "|H| pitch (rad/m)",
             "u4 rear left",
+            "wheel hop / tramp",
+            "dotted: wheels",
         ],
     ),
     (
@@ -73,9 +75,12 @@ pub const FIGURES: [(&str, &[&str]); 9] = [
         "static_rms",
         &[
             "Static equilibrium",
-            "Static heave (mm)",
-            "Static pitch (deg)",
-            "Heave RMS (mm)",
+            "(a) static heave, case 1 =",
+            "(f) RMS pitch, case 1 =",
+            "Δ static heave (mm)",
+            "Δ static roll (deg)",
+            "Δ static pitch (deg)",
+            "Δ heave RMS vs case 1 (%)",
             "Case",
         ],
     ),
@@ -85,7 +90,48 @@ pub const FIGURES: [(&str, &[&str]); 9] = [
             "Compound vibration index",
             "#1 case",
             "Rank and case",
-            "normalised heave_m",
+            "normalised heave",
+        ],
+    ),
+    (
+        "battery_comfort",
+        &[
+            "Compound vibration index battery-comfort",
+            "normalised battery acc",
+            "normalised seat acc",
+            "#1 case",
+        ],
+    ),
+    (
+        "comfort",
+        &[
+            "ISO 2631-1 seat comfort",
+            "(a) vibration total value",
+            "(b) Wk-weighted vertical seat acceleration",
+            "Total value (m/s²)",
+            "not uncomfortable ↓  (0.315 m/s²)",
+            "case 9",
+        ],
+    ),
+    (
+        "road_holding",
+        &[
+            "Road holding",
+            "(a) road-holding margin",
+            "(b) RMS suspension travel",
+            "Margin (σ to lift-off)",
+            "Suspension travel RMS (mm)",
+            "case 3 (= 2, circles)",
+        ],
+    ),
+    (
+        "rank_stability",
+        &[
+            "Rank stability",
+            "(a) index paper",
+            "(b) index battery-comfort",
+            "leave one case out",
+            "fraction keeping the rank",
         ],
     ),
     (
@@ -326,8 +372,32 @@ pub fn assert_png_not_blank(path: &Path, min_width: u32) {
     );
 }
 
+/// The largest PNG a figure may be (README.md, "Figures and report"): they are indexed-colour
+/// where at most 256 colours are used and deflated at the best level.
+pub const MAX_PNG_BYTES: u64 = 300_000;
+/// The largest SVG a figure may be: the heat map, with its 3 × 46 × 128 cells, is the largest.
+pub const MAX_SVG_BYTES: usize = 2_500_000;
+
+/// The figure `id`'s PNG and SVG under `figs` are within the stated sizes.
+pub fn assert_sizes(figs: &Path, id: &str) {
+    let png = std::fs::metadata(figs.join(format!("{id}.png")))
+        .map(|m| m.len())
+        .unwrap_or(0);
+    assert!(
+        png > 0 && png <= MAX_PNG_BYTES,
+        "{id}.png is {png} bytes (limit {MAX_PNG_BYTES})"
+    );
+    let svg = std::fs::metadata(figs.join(format!("{id}.svg")))
+        .map(|m| m.len())
+        .unwrap_or(0);
+    assert!(
+        svg > 0 && svg as usize <= MAX_SVG_BYTES,
+        "{id}.svg is {svg} bytes (limit {MAX_SVG_BYTES})"
+    );
+}
+
 clitest!(every_figure_is_svg_and_png_with_its_labels, |dir, cmd| {
-    run_ok(cmd.args(["study", "paper", "--out", "out", "-q"]));
+    run_ok(cmd.args(["study", "paper", "--out", "out", "-q", "--rank-draws", "0"]));
     let figs = out(&dir).join("figures");
     for (id, want) in FIGURES {
         let (_, texts) = svg_texts(&figs.join(format!("{id}.svg")));
@@ -340,6 +410,16 @@ clitest!(every_figure_is_svg_and_png_with_its_labels, |dir, cmd| {
         }
         assert_png_not_blank(&figs.join(format!("{id}.png")), 1000);
         assert_svg_embeds_its_font(&figs.join(format!("{id}.svg")));
+        assert_sizes(&figs, id);
+        // Log frequency axes label 2 and 5 between the decades.
+        if ["psd_speeds", "frf_bode", "psd_map"].contains(&id) {
+            for t in ["2", "5", "20"] {
+                assert!(
+                    texts.iter().any(|x| x == t),
+                    "{id}.svg: no tick label `{t}`"
+                );
+            }
+        }
     }
     // Nothing else, and no temporary files left by the atomic writes.
     let mut want: Vec<String> = FIGURES
@@ -353,7 +433,7 @@ clitest!(every_figure_is_svg_and_png_with_its_labels, |dir, cmd| {
 clitest!(
     rms_figure_has_one_line_per_case_in_each_panel,
     |dir, cmd| {
-        run_ok(cmd.args(["study", "paper", "--out", "out", "-q"]));
+        run_ok(cmd.args(["study", "paper", "--out", "out", "-q", "--rank-draws", "0"]));
         let svg = dir.read("out/figures/rms_vs_speed.svg");
         // A series is a polyline through all 46 speeds; mesh lines and legend keys have 2 points.
         let series: Vec<(String, usize)> =
@@ -369,7 +449,7 @@ clitest!(
 clitest!(
     psd_figures_have_a_line_per_speed_and_a_cell_per_speed_and_frequency,
     |dir, cmd| {
-        run_ok(cmd.args(["study", "paper", "--out", "out", "-q"]));
+        run_ok(cmd.args(["study", "paper", "--out", "out", "-q", "--rank-draws", "0"]));
         let svg = dir.read("out/figures/psd_speeds.svg");
         // Five report speeds, each a long line in each panel (broken only outside the road band
         // and in notches below the axis).
@@ -388,11 +468,16 @@ clitest!(
                 "legend `{v}` in 3 panels"
             );
         }
-        // The map: 46 speeds × 72 frequencies per panel, three panels (plus background and
-        // colour-bar rectangles).
+        // The map: 46 speeds × 128 frequencies per panel, three panels (plus background and
+        // colour-bar rectangles), within the stated size.
         let map = dir.read("out/figures/psd_map.svg");
         let rects = map.matches("<rect").count();
-        assert!(rects >= 3 * 46 * 72, "{rects} rectangles in psd_map.svg");
+        assert!(rects >= 3 * 46 * 128, "{rects} rectangles in psd_map.svg");
+        assert!(
+            map.len() <= MAX_SVG_BYTES,
+            "psd_map.svg is {} bytes",
+            map.len()
+        );
         // The FRF: four inputs in each of three panels.
         let (_, texts) = svg_texts(&dir.join("out/figures/frf_bode.svg"));
         for u in [
@@ -407,7 +492,7 @@ clitest!(
 );
 
 clitest!(battery_figure_numbers_every_case, |dir, cmd| {
-    run_ok(cmd.args(["study", "paper", "--out", "out", "-q"]));
+    run_ok(cmd.args(["study", "paper", "--out", "out", "-q", "--rank-draws", "0"]));
     let svg = dir.read("out/figures/battery_positions.svg");
     assert_eq!(svg.matches("<circle").count(), 9, "one disc per case");
     let (_, texts) = svg_texts(&dir.join("out/figures/battery_positions.svg"));
@@ -426,28 +511,51 @@ clitest!(battery_figure_numbers_every_case, |dir, cmd| {
 });
 
 clitest!(figure_options_select_the_files, |dir, cmd| {
-    run_ok(cmd.args(["study", "paper", "--out", "svg", "-q", "--figures", "svg"]));
+    run_ok(cmd.args([
+        "study",
+        "paper",
+        "--out",
+        "svg",
+        "-q",
+        "--figures",
+        "svg",
+        "--rank-draws",
+        "0",
+    ]));
     let l = dir.listing("svg/figures");
-    assert_eq!(l.len(), 9);
+    assert_eq!(l.len(), FIGURES.len());
     assert!(l.iter().all(|n| n.ends_with(".svg")), "{l:?}");
-    run_ok(
-        dir.command()
-            .args(["study", "paper", "--out", "png", "-q", "--figures", "png"]),
-    );
+    run_ok(dir.command().args([
+        "study",
+        "paper",
+        "--out",
+        "png",
+        "-q",
+        "--figures",
+        "png",
+        "--rank-draws",
+        "0",
+    ]));
     let l = dir.listing("png/figures");
-    assert_eq!(l.len(), 9);
+    assert_eq!(l.len(), FIGURES.len());
     assert!(l.iter().all(|n| n.ends_with(".png")), "{l:?}");
     // The report inlines the SVGs whatever the file format.
     assert_eq!(
         dir.read("png/report.html")
             .matches("<figure id=\"fig-")
             .count(),
-        9
+        FIGURES.len()
     );
-    run_ok(
-        dir.command()
-            .args(["study", "paper", "--out", "none", "-q", "--no-figures"]),
-    );
+    run_ok(dir.command().args([
+        "study",
+        "paper",
+        "--out",
+        "none",
+        "-q",
+        "--no-figures",
+        "--rank-draws",
+        "0",
+    ]));
     assert!(!dir.join("none/figures").exists());
     let html = dir.read("none/report.html");
     assert!(html.contains("--no-figures"));
@@ -464,6 +572,23 @@ pub fn report_ids(compare: bool) -> Vec<String> {
             "table-cases",
             "road",
             "conventions",
+            // The decision quantities (issue 15) and the ranking (issue 12).
+            "comfort",
+            "table-comfort",
+            "index-spread",
+            "table-spread",
+            "battery-comfort",
+            "table-battery-comfort",
+            "road-holding",
+            "table-road-holding",
+            "exceedance",
+            "table-exceedance",
+            "modes",
+            "table-modes",
+            "outputs",
+            "table-outputs",
+            "rank-stability",
+            "table-rank-stability",
         ]
         .map(String::from),
     );
@@ -482,6 +607,8 @@ clitest!(report_is_self_contained_and_complete, |dir, cmd| {
         "out",
         "-q",
         "--compare-formulations",
+        "--rank-draws",
+        "0",
     ]));
     let html = dir.read("out/report.html");
     for id in report_ids(true) {
@@ -494,7 +621,11 @@ clitest!(report_is_self_contained_and_complete, |dir, cmd| {
         roxmltree::Document::parse(&format!("<svg {}", &part[..end])).expect("inline SVG is XML");
         n += 1;
     }
-    assert_eq!(n, 10, "nine figures and the formulation comparison");
+    assert_eq!(
+        n,
+        FIGURES.len() + 1,
+        "the figures and the formulation comparison"
+    );
     // Self-contained: no scripts, nothing fetched; the only URLs are XML namespaces and the
     // embedded font's data URL.
     assert!(!html.contains("<script"), "no scripts");
@@ -566,16 +697,25 @@ clitest!(a_second_run_leaves_no_stale_figures, |dir, cmd| {
         "out",
         "-q",
         "--compare-formulations",
+        "--rank-draws",
+        "0",
     ]));
-    assert_eq!(dir.listing("out/figures").len(), 20);
+    assert_eq!(dir.listing("out/figures").len(), 2 * (FIGURES.len() + 1));
     // Another format: the other format's files of the first run are gone, and so is the
     // comparison figure of a run that no longer compares.
-    run_ok(
-        dir.command()
-            .args(["study", "paper", "--out", "out", "-q", "--figures", "svg"]),
-    );
+    run_ok(dir.command().args([
+        "study",
+        "paper",
+        "--out",
+        "out",
+        "-q",
+        "--figures",
+        "svg",
+        "--rank-draws",
+        "0",
+    ]));
     let l = dir.listing("out/figures");
-    assert_eq!(l.len(), 9, "{l:?}");
+    assert_eq!(l.len(), FIGURES.len(), "{l:?}");
     assert!(l.iter().all(|n| n.ends_with(".svg")), "{l:?}");
     // A file that is not ridespec's stays: the run that would replace the folder is refused
     // and leaves it as it was.
@@ -587,14 +727,22 @@ clitest!(a_second_run_leaves_no_stale_figures, |dir, cmd| {
         "out",
         "-q",
         "--no-figures",
+        "--rank-draws",
+        "0",
     ]));
     assert!(err.contains("figures/mine.txt"), "{err}");
-    assert_eq!(dir.listing("out/figures").len(), 10);
+    assert_eq!(dir.listing("out/figures").len(), FIGURES.len() + 1);
     assert_eq!(dir.read("out/figures/mine.txt"), "keep me");
     std::fs::remove_file(dir.join("out/figures/mine.txt")).unwrap();
-    run_ok(
-        dir.command()
-            .args(["study", "paper", "--out", "out", "-q", "--no-figures"]),
-    );
+    run_ok(dir.command().args([
+        "study",
+        "paper",
+        "--out",
+        "out",
+        "-q",
+        "--no-figures",
+        "--rank-draws",
+        "0",
+    ]));
     assert!(!dir.join("out/figures").exists());
 });

@@ -78,6 +78,34 @@ clitest!(synth_psd_iri_round_trip, |dir, cmd| {
     assert!((g / 256e-6 - 1.0).abs() < 0.3, "{g}");
     let csv = dir.read("road/road_psd.csv");
     assert!(csv.starts_with("n_cpm,gll_m3,grr_m3,glr_re_m3,glr_im_m3,coherence"));
+    // The figure: both tracks over the class bands with their fits, and the coherence panel
+    // against the isotropic model; well-formed, its font embedded, within the stated sizes.
+    let fig = dir.join("road/road_psd.svg");
+    let (svg, texts) = crate::figures::svg_texts(&fig);
+    for w in [
+        "(a) spatial PSD of both tracks",
+        "(b) coherence of the tracks, estimated from the profile",
+        "right track",
+        "left track",
+        "right fit: Gd(n0) =",
+        "left fit: Gd(n0) =",
+        "isotropic model",
+        "class C",
+        "Coherence |γ|",
+    ] {
+        assert!(
+            texts.iter().any(|t| t.contains(w)),
+            "road_psd.svg lacks `{w}`: {texts:?}"
+        );
+    }
+    let long = crate::figures::polylines(&svg)
+        .into_iter()
+        .filter(|p| p.1 > 20)
+        .count();
+    assert!(long >= 3, "two PSDs and a coherence: {long} long polylines");
+    crate::figures::assert_svg_embeds_its_font(&fig);
+    crate::figures::assert_png_not_blank(&dir.join("road/road_psd.png"), 1000);
+    crate::figures::assert_sizes(&dir.join("road"), "road_psd");
     let out = run_ok(
         dir.command()
             .args(["road", "iri", "c.erd", "--out", "iri.csv"]),

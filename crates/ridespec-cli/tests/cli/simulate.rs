@@ -356,8 +356,10 @@ fn check_svg(path: &std::path::Path, want: &[&str]) -> Vec<(String, bool, usize)
 }
 
 /// Texts of the history figure: title, the axis labels with their units, legend entries.
-const HISTORY_TEXTS: [&str; 16] = [
+const HISTORY_TEXTS: [&str; 18] = [
     "Time histories",
+    "(a) zoom,",
+    "heave RMS",
     "Time (s)",
     "Heave (mm)",
     "Angle (deg)",
@@ -375,8 +377,9 @@ const HISTORY_TEXTS: [&str; 16] = [
     "dynamic tyre force",
 ];
 
-/// Series of the history figure: heave; roll, pitch; seat, battery; four corners × 3.
-const HISTORY_SERIES: usize = 1 + 2 + 2 + 4 + 4 + 4;
+/// Series of the history figure: heave; roll, pitch; seat, battery; four corners × 3; each
+/// once over the whole run and once in the zoom window.
+const HISTORY_SERIES: usize = 2 * (1 + 2 + 2 + 4 + 4 + 4);
 
 /// The y-axis labels (with units) of the running-RMS panels.
 const RUNNING_AXES: [&str; 6] = [
@@ -422,11 +425,23 @@ clitest!(
                 "quasi-stationary spectral RMS at the instantaneous speed",
                 "ISO class B road (seed 1), 8–16 m/s, 12 s",
             ];
+            if id == "running_rms_speed" {
+                texts.extend(["accelerating", "braking"]);
+            }
             texts.extend(RUNNING_AXES);
             let series = check_svg(&figs.join(format!("{id}.svg")), &texts);
             let solid = series.iter().filter(|s| !s.1).count();
             let dashed = series.iter().filter(|s| s.1).count();
-            assert_eq!((solid, dashed), (6, 6), "{id}: two series in each of 6 panels: {series:?}");
+            if id == "running_rms_speed" {
+                // The running RMS in its branches (the ramp rises, then falls): at least two a
+                // panel, in their own colours.
+                assert!(solid >= 12 && dashed == 6, "{id}: branches in each of 6 panels: {series:?}");
+                let colours: std::collections::HashSet<&String> =
+                    series.iter().filter(|s| !s.1).map(|s| &s.0).collect();
+                assert!(colours.len() >= 2, "{id}: up and down branches apart: {colours:?}");
+            } else {
+                assert_eq!((solid, dashed), (6, 6), "{id}: two series in each of 6 panels: {series:?}");
+            }
             assert!(
                 series.iter().all(|s| s.0 != series[0].0 || !s.1),
                 "{id}: the estimate is in its own colour"

@@ -4,8 +4,9 @@ use crate::{num, rel_diff, run_ok, Csv, TestDir, PAPER_CASES};
 use std::collections::BTreeSet;
 
 /// The files `study` writes, README.md (output files) and the CLI's help.
-/// ranking.csv joined the list with rank stability (issue 12).
-pub const STUDY_FILES: [&str; 15] = [
+/// ranking.csv joined the list with rank stability (issue 12), road_holding.csv with the
+/// decision quantities (issue 15).
+pub const STUDY_FILES: [&str; 16] = [
     // The output set's manifest (crates/ridespec-cli/src/output_set.rs).
     ".ridespec-set",
     "charpoly.csv",
@@ -19,6 +20,7 @@ pub const STUDY_FILES: [&str; 15] = [
     "ranking.csv",
     "report.html",
     "rms.csv",
+    "road_holding.csv",
     "static.csv",
     "stats.csv",
     "summary.json",
@@ -626,8 +628,9 @@ clitest!(stdout_table_lists_nine_ranked_cases, |dir, cmd| {
         let n = r.len();
         assert!(n >= 5, "{r:?}");
         // … e m, f m, heave mm, roll deg, pitch deg, index, rank, then the battery-comfort
-        // index and rank.
-        let n = n - 2;
+        // index and rank, the changes of heave, roll and pitch against case 1 and the comfort
+        // at the headline speed.
+        let n = n - 2 - 4;
         assert!(
             (num(&r[n - 7]) - e).abs() < 1e-9 && (num(&r[n - 6]) - f).abs() < 1e-9,
             "{r:?}"
@@ -719,3 +722,122 @@ clitest!(comfort_and_stats_files, |dir, cmd| {
         }
     }
 });
+
+clitest!(
+    /// Road holding, a quantity added to `outputs`, and the summary's new columns.
+    /// road_holding.csv (computed for every study) against the same quantities requested in
+    /// `outputs` (rms.csv, the catalogue's rows), its margin and lift-off probability against
+    /// the static tyre loads of static.csv and the Gaussian tail, the report's table of every
+    /// quantity, and the summary's change against case 1 recomputed from rms.csv.
+    road_holding_outputs_and_summary_columns,
+    |dir, cmd| {
+    run_ok(cmd.args(["init", "--out", "s.toml", "-q"]));
+    let toml = dir.read("s.toml");
+    let toml = toml
+        .replace(
+            "outputs = []",
+            "outputs = [\"tyre_force_fl_n\", \"suspension_travel_rr_m\", \"wheel_acc_fr_m_s2\"]",
+        )
+        .replace("step_mps = 1.0", "step_mps = 5.0")
+        .replace(
+            "report_mps = [3.0, 10.0, 18.0, 27.0, 40.0]",
+            "report_mps = [6.0, 21.0]",
+        )
+        .replace("points = 2048", "points = 512");
+    dir.write("s.toml", &toml);
+    let stdout = run_ok(dir.command().args([
+        "study",
+        "s.toml",
+        "--out",
+        "out",
+        "--no-figures",
+        "--rank-draws",
+        "0",
+    ]));
+    let rms = Csv::read(&dir.join("out/rms.csv"));
+    let rh = Csv::read(&dir.join("out/road_holding.csv"));
+    let st = Csv::read(&dir.join("out/static.csv"));
+    assert_eq!(rh.rows.len(), rms.rows.len());
+    for i in 0..rms.rows.len() {
+        assert_eq!(rh.get(i, "speed_mps"), rms.get(i, "speed_mps"));
+        for (a, b) in [
+            ("tyre_force_fl_rms_n", "tyre_force_fl_n"),
+            ("suspension_travel_rr_rms_m", "suspension_travel_rr_m"),
+        ] {
+            let (x, y) = (rh.get(i, a), rms.get(i, b));
+            assert!(rel_diff(x, y) < 1e-12, "row {i}: {a} {x} vs {b} {y}");
+        }
+        let case: usize = rh.rows[i][rh.col("case")].parse().unwrap();
+        let srow = st.case_rows(case)[0];
+        for t in ["fr", "fl", "rr", "rl"] {
+            let load = st.get(srow, &format!("tyre_load_{t}_n"));
+            let sigma = rh.get(i, &format!("tyre_force_{t}_rms_n"));
+            let margin = rh.get(i, &format!("road_holding_margin_{t}_sigma"));
+            assert!(rel_diff(margin, load / sigma) < 1e-12, "{t}: {margin}");
+            assert!(
+                rel_diff(
+                    rh.get(i, &format!("dynamic_load_coefficient_{t}")),
+                    sigma / load
+                ) < 1e-12
+            );
+            // Φ(−m) < e^{−m²/2}/(m√(2π)) for m > 0, the Mills-ratio bound.
+            let p = rh.get(i, &format!("lift_off_probability_{t}"));
+            let bound =
+                (-0.5 * margin * margin).exp() / (margin * (2.0 * std::f64::consts::PI).sqrt());
+            assert!(
+                p >= 0.0 && p <= bound * (1.0 + 1e-12),
+                "{t}: {p} vs bound {bound}"
+            );
+        }
+    }
+    // Every computed quantity is in the report, the added ones included.
+    let html = dir.read("out/report.html");
+    for q in &rms.header[4..] {
+        assert!(
+            html.contains(&format!("<code>{q}</code>")),
+            "report.html lacks the quantity `{q}`"
+        );
+    }
+    assert!(html.contains("id=\"table-road-holding\""));
+    // The summary: the change of each case's mean heave RMS against case 1, and the comfort
+    // category at the middle report speed (the lower of 6 and 21 m/s).
+    let header = stdout
+        .lines()
+        .find(|l| l.starts_with("case "))
+        .expect("a table header");
+    assert!(
+        header.contains("Δheave %") && header.contains("comfort at 6.00 m/s"),
+        "{header}"
+    );
+    let mean = |case: usize| {
+        let rows = rms.case_rows(case);
+        rows.iter().map(|&r| rms.get(r, "heave_m")).sum::<f64>() / rows.len() as f64
+    };
+    let cols: Vec<&str> = header.split_whitespace().collect();
+    let _ = cols;
+    for line in stdout.lines().filter(|l| {
+        l.trim_start()
+            .split_whitespace()
+            .next()
+            .is_some_and(|w| w.parse::<usize>().is_ok())
+    }) {
+        let case: usize = line.split_whitespace().next().unwrap().parse().unwrap();
+        let want = 100.0 * (mean(case) - mean(1)) / mean(1);
+        let shown = format!("{want:+.2}");
+        assert!(
+            line.contains(&shown),
+            "case {case}: `{shown}` not in `{line}`"
+        );
+        assert!(
+            [
+                "not uncomfortable",
+                "a little uncomfortable",
+                "fairly uncomfortable"
+            ]
+            .iter()
+            .any(|c| line.contains(c)),
+            "{line}"
+        );
+    }
+    }
+);
