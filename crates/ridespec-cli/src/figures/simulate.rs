@@ -424,7 +424,7 @@ where
 {
     root.fill(&WHITE)?;
     match fig {
-        Fig::Histories => histories(input, root),
+        Fig::Histories => histories(input, root, !dashes),
         Fig::RunningTime => running(input, root, false, dashes),
         Fig::RunningSpeed => running(input, root, true, dashes),
     }
@@ -433,7 +433,13 @@ where
 /// Width of the legend column right of each history panel, px.
 const LEGEND_W: u32 = 290;
 
-fn histories<DB: DrawingBackend>(input: &SimInput, root: &DrawingArea<DB, Shift>) -> DrawResult
+/// `translucent`: overlapping corners drawn translucent (the SVG); the PNG draws them opaque,
+/// in the order fr, fl, rr, rl, which keeps it to a palette of flat colours and a small file.
+fn histories<DB: DrawingBackend>(
+    input: &SimInput,
+    root: &DrawingArea<DB, Shift>,
+    translucent: bool,
+) -> DrawResult
 where
     DB::ErrorType: 'static,
 {
@@ -472,7 +478,11 @@ where
         let zr = lin_range(zoomed.iter().flat_map(|s| s.1.iter().map(|q| q.1)), true);
         // Over a long run the corners' envelopes overlap almost everywhere: translucent lines
         // let the ones drawn first show through the last.
-        let alpha = if spec.series.len() > 1 { 0.6 } else { 1.0 };
+        let alpha = if spec.series.len() > 1 && translucent {
+            0.6
+        } else {
+            1.0
+        };
         let letter = spec.caption.get(..3).unwrap_or("");
         let panels = [
             (

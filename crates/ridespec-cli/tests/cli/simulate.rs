@@ -449,6 +449,11 @@ clitest!(
         }
         for id in ids {
             assert_png_not_blank(&figs.join(format!("{id}.png")), 1000);
+            // README.md: the histories PNG (1600 × 2000, 34 series) stays under 800 kB, the
+            // running-RMS PNGs under the study figures' 300 kB.
+            let limit = if id == "histories" { 800_000 } else { crate::figures::MAX_PNG_BYTES };
+            let bytes = std::fs::metadata(figs.join(format!("{id}.png"))).unwrap().len();
+            assert!(bytes <= limit, "{id}.png is {bytes} bytes (limit {limit})");
         }
         let json: serde_json::Value = serde_json::from_str(&dir.read("sim/simulate.json")).unwrap();
         let files: Vec<&str> = json["files"].as_array().unwrap().iter().filter_map(|v| v.as_str()).collect();
