@@ -813,11 +813,8 @@ clitest!(
         let rows = rms.case_rows(case);
         rows.iter().map(|&r| rms.get(r, "heave_m")).sum::<f64>() / rows.len() as f64
     };
-    let cols: Vec<&str> = header.split_whitespace().collect();
-    let _ = cols;
     for line in stdout.lines().filter(|l| {
-        l.trim_start()
-            .split_whitespace()
+        l.split_whitespace()
             .next()
             .is_some_and(|w| w.parse::<usize>().is_ok())
     }) {
