@@ -5,10 +5,11 @@ use super::reason_of;
 use crate::error::{Error, Result};
 use crate::road::io::ChannelOrder;
 use crate::road::iso8608::ISO_N0_CPM;
+use crate::road::smoothed::SmoothedOptions;
 use crate::road::welch::RoadPsd;
 use crate::road::{
-    ClassBound, Coherence, IsoClass, Profile, ProfileSpectrumOptions, RoadSpectrum, TrackPsd,
-    DEFAULT_BAND_CPM,
+    ClassBound, Coherence, IsoClass, Profile, ProfileEstimator, ProfileSpectrumOptions,
+    RoadSpectrum, TrackPsd, DEFAULT_BAND_CPM,
 };
 
 /// The `[road]` table of a study. At most one of `iso8608_class`, `gd_n0_m3` and
@@ -55,10 +56,21 @@ pub struct RoadDescription {
     /// it; the caller resolves and loads it.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub profile: Option<String>,
-    /// Welch segment length for a profile, m.
+    /// How a profile's spectra are estimated: `periodogram` (the default: the whole-profile
+    /// tapered periodogram smoothed over constant relative bandwidth) or `welch`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub estimator: Option<String>,
+    /// Smoothing bands per octave of the periodogram estimate (default 12).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub bands_per_octave: Option<f64>,
+    /// Fraction of the profile the periodogram's Tukey taper covers, half at each end (default
+    /// 0.1).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub taper_fraction: Option<f64>,
+    /// Welch segment length for a profile, m (with `estimator = "welch"`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub segment_m: Option<f64>,
-    /// Welch segment overlap for a profile, a fraction in [0, 1).
+    /// Welch segment overlap for a profile, a fraction in [0, 1) (with `estimator = "welch"`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub overlap: Option<f64>,
     /// Channel order of an ERD profile whose labels do not name the sides: `left-right`
@@ -130,6 +142,61 @@ impl RoadDescription {
         }
     }
 
+    /// The estimate's options: the estimator and its keys (a key of the other estimator is
+    /// refused, naming it).
+    fn estimate_options(&self) -> Result<ProfileSpectrumOptions> {
+        let defaults = ProfileSpectrumOptions::default();
+        let estimator =
+            match self.estimator.as_deref() {
+                None | Some("periodogram") => ProfileEstimator::SmoothedPeriodogram,
+                Some("welch") => ProfileEstimator::Welch,
+                Some(other) => return Err(Error::invalid(
+                    "road.estimator",
+                    format!(
+                        "unknown estimator `{other}`; use `periodogram` (the default) or `welch`"
+                    ),
+                )),
+            };
+        let (theirs, mine): (&[(&str, bool)], &str) = match estimator {
+            ProfileEstimator::SmoothedPeriodogram => (
+                &[
+                    ("segment_m", self.segment_m.is_some()),
+                    ("overlap", self.overlap.is_some()),
+                ],
+                "estimator = \"welch\"",
+            ),
+            ProfileEstimator::Welch => (
+                &[
+                    ("bands_per_octave", self.bands_per_octave.is_some()),
+                    ("taper_fraction", self.taper_fraction.is_some()),
+                ],
+                "the default estimator = \"periodogram\"",
+            ),
+        };
+        if let Some((k, _)) = theirs.iter().find(|(_, set)| *set) {
+            return Err(Error::invalid(
+                format!("road.{k}"),
+                format!("only applies with {mine}"),
+            ));
+        }
+        let smoothing = SmoothedOptions {
+            bands_per_octave: self
+                .bands_per_octave
+                .unwrap_or(defaults.smoothing.bands_per_octave),
+            taper_fraction: self
+                .taper_fraction
+                .unwrap_or(defaults.smoothing.taper_fraction),
+            ..defaults.smoothing
+        };
+        Ok(ProfileSpectrumOptions {
+            estimator,
+            smoothing,
+            segment_m: self.segment_m,
+            overlap: self.overlap.unwrap_or(defaults.overlap),
+            band_cpm: self.band_cpm.map_or(defaults.band_cpm, |b| (b[0], b[1])),
+        })
+    }
+
     /// The coherence model a user wrote; `w` is the waviness an isotropic model defaults to.
     fn stated_coherence(
         &self,
@@ -160,14 +227,16 @@ impl RoadDescription {
         }
     }
 
-    /// The road measured on `measured`: its Welch auto- and complex cross-spectra
+    /// The road estimated from the profile `measured`: its auto- and complex cross-spectra
     /// ([`RoadSpectrum::from_profile`]) on `band_cpm`, and the estimate they came from. A
     /// profile of one track serves both sides, with the stated `coherence`; the isotropic
     /// model's track spacing defaults to `track_width_m`.
     ///
     /// # Errors
-    /// Those of [`RoadDescription::profile_source`], then `road.segment_m`, `road.overlap` or
-    /// `road.band_cpm` for an estimate that cannot be made (naming the profile),
+    /// Those of [`RoadDescription::profile_source`], then `road.estimator` for an unknown one,
+    /// `road.segment_m`, `road.overlap` (Welch), `road.bands_per_octave`,
+    /// `road.taper_fraction` (periodogram) for a key of the other estimator or an estimate that
+    /// cannot be made, `road.band_cpm` for a band the profile cannot resolve (naming the profile),
     /// `road.profile` for a single track without a stated coherence, `road.coherence` for an
     /// invalid one or for one stated for a profile of two tracks.
     pub fn resolve_measured(
@@ -178,23 +247,17 @@ impl RoadDescription {
         self.checked_channels()?;
         let p = measured.profile;
         let name = measured.name;
-        let defaults = ProfileSpectrumOptions::default();
-        let opts = ProfileSpectrumOptions {
-            segment_m: self.segment_m,
-            overlap: self.overlap.unwrap_or(defaults.overlap),
-            band_cpm: self.band_cpm.map_or(defaults.band_cpm, |b| (b[0], b[1])),
-        };
+        let opts = self.estimate_options()?;
         let (mut road, est) = RoadSpectrum::from_profile(p, &opts).map_err(|e| match e {
             Error::InvalidParameter { key, reason } if key == "band_cpm" => {
-                Error::invalid("road.band_cpm", reason)
+                Error::invalid("road.band_cpm", format!("{reason} (profile {name})"))
             }
             Error::InvalidParameter { key, reason } => {
-                let k = if key.contains("overlap") {
-                    "road.overlap"
-                } else {
-                    "road.segment_m"
-                };
-                Error::invalid(k, format!("{reason} (profile {name})"))
+                let k = ["overlap", "segment_m", "bands_per_octave", "taper_fraction"]
+                    .into_iter()
+                    .find(|k| key.contains(k))
+                    .unwrap_or("profile");
+                Error::invalid(format!("road.{k}"), format!("{reason} (profile {name})"))
             }
             other => Error::invalid("road.profile", other.to_string()),
         })?;
@@ -234,6 +297,9 @@ impl RoadDescription {
     /// A description with a `profile` resolves with [`RoadDescription::resolve_measured`].
     pub fn resolve(&self, track_width_m: f64) -> Result<RoadSpectrum> {
         for (k, set) in [
+            ("estimator", self.estimator.is_some()),
+            ("bands_per_octave", self.bands_per_octave.is_some()),
+            ("taper_fraction", self.taper_fraction.is_some()),
             ("segment_m", self.segment_m.is_some()),
             ("overlap", self.overlap.is_some()),
             ("channels", self.channels.is_some()),

@@ -1,15 +1,30 @@
-//! A road spectrum from a measured profile: the Welch estimate of its tracks, clipped to a band.
+//! A road spectrum from a profile: the spectral estimate of its tracks, on a band.
 //!
 //! [`RoadSpectrum::from_profile`] is the one place that turns a [`Profile`] into the
 //! [`RoadSpectrum`] a study or a simulation's spectral estimate runs on. It holds the policy every
-//! front end would otherwise repeat: the segment length (the shorter of [`PROFILE_SEGMENT_M`] and a
-//! quarter of the profile, so that a short profile still averages seven segments at the default
-//! 50 % overlap), a linear detrend, the band the spectra are kept on, and, for a profile of one
-//! track, identical left and right tracks (ρ = 1).
+//! front end would otherwise repeat: the estimator (by default the smoothed periodogram of
+//! [`super::smoothed`], unbiased for steep spectra down to the band's lower edge; Welch on
+//! request, with segments of the shorter of [`PROFILE_SEGMENT_M`] and a quarter of the profile),
+//! the band the spectra are kept on, and, for a profile of one track, identical left and right
+//! tracks (ρ = 1). [`RoadPsd::coverage`] says how much of the band the estimate resolves.
 
-use super::welch::{welch, RoadPsd, WelchOptions, DEFAULT_OVERLAP};
+use super::iso8608::{fit_iso8608, IsoFitOptions, ISO_N0_CPM};
+use super::smoothed::{smoothed_periodogram, SmoothedOptions};
+use super::welch::{welch, Estimator, RoadPsd, WelchOptions, DEFAULT_OVERLAP};
 use super::{Coherence, Profile, RoadSpectrum, TrackPsd, DEFAULT_BAND_CPM};
 use crate::error::{self, Error, Result};
+
+/// Which estimator turns a profile into a road spectrum.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum ProfileEstimator {
+    /// The whole-profile tapered periodogram smoothed over constant relative bandwidth
+    /// ([`super::smoothed`]). Default.
+    #[default]
+    SmoothedPeriodogram,
+    /// Welch's method with [`ProfileSpectrumOptions::segment_m`] and
+    /// [`ProfileSpectrumOptions::overlap`] ([`super::welch`]).
+    Welch,
+}
 
 /// Longest Welch segment of a road spectrum from a profile, m: long enough to resolve the
 /// 0.011 cycles/m edge of the default band (bins 1/409.6 = 0.0024 cycles/m apart).
@@ -18,10 +33,15 @@ pub const PROFILE_SEGMENT_M: f64 = 409.6;
 /// How a road spectrum is estimated from a profile.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ProfileSpectrumOptions {
+    /// The estimator. Default the smoothed periodogram.
+    pub estimator: ProfileEstimator,
+    /// The smoothed periodogram's options (used when `estimator` is that).
+    pub smoothing: SmoothedOptions,
     /// Welch segment length, m. `None` (the default): the shorter of [`PROFILE_SEGMENT_M`] and a
-    /// quarter of the profile's length.
+    /// quarter of the profile's length. Used by [`ProfileEstimator::Welch`] only.
     pub segment_m: Option<f64>,
-    /// Overlap of consecutive segments, a fraction in [0, 1). Default [`DEFAULT_OVERLAP`].
+    /// Overlap of consecutive Welch segments, a fraction in [0, 1). Default
+    /// [`DEFAULT_OVERLAP`]. Used by [`ProfileEstimator::Welch`] only.
     pub overlap: f64,
     /// Spatial band `[n_min, n_max]` the road spectrum keeps, cycles/m. Default
     /// [`DEFAULT_BAND_CPM`].
@@ -31,6 +51,8 @@ pub struct ProfileSpectrumOptions {
 impl Default for ProfileSpectrumOptions {
     fn default() -> Self {
         ProfileSpectrumOptions {
+            estimator: ProfileEstimator::default(),
+            smoothing: SmoothedOptions::default(),
             segment_m: None,
             overlap: DEFAULT_OVERLAP,
             band_cpm: DEFAULT_BAND_CPM,
@@ -54,19 +76,26 @@ impl ProfileSpectrumOptions {
         }
     }
 
-    /// The Welch estimate of `profile` with these options (the band plays no part).
+    /// The estimate of `profile` with these options: the smoothed periodogram over `band_cpm`,
+    /// or Welch's (where the band plays no part).
     ///
     /// # Errors
-    /// As [`welch`]: the keys are `segment_m` and `overlap`, or the profile's own.
+    /// As [`smoothed_periodogram`] (keys `taper_fraction`, `bands_per_octave`, `min_bins`,
+    /// `min_cycles`, `band_cpm`) or [`welch`] (`segment_m`, `overlap`), or the profile's own.
     pub fn estimate(&self, profile: &Profile) -> Result<RoadPsd> {
-        welch(profile, &self.welch_options(profile))
+        match self.estimator {
+            ProfileEstimator::SmoothedPeriodogram => {
+                smoothed_periodogram(profile, self.band_cpm, &self.smoothing)
+            }
+            ProfileEstimator::Welch => welch(profile, &self.welch_options(profile)),
+        }
     }
 }
 
 impl RoadSpectrum {
-    /// The road spectrum of a measured profile, and the Welch estimate it was made from.
+    /// The road spectrum of a profile, and the estimate it was made from.
     ///
-    /// The tracks' PSDs and their complex coherence are the estimate's on the bins inside
+    /// The tracks' PSDs and their complex coherence are the estimate's on the points inside
     /// `opts.band_cpm` ([`RoadPsd::to_road_spectrum`]). A profile of one track gives two identical
     /// tracks and [`Coherence::Identical`]; a caller that knows better replaces the coherence.
     ///
@@ -90,10 +119,101 @@ impl RoadSpectrum {
     }
 }
 
+/// How much of a band a profile's estimate resolves ([`RoadPsd::coverage`]).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct Coverage {
+    /// The band, cycles/m.
+    pub band_cpm: (f64, f64),
+    /// The lowest spatial frequency the road spectrum carries, cycles/m; it is zero below.
+    pub lowest_resolved_cpm: f64,
+    /// Waviness of the power law fitted to the estimate over the resolved part of the band
+    /// (2 when no fit can be made).
+    pub fitted_waviness: f64,
+    /// Share of the fitted power law's variance over the band that lies below
+    /// `lowest_resolved_cpm`: what the road spectrum lacks.
+    pub unresolved_fraction: f64,
+}
+
+impl Coverage {
+    /// Whether the estimate starts above the band's lower edge.
+    pub fn is_short(&self) -> bool {
+        self.lowest_resolved_cpm > self.band_cpm.0 * (1.0 + 1e-9)
+    }
+
+    /// A warning for the user when the estimate does not reach the band's lower edge.
+    pub fn warning(&self) -> Option<String> {
+        self.is_short().then(|| {
+            format!(
+                "the profile's spectrum is resolved from {:.4} cycles/m (wavelengths up to                  {:.0} m), above the band's lower edge {} cycles/m; the power law fitted to it                  (w = {:.2}) puts {:.1} % of the band's variance below {:.4} cycles/m, which the                  road spectrum lacks. Use a longer profile or raise the band's lower edge.",
+                self.lowest_resolved_cpm,
+                1.0 / self.lowest_resolved_cpm,
+                self.band_cpm.0,
+                self.fitted_waviness,
+                100.0 * self.unresolved_fraction,
+                self.lowest_resolved_cpm
+            )
+        })
+    }
+}
+
+/// `∫_a^b (n/n0)^−w dn` up to a common factor.
+fn power_law_integral(a: f64, b: f64, w: f64) -> f64 {
+    if (w - 1.0).abs() < 1e-9 {
+        (b / a).ln()
+    } else {
+        let e = 1.0 - w;
+        ((b / ISO_N0_CPM).powf(e) - (a / ISO_N0_CPM).powf(e)) / e
+    }
+}
+
 impl RoadPsd {
+    /// How much of `band_cpm` this estimate carries into a road spectrum: the lowest resolved
+    /// frequency ([`RoadPsd::lowest_resolved_cpm`]; for Welch its first bin inside the band) and
+    /// the share of the variance of a power law fitted to the estimate over the resolved part of
+    /// the band ([`fit_iso8608`], one point per estimate point) that lies below it.
+    pub fn coverage(&self, band_cpm: (f64, f64)) -> Coverage {
+        let lowest = match self.estimator {
+            Estimator::SmoothedPeriodogram(_) => self.lowest_resolved_cpm.max(band_cpm.0),
+            Estimator::Welch { .. } => self
+                .n_cpm
+                .iter()
+                .copied()
+                .find(|&n| n > 0.0 && n >= band_cpm.0)
+                .unwrap_or(band_cpm.1),
+        };
+        let fit_band = (lowest, band_cpm.1);
+        let w = (lowest < band_cpm.1)
+            .then(|| {
+                let opts = IsoFitOptions {
+                    band_cpm: fit_band,
+                    bands_per_octave: 0,
+                };
+                fit_iso8608(&self.n_cpm, &self.grr_m3, &opts).ok()
+            })
+            .flatten()
+            .map_or(2.0, |f| f.waviness)
+            .clamp(0.1, 10.0);
+        let (lo, hi) = band_cpm;
+        let total = power_law_integral(lo.max(1e-12), hi, w);
+        let below = power_law_integral(lo.max(1e-12), lowest.min(hi), w);
+        Coverage {
+            band_cpm,
+            lowest_resolved_cpm: lowest,
+            fitted_waviness: w,
+            unresolved_fraction: if total > 0.0 {
+                (below / total).clamp(0.0, 1.0)
+            } else {
+                0.0
+            },
+        }
+    }
+
     /// The estimate as a road spectrum: a `TrackPsd::Table` for each track and a complex
-    /// `Coherence::Table` over the bins with 0 < n inside `band_cpm` (the table PSDs are zero
-    /// outside their range, so the road's PSD is zero outside the band as well).
+    /// `Coherence::Table` over the points with 0 < n inside `band_cpm` (the table PSDs are zero
+    /// outside their range, so the road's PSD is zero outside the band as well). A smoothed
+    /// periodogram's table also has its two ends, the lowest resolved frequency and the top of
+    /// its last band, continued from the end bands with the n⁻² reference
+    /// ([`super::smoothed`]).
     ///
     /// `TrackPsd::Table` interpolates in log–log, which needs positive values: bins where a track's
     /// estimate is exactly zero are dropped from that track's table (interpolation then bridges
@@ -124,10 +244,22 @@ impl RoadPsd {
                     ),
                 ));
             }
-            Ok(TrackPsd::Table {
-                n_cpm: keep.iter().map(|&k| self.n_cpm[k]).collect(),
-                gd_m3: keep.iter().map(|&k| g[k]).collect(),
-            })
+            let mut n_cpm: Vec<f64> = keep.iter().map(|&k| self.n_cpm[k]).collect();
+            let mut gd_m3: Vec<f64> = keep.iter().map(|&k| g[k]).collect();
+            if let Estimator::SmoothedPeriodogram(_) = self.estimator {
+                let (first, last) = (keep[0], keep[keep.len() - 1]);
+                let lo = self.bands[first].lo_cpm.max(band_cpm.0);
+                let hi = self.bands[last].hi_cpm.min(band_cpm.1);
+                if lo < n_cpm[0] {
+                    n_cpm.insert(0, lo);
+                    gd_m3.insert(0, g[first] * (lo / self.n_cpm[first]).powi(-2));
+                }
+                if hi > n_cpm[n_cpm.len() - 1] {
+                    n_cpm.push(hi);
+                    gd_m3.push(g[last] * (hi / self.n_cpm[last]).powi(-2));
+                }
+            }
+            Ok(TrackPsd::Table { n_cpm, gd_m3 })
         };
         let right = table(&self.grr_m3, "right")?;
         let left = if self.single_track {
@@ -219,7 +351,10 @@ mod tests {
 
     #[test]
     fn segments_are_a_quarter_of_a_short_profile_and_at_most_profile_segment_m() {
-        let opts = ProfileSpectrumOptions::default();
+        let opts = ProfileSpectrumOptions {
+            estimator: ProfileEstimator::Welch,
+            ..ProfileSpectrumOptions::default()
+        };
         let short = iso_a_profile(1000.0, 1);
         let (_, est) = RoadSpectrum::from_profile(&short, &opts).unwrap();
         let quarter = short.length_m() / 4.0;
@@ -246,6 +381,7 @@ mod tests {
         let p = iso_a_profile(1500.0, 3);
         let opts = ProfileSpectrumOptions {
             band_cpm: (0.02, 1.5),
+            estimator: ProfileEstimator::Welch,
             ..ProfileSpectrumOptions::default()
         };
         let (road, est) = RoadSpectrum::from_profile(&p, &opts).unwrap();
@@ -296,7 +432,10 @@ mod tests {
     #[test]
     fn errors_name_the_option_at_fault() {
         let p = iso_a_profile(500.0, 5);
-        let d = ProfileSpectrumOptions::default();
+        let d = ProfileSpectrumOptions {
+            estimator: ProfileEstimator::Welch,
+            ..ProfileSpectrumOptions::default()
+        };
         let key = |opts: ProfileSpectrumOptions| {
             RoadSpectrum::from_profile(&p, &opts)
                 .unwrap_err()

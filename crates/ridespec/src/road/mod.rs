@@ -12,12 +12,13 @@ pub mod iri;
 pub mod iso8608;
 pub mod profile;
 pub mod psd;
+pub mod smoothed;
 mod symmetry;
 pub mod synth;
 pub mod welch;
 
 pub use coherence::Coherence;
-pub use from_profile::{ProfileSpectrumOptions, PROFILE_SEGMENT_M};
+pub use from_profile::{Coverage, ProfileEstimator, ProfileSpectrumOptions, PROFILE_SEGMENT_M};
 pub use iso8608::{ClassBound, IsoClass};
 pub use profile::Profile;
 pub use psd::TrackPsd;

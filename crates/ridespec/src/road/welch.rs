@@ -62,7 +62,8 @@ pub const DEFAULT_SEGMENT_M: f64 = 102.4;
 pub const DEFAULT_OVERLAP: f64 = 0.5;
 
 /// What is removed from each segment before windowing.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
 pub enum Detrend {
     /// The least-squares straight line. Default.
     #[default]
@@ -95,10 +96,68 @@ impl Default for WelchOptions {
     }
 }
 
-/// Welch estimate of a two-track profile's spatial spectra (one-sided, m³ against cycles/m).
+/// How a [`RoadPsd`] was estimated.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[serde(tag = "method", rename_all = "kebab-case")]
+pub enum Estimator {
+    /// The whole-profile tapered periodogram smoothed over constant relative bandwidth
+    /// ([`super::smoothed`]), the default for a road spectrum from a profile.
+    SmoothedPeriodogram(super::smoothed::SmoothedOptions),
+    /// Welch's method (this module).
+    Welch {
+        /// Segment length, m.
+        segment_m: f64,
+        /// Overlap of consecutive segments, a fraction.
+        overlap: f64,
+        /// Segments averaged.
+        segments: usize,
+        /// The detrend of each segment.
+        detrend: Detrend,
+    },
+}
+
+impl Estimator {
+    /// A one-line description for the terminal and the report.
+    pub fn describe(&self) -> String {
+        match self {
+            Estimator::SmoothedPeriodogram(o) => format!(
+                "whole-profile periodogram, linear detrend, Tukey taper {:.0} %, smoothed over                  1/{} octave bands of at least {} bins",
+                o.taper_fraction * 100.0,
+                o.bands_per_octave,
+                o.min_bins
+            ),
+            Estimator::Welch {
+                segment_m,
+                overlap,
+                segments,
+                ..
+            } => format!(
+                "Welch, {segments} Hann segments of {segment_m:.1} m, {:.0} % overlap, linear detrend",
+                overlap * 100.0
+            ),
+        }
+    }
+}
+
+/// The frequencies one point of a [`RoadPsd`] stands for, and its statistical weight.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct SpectralBand {
+    /// Lower edge, cycles/m.
+    pub lo_cpm: f64,
+    /// Upper edge, cycles/m; the band's width is the estimate's resolution there.
+    pub hi_cpm: f64,
+    /// Periodogram (or Welch) bins averaged.
+    pub bins: usize,
+    /// Degrees of freedom ν of each auto-spectrum value (relative standard deviation √(2/ν)).
+    pub dof: f64,
+}
+
+/// An estimate of a two-track profile's spatial spectra (one-sided, m³ against cycles/m): Welch's
+/// ([`welch`]) or the smoothed periodogram ([`super::smoothed::smoothed_periodogram`]).
 #[derive(Debug, Clone, PartialEq)]
 pub struct RoadPsd {
-    /// Spatial frequencies `n_k = k·Δn`, k = 0 … ⌊M/2⌋, cycles/m.
+    /// Spatial frequencies of the points, cycles/m: Welch's bins `n_k = k·Δn`, k = 0 … ⌊M/2⌋,
+    /// or the smoothing bands' centres.
     pub n_cpm: Vec<f64>,
     /// Right track auto-PSD, m³.
     pub grr_m3: Vec<f64>,
@@ -110,20 +169,31 @@ pub struct RoadPsd {
     pub coherence: Vec<C64>,
     /// Magnitude-squared coherence `γ² = |G_LR|²/(G_LL·G_RR)`, in [0, 1].
     pub msc: Vec<f64>,
-    /// Bin spacing `Δn = 1/(M·dx)`, cycles/m.
+    /// Bin spacing `Δn = 1/(M·dx)`, cycles/m: the resolution of one segment (Welch) or of the
+    /// whole record (periodogram).
     pub dn_cpm: f64,
     /// Sample spacing of the profile, m.
     pub dx_m: f64,
-    /// Segment length M, samples.
+    /// Segment length M, samples (the whole record for the periodogram).
     pub segment_samples: usize,
     /// Step between segment starts S, samples.
     pub step_samples: usize,
-    /// Number of segments averaged, K.
+    /// Number of segments averaged, K (1 for the periodogram).
     pub segments: usize,
-    /// Statistical degrees of freedom ν of each auto-spectrum estimate at interior bins.
+    /// Statistical degrees of freedom ν of each auto-spectrum estimate at interior bins
+    /// (Welch), or the smallest of the bands' (periodogram; [`RoadPsd::bands`] has each).
     pub dof: f64,
-    /// Whether the profile had a single measured track (both tracks then equal, ρ = 1).
+    /// Whether the profile had a single track (both tracks then equal, ρ = 1).
     pub single_track: bool,
+    /// How the estimate was made.
+    pub estimator: Estimator,
+    /// Per point, the band it stands for and its degrees of freedom.
+    pub bands: Vec<SpectralBand>,
+    /// The lowest spatial frequency the estimate carries into a road spectrum, cycles/m: the
+    /// band's lower edge or, for a record too short to resolve it, `min_cycles` per record
+    /// (periodogram); the first bin at or above 0 (Welch, whose road table then starts at its
+    /// first bin inside the band).
+    pub lowest_resolved_cpm: f64,
 }
 
 /// The segmentation of a profile of `n` samples.
@@ -334,7 +404,29 @@ pub fn welch(profile: &Profile, opts: &WelchOptions) -> Result<RoadPsd> {
             msc.push(0.0);
         }
     }
+    let bands = n_cpm
+        .iter()
+        .enumerate()
+        .map(|(k, &nk)| SpectralBand {
+            lo_cpm: (nk - 0.5 * dn).max(0.0),
+            hi_cpm: nk + 0.5 * dn,
+            bins: 1,
+            dof: if k == 0 || (m % 2 == 0 && k == m / 2) {
+                0.5 * dof
+            } else {
+                dof
+            },
+        })
+        .collect();
     Ok(RoadPsd {
+        estimator: Estimator::Welch {
+            segment_m: m as f64 * dx,
+            overlap: opts.overlap,
+            segments: seg.count,
+            detrend: opts.detrend,
+        },
+        bands,
+        lowest_resolved_cpm: 0.0,
         n_cpm,
         grr_m3,
         gll_m3,
@@ -357,13 +449,25 @@ impl RoadPsd {
         self.segment_samples as f64 * self.dx_m
     }
 
-    /// Rectangle-rule integrals `Σ_k G(n_k)·Δn` over all bins, (right, left), m²: the
-    /// window-weighted variance of the detrended profile (module documentation).
+    /// Rectangle-rule integrals `Σ_k G(n_k)·Δn` over all bins, (right, left), m²: for Welch the
+    /// window-weighted variance of the detrended profile (module documentation); for the
+    /// periodogram `Σ_b G(n_b)·(hi_b − lo_b)` over its bands.
     pub fn variance_m2(&self) -> (f64, f64) {
-        (
-            self.grr_m3.iter().sum::<f64>() * self.dn_cpm,
-            self.gll_m3.iter().sum::<f64>() * self.dn_cpm,
-        )
+        match self.estimator {
+            Estimator::Welch { .. } => (
+                self.grr_m3.iter().sum::<f64>() * self.dn_cpm,
+                self.gll_m3.iter().sum::<f64>() * self.dn_cpm,
+            ),
+            Estimator::SmoothedPeriodogram(_) => {
+                let w = |g: &[f64]| -> f64 {
+                    g.iter()
+                        .zip(&self.bands)
+                        .map(|(g, b)| g * (b.hi_cpm - b.lo_cpm))
+                        .sum()
+                };
+                (w(&self.grr_m3), w(&self.gll_m3))
+            }
+        }
     }
 }
 

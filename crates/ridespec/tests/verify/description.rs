@@ -268,7 +268,7 @@ fn single_track() -> Profile {
 #[test]
 fn a_measured_road_takes_the_profile_from_the_caller() {
     let desc: StudyDescription = serde_json::from_value(json!({
-        "road": {"profile": "track.csv", "coherence": "identical", "segment_m": 50.0}
+        "road": {"profile": "track.csv", "coherence": "identical", "estimator": "welch", "segment_m": 50.0}
     }))
     .unwrap();
     let source = desc.profile_source().unwrap().unwrap();
@@ -285,6 +285,7 @@ fn a_measured_road_takes_the_profile_from_the_caller() {
     // The oracle: the library's own profile spectrum with the same options, coherence
     // replaced by the stated one.
     let opts = ridespec::road::ProfileSpectrumOptions {
+        estimator: ridespec::road::ProfileEstimator::Welch,
         segment_m: Some(50.0),
         ..Default::default()
     };
