@@ -373,12 +373,13 @@ mod tests {
         let p = synthesize(&road, &o).unwrap();
         let est = smoothed_periodogram(&p, road.band_cpm, &SmoothedOptions::default()).unwrap();
         assert_eq!(est.lowest_resolved_cpm, 0.011);
-        // The synthesis is periodic: end-matching removes next to nothing and the periodogram of
-        // its lines is exact.
+        // The synthesis is periodic: end-matching removes only the ramp of one sample step (the
+        // last sample precedes the first of the next period), and the periodogram of its lines
+        // is exact up to that, a few 10⁻³ at the lowest bands.
         for (k, &nk) in est.n_cpm.iter().enumerate() {
             let t = road.spatial(nk);
-            assert!((est.grr_m3[k] / t.rr - 1.0).abs() < 1e-3, "band {k}");
-            assert!((est.gll_m3[k] / t.ll - 1.0).abs() < 1e-3, "band {k}");
+            assert!((est.grr_m3[k] / t.rr - 1.0).abs() < 5e-3, "band {k}: {}", est.grr_m3[k] / t.rr - 1.0);
+            assert!((est.gll_m3[k] / t.ll - 1.0).abs() < 5e-3, "band {k}: {}", est.gll_m3[k] / t.ll - 1.0);
             // Two degrees of freedom per bin without a taper, a little fewer for the unequal
             // weights of a steep spectrum's bins.
             let b = &est.bands[k];
