@@ -358,12 +358,8 @@ pub struct ProfileInfo {
     pub length_m: f64,
     /// Whether it had one track.
     pub single_track: bool,
-    /// Welch segment length, m, segments averaged and degrees of freedom.
-    pub segment_m: f64,
-    /// Number of Welch segments.
-    pub segments: usize,
-    /// Degrees of freedom of each auto-spectrum estimate.
-    pub dof: f64,
+    /// The spectral estimate: estimator, resolution, coverage of the band, bands.
+    pub estimate: ridespec::road::EstimateSummary,
     /// The profile itself, for the road figure.
     pub profile: ridespec::road::Profile,
 }
@@ -460,9 +456,7 @@ pub fn study_from_str(path: &Path, text: &str) -> Result<(Study, Option<ProfileI
                 dx_m: p.dx_m,
                 length_m: p.length_m(),
                 single_track: p.single_track,
-                segment_m: est.segment_m(),
-                segments: est.segments,
-                dof: est.dof,
+                estimate: est.summary(study.road.band_cpm),
                 profile: p,
             })
         }

@@ -33,7 +33,7 @@ Examples:
   ridespec static --battery 0.6,0             static equilibrium with the battery far forward
   ridespec frf --battery 0,0                  FRF magnitudes at a few frequencies
   ridespec road synth --class B --out b.erd   synthesise a two-track class B road
-  ridespec road psd b.erd --out road          its Welch spectra and ISO 8608 class
+  ridespec road psd b.erd --out road          its spectra, coherence and ISO 8608 class
   ridespec road iri b.erd                     its IRI per track and per 100 m
   ridespec simulate --class B --speed-mps 20 --duration-s 60 --out sim
                                               time histories over a synthesised class B road

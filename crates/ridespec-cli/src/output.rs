@@ -477,7 +477,7 @@ pub fn road_json(study: &Study, profile: Option<&crate::config::ProfileInfo>) ->
                 .map(|c| c.letter().to_string()),
         }),
         TrackPsd::Table { n_cpm, .. } => {
-            serde_json::json!({"kind": "table", "points": n_cpm.len()})
+            serde_json::json!({"kind": if profile.is_some() { "estimated from the profile" } else { "table" }, "points": n_cpm.len()})
         }
     };
     let coherence = match &study.road.coherence {
@@ -491,7 +491,12 @@ pub fn road_json(study: &Study, profile: Option<&crate::config::ProfileInfo>) ->
             serde_json::json!({"kind": "isotropic", "track_spacing_m": track_spacing_m, "waviness": waviness})
         }
         Coherence::Table { n_cpm, .. } => {
-            serde_json::json!({"kind": "table", "points": n_cpm.len()})
+            let kind = if profile.is_some() {
+                "estimated from the profile"
+            } else {
+                "table"
+            };
+            serde_json::json!({"kind": kind, "points": n_cpm.len()})
         }
     };
     serde_json::json!({
@@ -506,9 +511,7 @@ pub fn road_json(study: &Study, profile: Option<&crate::config::ProfileInfo>) ->
             "dx_m": p.dx_m,
             "length_m": p.length_m,
             "single_track": p.single_track,
-            "welch_segment_m": p.segment_m,
-            "welch_segments": p.segments,
-            "welch_dof": p.dof,
+            "spectral_estimate": serde_json::to_value(&p.estimate).unwrap_or_default(),
         })),
         "psd_convention": "one-sided, spatial Gd(n) in m^3 vs n in cycles/m; temporal G(f) = Gd(f/v)/v in m^2/Hz; G_LR ∝ E[L R*]",
     })

@@ -115,7 +115,7 @@ fn fig_text(kind: Kind, profile: bool) -> FigText {
     match kind {
         Kind::Road if profile => FigText {
             title: "The road (paper Fig. 2)",
-            caption: "Both tracks of the measured profile (min/max envelope per pixel column) and their Welch spatial PSDs over the ISO 8608 class bands (class k spans half to twice its mean, slope −2). Read the class from the band the PSD sits in; where the two tracks differ the road excites roll.",
+            caption: "Both tracks of the profile (min/max envelope per pixel column) and their estimated spatial PSDs over the ISO 8608 class bands (class k spans half to twice its mean, slope −2). Read the class from the band the PSD sits in; where the two tracks differ the road excites roll.",
         },
         Kind::Road => FigText {
             title: "The road (paper Fig. 2)",
@@ -214,13 +214,14 @@ fn road_text(study: &Study, profile: Option<&ProfileInfo>) -> String {
     let road = output::road_json(study, profile);
     let class = match profile {
         Some(p) => format!(
-            "measured two-track profile <code>{}</code> ({:.0} m at {} m spacing, SHA-256 {}…), Welch spectra over {} segments of {} m",
+            "two-track profile <code>{}</code> ({:.0} m at {} m spacing, SHA-256 {}…), spectra by {} (resolved from {:.4} cycles/m, at least {:.0} degrees of freedom per band)",
             esc(&p.path.display().to_string()),
             p.length_m,
             p.dx_m,
             &p.sha256[..12.min(p.sha256.len())],
-            p.segments,
-            p.segment_m
+            esc(&p.estimate.description),
+            p.estimate.coverage.lowest_resolved_cpm,
+            p.estimate.min_dof
         ),
         None => road["right"]["iso8608_class"]
             .as_str()
@@ -233,8 +234,8 @@ fn road_text(study: &Study, profile: Option<&ProfileInfo>) -> String {
         "{class}; band {}–{} cycles/m; {} left/right coherence.",
         study.road.band_cpm.0,
         study.road.band_cpm.1,
-        if profile.is_some() && coh == "table" {
-            "measured (complex)"
+        if profile.is_some() && coh == "estimated from the profile" {
+            "complex, estimated from the profile,"
         } else {
             coh
         }

@@ -179,6 +179,17 @@ pub fn study_toml(study: &Study) -> String {
         Coherence::Constant(r) => w(&format!("coherence = {}", fmt(*r))),
         Coherence::Table { .. } => w("# (a tabulated coherence cannot be written here)"),
     }
+    w("# Instead of a formula, a two-track profile (ERD or CSV, relative to this file) whose");
+    w("# spectra and complex coherence the road then uses (no iso8608_class, no coherence):");
+    w("# profile = \"roads/class_b_2km.erd\"");
+    w("# Its spectra are estimated by estimator = \"periodogram\" (the default): the whole");
+    w("# profile end-matched (the line through its first and last samples removed), one");
+    w("# periodogram at the resolution 1/length, smoothed over bands_per_octave = 12 bands of at");
+    w("# least 4 bins (each a ratio estimate against n^-2, unbiased for a steep road spectrum),");
+    w("# from 8 cycles per profile length or band_cpm's lower edge, whichever is higher;");
+    w("# taper_fraction = 0 (a Tukey taper over that fraction, half at each end). Or");
+    w("# estimator = \"welch\" with segment_m (default min(409.6, length/4)) and overlap = 0.5.");
+    w("# summary.json records the estimator, its bands and their degrees of freedom.");
     w("");
     w("[grid]");
     w("# Frequency grid of the FRF and response PSDs.");

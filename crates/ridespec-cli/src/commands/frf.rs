@@ -4,7 +4,7 @@ use super::{describe, emit, vehicle_of};
 use crate::args::{Quiet, VehicleArgs};
 use crate::error::UserError;
 use crate::output;
-use crate::table::Table;
+use crate::table::{self, Table};
 use ridespec::model::full_car::outputs;
 use std::path::PathBuf;
 
@@ -84,14 +84,15 @@ pub(crate) fn run(a: &FrfArgs) -> Result<(), UserError> {
     let grid = ridespec::frf::FrequencyGrid::from_values(freqs)
         .map_err(|e| UserError(format!("--freqs: {e}")))?;
     let frf = ridespec::frf::Frf::compute(&model, &grid)?;
+    // Terminal units per mm of road elevation: heave mm/mm (= m/m), roll and pitch deg/mm.
     let mut header = vec!["freq Hz".to_string()];
     for row in &rows {
+        let (_, unit) = table::terminal_unit(row.unit);
         for inp in &model.inputs {
             header.push(format!(
-                "|{}/{}| {}/m",
+                "|{}/{}| {unit}/mm",
                 output::base_name(&row.name, row.unit),
                 inp.name,
-                if row.unit.is_length() { "mm/mm" } else { "deg" }
             ));
         }
     }
@@ -103,15 +104,12 @@ pub(crate) fn run(a: &FrfArgs) -> Result<(), UserError> {
         .map(|r| frf.output(r))
         .collect::<Result<_, _>>()?;
     for (k, f) in grid.freqs_hz().iter().enumerate() {
-        let mut cells = vec![format!("{f:.3}")];
+        let mut cells = vec![table::sig(*f, 4)];
         for (o, row) in out_rows.iter().zip(&rows) {
+            // SI per m of road → terminal unit per mm of road.
+            let (scale, _) = table::terminal_unit(row.unit);
             for h in o.at(k) {
-                let m = h.norm();
-                cells.push(if row.unit.is_length() {
-                    format!("{m:.4}")
-                } else {
-                    format!("{:.4}", m.to_degrees())
-                });
+                cells.push(table::sig(h.norm() * scale * 1e-3, 4));
             }
         }
         t.row(cells);
@@ -120,7 +118,7 @@ pub(crate) fn run(a: &FrfArgs) -> Result<(), UserError> {
         return Ok(());
     }
     emit(&format!(
-        "FRF magnitudes of `{}` ({}): heave in m per m of road, roll and pitch in degrees per m\n\n{}",
+        "FRF magnitudes of `{}` ({}): heave in mm per mm of road elevation, roll and pitch in degrees per mm\n\n{}",
         args.vehicle,
         describe(&car, args.formulation),
         t.render()

@@ -16,6 +16,14 @@ use crate::error::UserError;
 use ridespec::model::{Formulation, FullCar, LinearModel};
 use std::io::Write;
 
+/// Prints `warning: text` to standard error (not silenced by `--quiet`).
+pub(crate) fn warn(text: &str) {
+    eprintln!(
+        "warning: {}",
+        crate::error::printable_lines(text).trim_end()
+    );
+}
+
 /// Prints to stdout; a closed pipe (`ridespec modes | head`) ends quietly.
 /// Control characters other than line breaks (escape sequences from a case name, say) are
 /// written as visible `\u{..}` escapes, so nothing a file holds can drive the terminal.

@@ -11,10 +11,11 @@ use ridespec::road::coherence::CoherenceModel;
 use ridespec::road::io::{self, Format};
 use ridespec::road::iri;
 use ridespec::road::iso8608::{IsoFit, IsoFitOptions, ISO_N0_CPM};
+use ridespec::road::smoothed::SmoothedOptions;
 use ridespec::road::synth::{self, Realisation, SynthesisMethod, SynthesisOptions};
-use ridespec::road::welch;
 use ridespec::road::{
-    ClassBound, IsoClass, ProfileSpectrumOptions, RoadSpectrum, TrackPsd, DEFAULT_BAND_CPM,
+    ClassBound, IsoClass, ProfileEstimator, ProfileSpectrumOptions, RoadSpectrum, TrackPsd,
+    DEFAULT_BAND_CPM,
 };
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -23,35 +24,84 @@ fn in_file(path: &Path, e: ridespec::Error) -> UserError {
     UserError(format!("{}: {e}", path.display()))
 }
 
+/// The estimator of `ridespec road psd`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum EstimatorArg {
+    /// End-matched whole-profile periodogram smoothed over constant relative bandwidth.
+    Periodogram,
+    /// Welch's method: Hann segments with overlap.
+    Welch,
+}
+
 /// `ridespec road psd`.
-pub fn psd(
-    file: &Path,
-    out: &Path,
-    segment_m: f64,
-    overlap: f64,
-    fit_band: (f64, f64),
-    channels: Channels,
-) -> Result<String, UserError> {
-    let loaded = load_profile(file, channels)?;
+pub fn psd(a: &PsdArgs) -> Result<String, UserError> {
+    let file = &a.file;
+    let out = &a.out.out;
+    let fit_band = (a.fit_band.0, a.fit_band.1);
+    let loaded = load_profile(file, a.channels.channels)?;
     let p = &loaded.profile;
-    let opts = ProfileSpectrumOptions {
-        segment_m: Some(segment_m),
-        overlap,
-        ..ProfileSpectrumOptions::default()
+    let defaults = ProfileSpectrumOptions::default();
+    let opts = match a.estimator {
+        EstimatorArg::Periodogram => {
+            for (flag, set) in [
+                ("--segment-m", a.segment_m.is_some()),
+                ("--overlap", a.overlap.is_some()),
+            ] {
+                if set {
+                    return Err(bad(flag, "goes with --estimator welch"));
+                }
+            }
+            ProfileSpectrumOptions {
+                smoothing: SmoothedOptions {
+                    bands_per_octave: a
+                        .bands_per_octave
+                        .unwrap_or(defaults.smoothing.bands_per_octave),
+                    taper_fraction: a
+                        .taper_fraction
+                        .unwrap_or(defaults.smoothing.taper_fraction),
+                    ..defaults.smoothing
+                },
+                ..defaults
+            }
+        }
+        EstimatorArg::Welch => {
+            for (flag, set) in [
+                ("--bands-per-octave", a.bands_per_octave.is_some()),
+                ("--taper-fraction", a.taper_fraction.is_some()),
+            ] {
+                if set {
+                    return Err(bad(flag, "goes with --estimator periodogram (the default)"));
+                }
+            }
+            ProfileSpectrumOptions {
+                estimator: ProfileEstimator::Welch,
+                segment_m: a.segment_m,
+                overlap: a.overlap.unwrap_or(defaults.overlap),
+                ..defaults
+            }
+        }
     };
     let est = opts.estimate(p).map_err(|e| in_file(file, e))?;
+    let summary = est.summary(opts.band_cpm);
     let fit_opts = IsoFitOptions {
         band_cpm: fit_band,
         ..IsoFitOptions::default()
     };
     let fits = est.fit_iso8608(&fit_opts).map_err(|e| in_file(file, e))?;
 
-    let mut csv = String::from("n_cpm,gll_m3,grr_m3,glr_re_m3,glr_im_m3,coherence,msc\n");
+    let mut csv = String::from(
+        "n_cpm,n_lo_cpm,n_hi_cpm,bins,dof,gll_m3,grr_m3,glr_re_m3,glr_im_m3,coherence,msc\n",
+    );
     for k in 0..est.n_cpm.len() {
+        let b = &est.bands[k];
         let _ = writeln!(
             csv,
-            "{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{},{},{}",
             est.n_cpm[k],
+            b.lo_cpm,
+            b.hi_cpm,
+            b.bins,
+            b.dof,
             est.gll_m3[k],
             est.grr_m3[k],
             est.glr_m3[k].re,
@@ -84,16 +134,9 @@ pub fn psd(
             "length_m": p.length_m(),
             "single_track": p.single_track,
         },
-        "welch": {
-            "segment_m": est.segment_m(),
-            "segments": est.segments,
-            "overlap": overlap,
-            "dof": est.dof,
-            "dn_cpm": est.dn_cpm,
-            "window": "hann",
-            "detrend": "linear",
-            "convention": "one-sided spatial PSD, m^3 vs cycles/m; G_LR ∝ E[L R*]; coherence = |G_LR|/sqrt(G_LL G_RR), msc = its square",
-        },
+        "spectral_estimate": serde_json::to_value(&summary).unwrap_or_default(),
+        "band_cpm": [opts.band_cpm.0, opts.band_cpm.1],
+        "convention": "one-sided spatial PSD, m^3 vs cycles/m; G_LR ∝ E[L R*]; coherence = |G_LR|/sqrt(G_LL G_RR), msc = its square",
         "fit_band_cpm": [fit_band.0, fit_band.1],
         "right": fit_json(&fits.right),
         "left": if p.single_track { serde_json::Value::Null } else { fit_json(&fits.left) },
@@ -107,6 +150,9 @@ pub fn psd(
             .as_bytes(),
     )?;
     dir.commit()?;
+    if let Some(w) = summary.coverage.warning() {
+        super::warn(&w);
+    }
 
     let mut t = Table::new(
         &[
@@ -141,17 +187,27 @@ pub fn psd(
             f.class_w2.letter().to_string(),
         ]);
     }
+    let first = summary.bands.first();
     Ok(format!(
-        "Road PSD of {} ({} samples at dx = {} m, {:.1} m{}): Welch, {} segments of {:.1} m, {:.0} % overlap, Hann, linear detrend\n\
+        "Road PSD of {} ({} samples at dx = {} m, {:.1} m{}): {}\n\
+         {} points over {}–{} cycles/m, resolved from {:.4} cycles/m (bin spacing {:.5} cycles/m); \
+         lowest band {:.4}–{:.4} cycles/m with {:.0} degrees of freedom, at least {:.0} per point\n\
          ISO 8608 fit over {}–{} cycles/m, n0 = 0.1 cycles/m:\n\n{}\nWrote road_psd.csv and road_fit.json to {}/\n",
         file.display(),
         p.len(),
         p.dx_m,
         p.length_m(),
         if p.single_track { ", single track" } else { "" },
-        est.segments,
-        est.segment_m(),
-        overlap * 100.0,
+        summary.description,
+        summary.bands.len(),
+        opts.band_cpm.0,
+        opts.band_cpm.1,
+        summary.coverage.lowest_resolved_cpm,
+        summary.bin_spacing_cpm,
+        first.map_or(f64::NAN, |b| b.lo_cpm),
+        first.map_or(f64::NAN, |b| b.hi_cpm),
+        first.map_or(f64::NAN, |b| b.dof),
+        summary.min_dof,
         fit_band.0,
         fit_band.1,
         t.render(),
@@ -339,13 +395,27 @@ fn variance(x: &[f64]) -> f64 {
 /// The subcommands of `ridespec road`.
 #[derive(clap::Subcommand)]
 pub(crate) enum RoadCommand {
-    /// Welch spectra, coherence and the ISO 8608 fit of a measured profile (ERD or CSV).
+    /// Spectra, coherence and the ISO 8608 fit of a profile (ERD or CSV).
     #[command(after_help = "\
 Examples:
   ridespec road psd examples/roads/class_b_2km.erd --out road
-  ridespec road psd profile.csv --segment-m 204.8 --overlap 0.5 --fit-band 0.05,2
+  ridespec road psd examples/roads/class_b_2km.erd --fit-band 0.05,2 --out road-fit
+  ridespec road psd examples/roads/class_b_2km.erd --estimator welch --segment-m 204.8 --overlap 0.5 --out road-welch
 
-Writes road_psd.csv (n_cpm,gll_m3,grr_m3,glr_re_m3,glr_im_m3,coherence,msc) and road_fit.json.")]
+Estimator (the same as a study's `[road] profile` uses): by default the whole profile, end-
+matched (the line through its first and last samples removed, no taper unless
+--taper-fraction), one periodogram at the profile's own resolution 1/length, smoothed over
+1/12-octave bands (--bands-per-octave) of at least 4 bins, each band a ratio estimate against
+an n^-2 reference (unbiased for n^-2 at any band width), from 8 cycles per profile length or
+the band's lower edge 0.011 cycles/m, whichever is higher, to 2.83 cycles/m; the auto-spectra,
+the cross-spectrum and the coherence alike. A profile too short for the lower edge gets a
+warning with the share of the fitted spectrum's variance below its lowest resolved frequency.
+--estimator welch: Hann segments of --segment-m (default the shorter of 409.6 m and a quarter
+of the profile), --overlap 0.5, linear detrend.
+
+Writes road_psd.csv (n_cpm,n_lo_cpm,n_hi_cpm,bins,dof,gll_m3,grr_m3,glr_re_m3,glr_im_m3,
+coherence,msc: one row per band, its edges, bins and degrees of freedom) and road_fit.json
+(the estimator, its bands, the coverage of the band, the fits).")]
     Psd(PsdArgs),
     /// Synthesise a two-track profile from an ISO 8608 class or a power law (seeded).
     #[command(after_help = "\
@@ -372,17 +442,26 @@ impl DefaultDir for RoadDir {
 
 /// The flags of `ridespec road psd`.
 #[derive(clap::Args)]
-pub(crate) struct PsdArgs {
+pub struct PsdArgs {
     /// Profile file (.erd or .csv).
     file: PathBuf,
     #[command(flatten)]
     out: OutDirArg<RoadDir>,
-    /// Welch segment length, m.
-    #[arg(long, default_value_t = welch::DEFAULT_SEGMENT_M)]
-    segment_m: f64,
-    /// Segment overlap, a fraction in [0, 1).
-    #[arg(long, default_value_t = welch::DEFAULT_OVERLAP)]
-    overlap: f64,
+    /// Spectral estimator: periodogram (smoothed, the default) or welch.
+    #[arg(long, value_enum, default_value_t = EstimatorArg::Periodogram)]
+    estimator: EstimatorArg,
+    /// Smoothing bands per octave of the periodogram [default: 12].
+    #[arg(long)]
+    bands_per_octave: Option<f64>,
+    /// Fraction of the profile tapered (Tukey), half at each end, periodogram only [default: 0].
+    #[arg(long)]
+    taper_fraction: Option<f64>,
+    /// Welch segment length, m [default: the shorter of 409.6 m and a quarter of the profile].
+    #[arg(long)]
+    segment_m: Option<f64>,
+    /// Welch segment overlap, a fraction in [0, 1) [default: 0.5].
+    #[arg(long, allow_hyphen_values = true)]
+    overlap: Option<f64>,
     /// Band of the ISO 8608 fit N_LO,N_HI, cycles/m.
     #[arg(long, value_name = "N_LO,N_HI", value_parser = crate::args::parse_pair,
           default_value_t = crate::args::Pair(
@@ -416,17 +495,7 @@ pub(crate) struct IriArgs {
 /// `ridespec road …`: runs the subcommand and prints its summary.
 pub(crate) fn run(cmd: &RoadCommand) -> Result<(), UserError> {
     let (text, quiet) = match cmd {
-        RoadCommand::Psd(a) => (
-            psd(
-                &a.file,
-                &a.out.out,
-                a.segment_m,
-                a.overlap,
-                (a.fit_band.0, a.fit_band.1),
-                a.channels.channels,
-            )?,
-            &a.quiet,
-        ),
+        RoadCommand::Psd(a) => (psd(a)?, &a.quiet),
         RoadCommand::Synth(a) => (synth_cmd(a)?, &a.quiet),
         RoadCommand::Iri(a) => (
             iri_cmd(&a.file, a.segment_m, &a.out, a.channels.channels)?,

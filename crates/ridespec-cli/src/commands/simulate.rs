@@ -14,7 +14,7 @@ use crate::error::UserError;
 use crate::figures::simulate as sim_figs;
 use crate::output::{self, num, OutputSet};
 use crate::road_file::load_profile;
-use crate::table::Table;
+use crate::table::{self, Table};
 use ridespec::model::full_car::outputs;
 use ridespec::road::synth::{self, SynthesisOptions};
 use ridespec::road::{Coherence, IsoClass, Profile, RoadSpectrum, TrackPsd, DEFAULT_BAND_CPM};
@@ -37,7 +37,7 @@ Examples:
 
 The speed profile is a CSV with the header `time_s,speed_mps` or `distance_m,speed_mps`
 (linear between rows, end speeds held). The front axle starts at the profile's first sample,
-the rear axle runs the wheelbase behind it (on a flat lead-in for a measured profile; a
+the rear axle runs the wheelbase behind it (on a flat lead-in for a profile file; a
 synthesised profile is periodic and wraps around). The model starts at static equilibrium plus
 the quasi-static response to the first road sample, at rest. Outputs are about static
 equilibrium.
@@ -60,8 +60,11 @@ Files written to --out:
                     seat and battery acceleration, heave, pitch, tyre force and suspension
                     travel FL, against time and against speed
 --figures svg|png|both picks the figure files (default both); --no-figures skips them.
-The spectral estimate uses the class PSD of a synthesised road, or the Welch spectra of a
-measured profile (as `ridespec study` does with `[road] profile`).
+The spectral estimate uses the class PSD of a synthesised road, or the spectra of a profile
+file estimated as `ridespec study` does with `[road] profile`: an end-matched whole-profile
+periodogram smoothed over 1/12-octave bands of at least 4 bins, resolved from 8 cycles per
+profile length (simulate.json records the estimator, its bands and their degrees of freedom;
+a profile too short for the band's lower edge gets a warning with the variance it lacks).
 Speeds above 100 m/s (360 km/h) are refused. A run whose output is estimated above 10 GB is
 refused before it starts unless --force is given (--every N makes time.csv smaller).";
 
@@ -222,6 +225,7 @@ pub(crate) fn run(a: &SimulateArgs) -> Result<(), UserError> {
     let window_s = positive("--window-s", a.window_s)?;
 
     // Road.
+    let mut estimate_summary: Option<ridespec::road::EstimateSummary> = None;
     let (profile, source, periodic, road_spectrum): (
         Profile,
         RoadSource,
@@ -238,7 +242,13 @@ pub(crate) fn run(a: &SimulateArgs) -> Result<(), UserError> {
                         p.length_m()
                     )));
             }
-            let spectrum = welch_spectrum(&p);
+            let spectrum = profile_spectrum(&p).map(|(road, summary)| {
+                if let Some(w) = summary.coverage.warning() {
+                    super::warn(&w);
+                }
+                estimate_summary = Some(summary);
+                road
+            });
             (
                 p,
                 RoadSource::File {
@@ -541,7 +551,10 @@ pub(crate) fn run(a: &SimulateArgs) -> Result<(), UserError> {
             "dx_m": profile.dx_m,
             "length_m": profile.length_m(),
             "single_track": profile.single_track,
-            "spectral_estimate": if road_spectrum.is_some() { "Welch auto- and cross-spectra of the profile (as `ridespec study` with `[road] profile`)" } else { "none: the profile is too short for a Welch estimate" },
+            "spectral_estimate": match &estimate_summary {
+                Some(e) => serde_json::to_value(e).unwrap_or_default(),
+                None => serde_json::json!("none: the profile is too short for a spectral estimate"),
+            },
         }),
         RoadSource::Synth { class, seed } => serde_json::json!({
             "kind": "synthesised",
@@ -592,7 +605,7 @@ pub(crate) fn run(a: &SimulateArgs) -> Result<(), UserError> {
             "distance_m": "front-axle position from the profile's first sample; rear axle at distance − wheelbase",
             "initial_state": "static equilibrium plus the quasi-static response K⁻¹F_k·u(0), at rest",
             "inputs": "road elevation under each tyre, linear interpolation of the profile",
-            "vdv": "(∫ y⁴ dt)^(1/4), unweighted, in unit·s^(1/4)",
+            "vdv": "(∫ y⁴ dt)^(1/4), unweighted, in unit·s^(1/4): m/s^1.75 for an acceleration",
             "ratio": "std / spectral_rms (the spectral estimate is about the mean)",
         },
         "files": files,
@@ -625,9 +638,9 @@ pub(crate) fn run(a: &SimulateArgs) -> Result<(), UserError> {
 /// "class B road (seed 1), 20 m/s, 60 s" for the figure titles.
 fn run_description(source: &RoadSource, speed: &SpeedProfile, duration_s: f64) -> String {
     let road = match source {
-        RoadSource::File { path, .. } => path.file_name().map_or("measured profile".into(), |n| {
-            n.to_string_lossy().into_owned()
-        }),
+        RoadSource::File { path, .. } => path
+            .file_name()
+            .map_or("profile".into(), |n| n.to_string_lossy().into_owned()),
         RoadSource::Synth { class, seed } => {
             format!("ISO class {} road (seed {seed})", class.letter())
         }
@@ -648,13 +661,13 @@ fn num_short(v: f64) -> String {
     s.trim_end_matches('0').trim_end_matches('.').to_string()
 }
 
-/// The Welch estimate of a measured profile's spectra, as a study on that profile uses them;
-/// `None` when the profile is too short.
-fn welch_spectrum(p: &Profile) -> Option<RoadSpectrum> {
+/// The default spectral estimate of a profile (the smoothed periodogram, as a study on that
+/// profile uses it) and its summary; `None` when the profile is too short.
+fn profile_spectrum(p: &Profile) -> Option<(RoadSpectrum, ridespec::road::EstimateSummary)> {
     let opts = ridespec::road::ProfileSpectrumOptions::default();
     RoadSpectrum::from_profile(p, &opts)
         .ok()
-        .map(|(road, _)| road)
+        .map(|(road, est)| (road, est.summary(opts.band_cpm)))
 }
 
 fn reason(e: ridespec::Error) -> String {
@@ -694,43 +707,60 @@ fn summary(
         "suspension_travel_fl_m",
         "tyre_force_fl_n",
     ];
-    let mut head = vec!["quantity", "unit", "rms", "peak", "crest", "vdv"];
+    let mut head = vec![
+        "quantity", "unit", "rms", "peak", "crest", "VDV", "VDV unit",
+    ];
     if spectral.is_some() {
         head.extend(["spectral rms", "ratio"]);
     }
+    head.push("rms g");
     let mut left = vec![false; head.len()];
     left[0] = true;
     left[1] = true;
+    left[6] = true;
     let mut t = Table::new(&head, &left);
     for (i, r) in rows.iter().enumerate() {
         if !shown.contains(&r.name.as_str()) {
             continue;
         }
         let q = &st[i];
+        // Terminal units (mm, deg, m/s², N); the files keep SI.
+        let (k, unit) = table::terminal_unit(r.unit);
         let mut cells = vec![
-            r.name.clone(),
-            r.unit.to_string(),
-            format!("{:.4e}", q.rms),
-            format!("{:.4e}", q.peak),
+            output::base_name(&r.name, r.unit).to_string(),
+            unit.to_string(),
+            table::sig(q.rms * k, 4),
+            table::sig(q.peak * k, 4),
             format!("{:.2}", q.crest_factor),
-            format!("{:.4e}", q.vdv),
+            table::sig(q.vdv * k, 4),
+            table::vdv_unit(unit),
         ];
         if let Some(sp) = spectral {
-            cells.push(format!("{:.4e}", sp[i]));
+            cells.push(table::sig(sp[i] * k, 4));
             cells.push(format!("{:.3}", q.std / sp[i]));
         }
+        cells.push(if r.unit == ridespec::model::Unit::MetrePerSecond2 {
+            table::sig(q.rms / table::G_M_S2, 3)
+        } else {
+            String::new()
+        });
         t.row(cells);
     }
     let sp = match speed {
-        SpeedProfile::Constant(v) => format!("{v} m/s"),
+        SpeedProfile::Constant(v) => format!("{} m/s", table::sig(*v, 4)),
         _ => {
             let (lo, hi) = speed.speed_range();
-            format!("speed profile {lo}–{hi} m/s")
+            format!(
+                "speed profile {}–{} m/s",
+                table::sig(lo, 4),
+                table::sig(hi, 4)
+            )
         }
     };
     format!(
-        "Simulated {:.3} s ({steps} steps of {h:e} s, {sp}), front axle to {reach:.1} m; values about static equilibrium\n\n{}\nWrote {} to {}/ in {:.0} ms\n",
-        steps as f64 * h,
+        "Simulated {} ({steps} steps of {}, {sp}), front axle to {reach:.1} m; values about static equilibrium\n\n{}\nWrote {} to {}/ in {:.0} ms\n",
+        table::duration(steps as f64 * h),
+        table::duration(h),
         t.render(),
         files.join(" "),
         dir.display(),

@@ -132,6 +132,9 @@ fn run_study(
 ) -> Result<(), UserError> {
     let t0 = Instant::now();
     let (mut study, source, profile) = config::load_study(arg)?;
+    if let Some(w) = profile.as_ref().and_then(|p| p.estimate.coverage.warning()) {
+        super::warn(&w);
+    }
     if let Some(f) = formulation {
         study.formulation = f;
     }
@@ -389,9 +392,11 @@ fn summary_table(
     let road = output::road_json(study, profile);
     let class = match profile {
         Some(p) => format!(
-            "measured profile {} (Welch, {} segments)",
+            "profile {} ({}; resolved from {:.4} cycles/m, at least {:.0} degrees of freedom per band)",
             p.path.display(),
-            p.segments
+            p.estimate.description,
+            p.estimate.coverage.lowest_resolved_cpm,
+            p.estimate.min_dof
         ),
         None => road["right"]["iso8608_class"]
             .as_str()

@@ -48,7 +48,7 @@ where
     let road = &input.study.road;
     let title = match input.profile {
         Some(p) => format!(
-            "Road: measured profile {} and its Welch spectra",
+            "Road: profile {} and its estimated spectra",
             p.path
                 .file_name()
                 .map_or(String::new(), |n| n.to_string_lossy().into_owned())
@@ -100,7 +100,7 @@ where
         .copied()
         .filter(|&n| n >= road.band_cpm.0 && n <= road.band_cpm.1)
         .collect();
-    // A Welch table starts at its first bin: where it gives nothing there is no line.
+    // An estimate's table starts at its lowest resolved frequency: where it gives nothing there is no line.
     let track = |p: &ridespec::road::TrackPsd| -> Vec<(f64, f64)> {
         in_band
             .iter()
@@ -112,7 +112,7 @@ where
     let y = log_range(right.iter().chain(&left).map(|p| p.1), 8.0);
     let y = (y.0 / 10.0, y.1 * 10.0);
     let cap = if input.profile.is_some() {
-        "(c) spatial PSD of both tracks (Welch) over the ISO 8608 class bands"
+        "(c) spatial PSD of both tracks (estimate) over the ISO 8608 class bands"
     } else {
         "spatial PSD of both tracks over the ISO 8608 class bands"
     };
@@ -169,7 +169,7 @@ where
         .light_line_style(RGBColor(225, 225, 225))
         .draw()?;
     let what = if input.profile.is_some() {
-        "Welch"
+        "estimate"
     } else {
         "study road"
     };

@@ -542,8 +542,8 @@ clitest!(road_figure_on_a_profile_shows_both_tracks, |dir, cmd| {
         "(b) left track",
         "Distance (m)",
         "Elevation (mm)",
-        "right track (Welch)",
-        "left track (Welch)",
+        "right track (estimate)",
+        "left track (estimate)",
     ] {
         assert!(
             texts.iter().any(|t| t.contains(w)),

@@ -77,7 +77,14 @@ clitest!(synth_psd_iri_round_trip, |dir, cmd| {
     let g = fit["right"]["gd_n0_w2_m3"].as_f64().unwrap();
     assert!((g / 256e-6 - 1.0).abs() < 0.3, "{g}");
     let csv = dir.read("road/road_psd.csv");
-    assert!(csv.starts_with("n_cpm,gll_m3,grr_m3,glr_re_m3,glr_im_m3,coherence"));
+    assert!(csv.starts_with(
+        "n_cpm,n_lo_cpm,n_hi_cpm,bins,dof,gll_m3,grr_m3,glr_re_m3,glr_im_m3,coherence"
+    ));
+    // The default estimator, its resolution and degrees of freedom are recorded.
+    let e = &fit["spectral_estimate"];
+    assert_eq!(e["estimator"]["method"], "smoothed-periodogram");
+    assert_eq!(e["coverage"]["lowest_resolved_cpm"], 0.011);
+    assert!(e["bands"].as_array().unwrap().len() > 50);
     let out = run_ok(
         dir.command()
             .args(["road", "iri", "c.erd", "--out", "iri.csv"]),
@@ -175,22 +182,51 @@ clitest!(profile_too_short_for_the_segment, |dir, cmd| {
         "--out",
         "s.erd",
     ]));
+    let err = run_fails(dir.command().args([
+        "road",
+        "psd",
+        "s.erd",
+        "--estimator",
+        "welch",
+        "--segment-m",
+        "102.4",
+    ]));
+    assert!(err.contains("s.erd") && err.contains("segment"), "{err}");
+    // A Welch flag without the Welch estimator is refused.
     let err = run_fails(
         dir.command()
-            .args(["road", "psd", "s.erd", "--segment-m", "102.4"]),
+            .args(["road", "psd", "s.erd", "--segment-m", "10"]),
     );
-    assert!(err.contains("s.erd") && err.contains("segment"), "{err}");
+    assert!(
+        err.contains("--segment-m") && err.contains("welch"),
+        "{err}"
+    );
     // And for a study reading the same profile.
     dir.write(
         "st.toml",
-        "[road]\nprofile = \"s.erd\"\nsegment_m = 409.6\n[speeds]\nlist_mps = [10.0]\nreport_mps = [10.0]\n",
+        "[road]\nprofile = \"s.erd\"\nestimator = \"welch\"\nsegment_m = 409.6\n[speeds]\nlist_mps = [10.0]\nreport_mps = [10.0]\n",
     );
     let err = run_fails(dir.command().args(["study", "st.toml", "--out", "o"]));
     assert!(
-        err.contains("st.toml:3:") && err.contains("road.segment_m"),
+        err.contains("st.toml:4:") && err.contains("road.segment_m"),
         "{err}"
     );
     assert!(!dir.join("o").join("rms.csv").exists());
+    // The default estimator runs on the 50 m profile and warns that it resolves the band only
+    // from 8 cycles per profile, 0.16 cycles/m, with the share of the variance below.
+    let out = dir
+        .command()
+        .args(["road", "psd", "s.erd", "--out", "short"])
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("warning:")
+            && err.contains("0.1600 cycles/m")
+            && err.contains("% of the band's variance"),
+        "{err}"
+    );
 });
 
 clitest!(study_on_a_profile_records_it, |dir, cmd| {
@@ -210,11 +246,20 @@ clitest!(study_on_a_profile_records_it, |dir, cmd| {
     ]));
     dir.write(
         "st.toml",
-        "[road]\nprofile = \"b.erd\"\nsegment_m = 204.8\n[speeds]\nlist_mps = [5.0, 20.0]\nreport_mps = [20.0]\n",
+        "[road]\nprofile = \"b.erd\"\n[speeds]\nlist_mps = [5.0, 20.0]\nreport_mps = [20.0]\n",
     );
     run_ok(dir.command().args(["study", "st.toml", "--out", "o", "-q"]));
     let s: serde_json::Value = serde_json::from_str(&dir.read("o/summary.json")).unwrap();
     let p = &s["inputs"]["road"]["profile"];
+    // The estimator, its bands with their degrees of freedom, and the coherence's source.
+    let e = &p["spectral_estimate"];
+    assert_eq!(e["estimator"]["method"], "smoothed-periodogram");
+    assert_eq!(e["estimator"]["bands_per_octave"], 12.0);
+    assert!(e["min_dof"].as_f64().unwrap() >= 7.0, "{e}");
+    assert_eq!(
+        s["inputs"]["road"]["coherence"]["kind"],
+        "estimated from the profile"
+    );
     assert!(p["path"].as_str().unwrap().ends_with("b.erd"));
     // The SHA-256 of the file, computed here independently of ridespec (sha256sum).
     let sum = std::process::Command::new("sha256sum")

@@ -146,17 +146,18 @@ impl RoadDescription {
     /// refused, naming it).
     fn estimate_options(&self) -> Result<ProfileSpectrumOptions> {
         let defaults = ProfileSpectrumOptions::default();
-        let estimator =
-            match self.estimator.as_deref() {
-                None | Some("periodogram") => ProfileEstimator::SmoothedPeriodogram,
-                Some("welch") => ProfileEstimator::Welch,
-                Some(other) => return Err(Error::invalid(
+        let estimator = match self.estimator.as_deref() {
+            None | Some("periodogram") => ProfileEstimator::SmoothedPeriodogram,
+            Some("welch") => ProfileEstimator::Welch,
+            Some(other) => {
+                return Err(Error::invalid(
                     "road.estimator",
                     format!(
                         "unknown estimator `{other}`; use `periodogram` (the default) or `welch`"
                     ),
-                )),
-            };
+                ))
+            }
+        };
         let (theirs, mine): (&[(&str, bool)], &str) = match estimator {
             ProfileEstimator::SmoothedPeriodogram => (
                 &[

@@ -156,6 +156,41 @@ impl Coverage {
     }
 }
 
+/// What a profile's spectral estimate is, for a summary file: the estimator and its parameters,
+/// its resolution, the coverage of the band and each band's width and degrees of freedom.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct EstimateSummary {
+    /// The estimator and its parameters.
+    pub estimator: Estimator,
+    /// The estimator in words.
+    pub description: String,
+    /// Bin spacing of the underlying transform, cycles/m: `1/(N·dx)` for the whole-profile
+    /// periodogram, `1/(M·dx)` for a Welch segment.
+    pub bin_spacing_cpm: f64,
+    /// The coverage of the band.
+    pub coverage: Coverage,
+    /// Smallest degrees of freedom of a point inside the band.
+    pub min_dof: f64,
+    /// Per point inside the band: its centre, edges (the resolution there), bins and degrees of
+    /// freedom (for Welch, each bin).
+    pub bands: Vec<BandSummary>,
+}
+
+/// One point of an [`EstimateSummary`].
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct BandSummary {
+    /// Centre, cycles/m.
+    pub n_cpm: f64,
+    /// Lower edge, cycles/m.
+    pub lo_cpm: f64,
+    /// Upper edge, cycles/m.
+    pub hi_cpm: f64,
+    /// Bins averaged.
+    pub bins: usize,
+    /// Degrees of freedom of each auto-spectrum value.
+    pub dof: f64,
+}
+
 /// `∫_a^b (n/n0)^−w dn` up to a common factor.
 fn power_law_integral(a: f64, b: f64, w: f64) -> f64 {
     if (w - 1.0).abs() < 1e-9 {
@@ -167,6 +202,31 @@ fn power_law_integral(a: f64, b: f64, w: f64) -> f64 {
 }
 
 impl RoadPsd {
+    /// The summary of this estimate on `band_cpm` ([`EstimateSummary`]).
+    pub fn summary(&self, band_cpm: (f64, f64)) -> EstimateSummary {
+        let bands: Vec<BandSummary> = self
+            .n_cpm
+            .iter()
+            .zip(&self.bands)
+            .filter(|(&n, _)| n > 0.0 && n >= band_cpm.0 && n <= band_cpm.1)
+            .map(|(&n, b)| BandSummary {
+                n_cpm: n,
+                lo_cpm: b.lo_cpm,
+                hi_cpm: b.hi_cpm,
+                bins: b.bins,
+                dof: b.dof,
+            })
+            .collect();
+        EstimateSummary {
+            estimator: self.estimator,
+            description: self.estimator.describe(),
+            bin_spacing_cpm: self.dn_cpm,
+            coverage: self.coverage(band_cpm),
+            min_dof: bands.iter().map(|b| b.dof).fold(f64::INFINITY, f64::min),
+            bands,
+        }
+    }
+
     /// How much of `band_cpm` this estimate carries into a road spectrum: the lowest resolved
     /// frequency ([`RoadPsd::lowest_resolved_cpm`]; for Welch its first bin inside the band) and
     /// the share of the variance of a power law fitted to the estimate over the resolved part of

@@ -18,7 +18,10 @@ pub mod synth;
 pub mod welch;
 
 pub use coherence::Coherence;
-pub use from_profile::{Coverage, ProfileEstimator, ProfileSpectrumOptions, PROFILE_SEGMENT_M};
+pub use from_profile::{
+    BandSummary, Coverage, EstimateSummary, ProfileEstimator, ProfileSpectrumOptions,
+    PROFILE_SEGMENT_M,
+};
 pub use iso8608::{ClassBound, IsoClass};
 pub use profile::Profile;
 pub use psd::TrackPsd;

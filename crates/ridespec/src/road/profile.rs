@@ -111,8 +111,49 @@ impl Profile {
         (self.len().saturating_sub(1)) as f64 * self.dx_m
     }
 
-    /// Distance of sample `i`, m.
+    /// Distance of sample `i`, m: `start + i·dx`, rounded to the decimals that dx and start are
+    /// written with (at most 12), so that `3·0.05` is `0.15` and not `0.15000000000000002`; a
+    /// spacing without a short decimal form is not rounded.
     pub fn distance_m(&self, i: usize) -> f64 {
-        self.start_m + i as f64 * self.dx_m
+        let x = self.start_m + i as f64 * self.dx_m;
+        let decimals = |v: f64| {
+            (0..=12).find(|&d| {
+                let p = 10f64.powi(d);
+                ((v * p).round() / p - v).abs() <= v.abs().max(1.0) * 1e-13
+            })
+        };
+        match (decimals(self.dx_m), decimals(self.start_m)) {
+            (Some(a), Some(b)) => {
+                let p = 10f64.powi(a.max(b));
+                let r = (x * p).round() / p;
+                if r.is_finite() {
+                    r
+                } else {
+                    x
+                }
+            }
+            _ => x,
+        }
+    }
+}
+
+#[cfg(test)]
+mod distance_tests {
+    use super::*;
+
+    #[test]
+    fn distances_are_clean_decimals() {
+        let mut p = Profile::single_track(0.05, vec![0.0; 40_000]).unwrap();
+        assert_eq!(p.distance_m(3).to_string(), "0.15");
+        assert_eq!(p.distance_m(39_999).to_string(), "1999.95");
+        p.dx_m = 0.1;
+        assert_eq!(p.distance_m(7).to_string(), "0.7");
+        p.dx_m = 0.25;
+        p.start_m = 10.0;
+        assert_eq!(p.distance_m(2).to_string(), "10.5");
+        // A spacing without a short decimal form is left as it is.
+        p.dx_m = 1.0 / 3.0;
+        p.start_m = 0.0;
+        assert_eq!(p.distance_m(3), 3.0 * (1.0 / 3.0));
     }
 }

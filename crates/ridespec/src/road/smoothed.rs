@@ -378,8 +378,16 @@ mod tests {
         // is exact up to that, a few 10⁻³ at the lowest bands.
         for (k, &nk) in est.n_cpm.iter().enumerate() {
             let t = road.spatial(nk);
-            assert!((est.grr_m3[k] / t.rr - 1.0).abs() < 5e-3, "band {k}: {}", est.grr_m3[k] / t.rr - 1.0);
-            assert!((est.gll_m3[k] / t.ll - 1.0).abs() < 5e-3, "band {k}: {}", est.gll_m3[k] / t.ll - 1.0);
+            assert!(
+                (est.grr_m3[k] / t.rr - 1.0).abs() < 5e-3,
+                "band {k}: {}",
+                est.grr_m3[k] / t.rr - 1.0
+            );
+            assert!(
+                (est.gll_m3[k] / t.ll - 1.0).abs() < 5e-3,
+                "band {k}: {}",
+                est.gll_m3[k] / t.ll - 1.0
+            );
             // Two degrees of freedom per bin without a taper, a little fewer for the unequal
             // weights of a steep spectrum's bins.
             let b = &est.bands[k];
