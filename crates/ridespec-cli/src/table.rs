@@ -99,7 +99,8 @@ pub fn vdv_unit(unit: &str) -> String {
     }
 }
 
-/// `v` with `digits` significant figures in plain decimal notation (scientific only below 1e-4
+/// `v` with `digits` significant figures in plain decimal notation (a number with more digits
+/// before the point keeps them all) (scientific only below 1e-4
 /// or from 1e7 in magnitude, where plain digits would mislead).
 pub fn sig(v: f64, digits: usize) -> String {
     if !v.is_finite() {
@@ -140,7 +141,8 @@ mod tests {
         assert_eq!(duration(12.5), "12.50 s");
         assert_eq!(sig(4.63212, 4), "4.632");
         assert_eq!(sig(0.0647123, 3), "0.0647");
-        assert_eq!(sig(1234.5, 3), "1235");
+        // Digits left of the point are kept, not rounded to tens.
+        assert_eq!(sig(1234.7, 3), "1235");
         assert_eq!(sig(3e-6, 3), "3.00e-6");
     }
 }

@@ -164,11 +164,13 @@ impl PyRoad {
         })
     }
 
-    /// The road measured on `profile`: its Welch auto- and cross-spectra (segment `segment_m`,
-    /// overlap `overlap`) on the band `band_cpm`, as a study's `[road] profile = ...` uses it.
-    /// A single-track profile needs a stated `coherence`.
+    /// The road estimated from `profile` on the band `band_cpm`, as a study's
+    /// `[road] profile = ...` uses it: by default (`estimator="periodogram"`) the end-matched
+    /// whole-profile periodogram smoothed over 1/12-octave bands (docs/conventions.md#estimator);
+    /// with `estimator="welch"` Welch's auto- and cross-spectra (segment `segment_m`, overlap
+    /// `overlap`). A single-track profile needs a stated `coherence`.
     #[staticmethod]
-    #[pyo3(signature = (profile, segment_m=None, overlap=None, band_cpm=None, coherence=None))]
+    #[pyo3(signature = (profile, segment_m=None, overlap=None, band_cpm=None, coherence=None, estimator=None))]
     fn from_profile(
         py: Python<'_>,
         profile: &Bound<'_, PyProfile>,
@@ -176,9 +178,11 @@ impl PyRoad {
         overlap: Option<f64>,
         band_cpm: Option<(f64, f64)>,
         coherence: Option<&Bound<'_, PyAny>>,
+        estimator: Option<String>,
     ) -> PyResult<Self> {
         let d = RoadDescription {
             profile: Some("profile".into()),
+            estimator,
             segment_m,
             overlap,
             band_cpm: band_cpm.map(|(a, b)| [a, b]),
@@ -197,7 +201,7 @@ impl PyRoad {
             .map_err(road_arg_err)?;
         Ok(PyRoad {
             road,
-            label: format!("measured on a profile of {:.1} m", p.length_m()),
+            label: format!("estimated from a profile of {:.1} m", p.length_m()),
         })
     }
 

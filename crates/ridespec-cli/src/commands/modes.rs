@@ -11,7 +11,7 @@ pub(crate) const AFTER_HELP: &str = "\
 Examples:
   ridespec modes
   ridespec modes --battery 0.3,-0.2 --charpoly
-  ridespec modes --vehicle my_car.toml --formulation paper-as-printed";
+  ridespec modes --vehicle my_study.toml --formulation paper-as-printed";
 
 /// The flags of `ridespec modes`.
 #[derive(clap::Args)]

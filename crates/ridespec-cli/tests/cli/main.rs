@@ -37,6 +37,7 @@ mod atomic;
 mod bad_input;
 mod battery_test;
 mod browser;
+mod examples;
 mod figures;
 mod flags;
 mod hostile;

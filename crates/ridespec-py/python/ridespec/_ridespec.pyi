@@ -126,8 +126,9 @@ class Road:
         overlap: Optional[float] = None,
         band_cpm: Optional[Tuple[float, float]] = None,
         coherence: Union[str, float, None] = None,
+        estimator: Optional[str] = None,
     ) -> Road:
-        """The road measured on a profile (its Welch spectra)."""
+        """The road estimated from a profile: the smoothed periodogram (default) or Welch."""
     @property
     def band_cpm(self) -> Tuple[float, float]: ...
     def spatial(self, n_cpm: ArrayLike) -> Tuple[F64, F64, C128]:
