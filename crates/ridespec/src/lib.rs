@@ -70,7 +70,8 @@
 //! | `#paper-study`, `#vibration-index` | [`study`] |
 //! | `#profiles` | [`road::profile`] |
 //! | `#erd`, `#csv` | [`road::io`] |
-//! | `#welch` | [`road::welch`]; the road spectrum of a profile in `road/from_profile.rs` |
+//! | `#estimator` | [`road::smoothed`]; the road spectrum of a profile in `road/from_profile.rs` |
+//! | `#welch` | [`road::welch`] |
 //! | `#synthesis` | [`road::synth`] |
 //! | `#iri` | [`road::iri`] |
 //! | `#simulation` | [`sim`] |

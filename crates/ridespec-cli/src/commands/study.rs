@@ -23,9 +23,17 @@ Examples:
   ridespec study paper --out results --compare-formulations   report both formulations
   ridespec study paper --out results --no-figures             tables and report only, faster
   ridespec study paper --out results --sensitivities          also sensitivity.csv per case
+  ridespec study examples/paper_on_profile.toml --out results-profile   on a road profile
 
 STUDY is `paper` (the embedded study, docs/conventions.md#paper-study) or a TOML file (see
 `ridespec init`).
+A road profile (`[road] profile = \"file.erd\"`) enters through its estimated spectra and
+complex coherence (docs/conventions.md#estimator): by default `estimator = \"periodogram\"`, the
+whole profile end-matched and one periodogram smoothed over `bands_per_octave = 12` bands of at
+least 4 bins (no taper unless `taper_fraction`), from 8 cycles per profile length or the band's
+lower edge; `estimator = \"welch\"` with `segment_m`, `overlap`. summary.json records the
+estimator, its bands and their degrees of freedom; a profile too short for the band's lower edge
+gets a warning with the variance it lacks.
 Files written to --out: static.csv modes.csv mode_shapes.csv charpoly.csv frf.csv psd.csv
 rms.csv index.csv ranking.csv comfort.csv stats.csv summary.json, battery_test.csv with --battery-test,
 sensitivity.csv with --sensitivities;
