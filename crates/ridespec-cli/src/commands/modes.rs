@@ -10,7 +10,7 @@ pub(crate) const AFTER_HELP: &str = "\
 Examples:
   ridespec modes
   ridespec modes --battery 0.3,-0.2 --charpoly
-  ridespec modes --vehicle my_car.toml --formulation paper-as-printed
+  ridespec modes --vehicle my_study.toml --formulation paper-as-printed
   ridespec modes --vehicle half-car
   ridespec modes --vehicle examples/models/full_car.toml";
 

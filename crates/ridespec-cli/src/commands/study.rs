@@ -23,9 +23,17 @@ Examples:
   ridespec study paper --out results --compare-formulations   report both formulations
   ridespec study paper --out results --no-figures             tables and report only, faster
   ridespec study paper --out results --sensitivities          also sensitivity.csv per case
+  ridespec study examples/paper_on_profile.toml --out results-profile   on a road profile
 
 STUDY is `paper` (the embedded study, docs/conventions.md#paper-study) or a TOML file (see
 `ridespec init`).
+A road profile (`[road] profile = \"file.erd\"`) enters through its estimated spectra and
+complex coherence (docs/conventions.md#estimator): by default `estimator = \"periodogram\"`, the
+whole profile end-matched and one periodogram smoothed over `bands_per_octave = 12` bands of at
+least 4 bins (no taper unless `taper_fraction`), from 8 cycles per profile length or the band's
+lower edge; `estimator = \"welch\"` with `segment_m`, `overlap`. summary.json records the
+estimator, its bands and their degrees of freedom; a profile too short for the band's lower edge
+gets a warning with the variance it lacks.
 Files written to --out: static.csv modes.csv mode_shapes.csv charpoly.csv frf.csv psd.csv
 rms.csv index.csv ranking.csv comfort.csv road_holding.csv stats.csv summary.json, battery_test.csv
 with --battery-test, sensitivity.csv with --sensitivities, fatigue.csv with a [fatigue] table
@@ -135,6 +143,9 @@ fn run_study(
     let t0 = Instant::now();
     super::models::refuse_in_study(arg, "study")?;
     let (mut study, source, profile) = config::load_study(arg)?;
+    if let Some(w) = profile.as_ref().and_then(|p| p.estimate.coverage.warning()) {
+        super::warn(&w);
+    }
     if let Some(f) = formulation {
         study.formulation = f;
     }
@@ -425,9 +436,11 @@ fn summary_table(
     let road = output::road_json(study, profile);
     let class = match profile {
         Some(p) => format!(
-            "measured profile {} (Welch, {} segments)",
+            "profile {} ({}; resolved from {:.4} cycles/m, at least {:.0} degrees of freedom per band)",
             p.path.display(),
-            p.segments
+            p.estimate.description,
+            p.estimate.coverage.lowest_resolved_cpm,
+            p.estimate.min_dof
         ),
         None => road["right"]["iso8608_class"]
             .as_str()
