@@ -136,7 +136,7 @@ impl Study {
                             .map(|&c| outputs::tyre_force(&self.vehicle, c)),
                     )
                     .map(|quantity| WeightedQuantity {
-                        quantity,
+                        quantity: quantity.padded(self.vehicle.n_dofs()),
                         gain_sq: vec![1.0; freqs.len()],
                     }),
             )
