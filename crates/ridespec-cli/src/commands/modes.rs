@@ -10,7 +10,8 @@ pub(crate) const AFTER_HELP: &str = "\
 Examples:
   ridespec modes
   ridespec modes --battery 0.3,-0.2 --charpoly
-  ridespec modes --vehicle my_car.toml --formulation paper-as-printed";
+  ridespec modes --vehicle my_car.toml --formulation paper-as-printed
+  ridespec modes --vehicle paper-ev-mounted      the battery on mounts: 10 DoF";
 
 /// The flags of `ridespec modes`.
 #[derive(clap::Args)]

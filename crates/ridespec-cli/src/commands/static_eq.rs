@@ -10,7 +10,8 @@ use ridespec::conventions::Corner;
 pub(crate) const AFTER_HELP: &str = "\
 Examples:
   ridespec static
-  ridespec static --battery -0.3,0.2";
+  ridespec static --battery -0.3,0.2
+  ridespec static --vehicle paper-ev-mounted     with the mounts' static forces";
 
 /// The flags of `ridespec static`.
 #[derive(clap::Args)]
