@@ -277,9 +277,9 @@ fn html(
     let model = study.vehicle.model_name();
     if model != ridespec::model::ModelName::FullCar || !study.vehicle.payloads.is_empty() {
         // docs/conventions.md#family: which member of the model family ran.
-        let _ = write!(
+        let _ = writeln!(
             h,
-            "<p>Model <b>{model}</b> ({} DoF), {} payload(s) (docs/conventions.md#family).</p>\n",
+            "<p>Model <b>{model}</b> ({} DoF), {} payload(s) (docs/conventions.md#family).</p>",
             study.vehicle.n_dofs(),
             study.vehicle.payloads.len()
         );
