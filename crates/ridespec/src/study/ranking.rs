@@ -207,7 +207,11 @@ impl Study {
                     let car =
                         perturbed_vehicle(&self.vehicle, options.seed, d as u64, options.spread);
                     let mut run = || -> Result<Ranks> {
-                        let aggregates = if self.formulation == Formulation::Consistent {
+                        // The map engine's rank-one update moves a rigid point mass: a
+                        // mounted pack takes the direct solve (docs/conventions.md#family).
+                        let rank_one = self.formulation == Formulation::Consistent
+                            && self.vehicle.battery_mounts.is_none();
+                        let aggregates = if rank_one {
                             self.rank_one_aggregates(&car, &names, worker)?
                         } else {
                             let sweep = self.road_sweep(&car, &self.road, &grid)?;
