@@ -699,7 +699,9 @@ impl<'s> MapEngine<'s> {
                     .get(order)
                     .cloned()
                     .unwrap_or_else(|| row.clone()),
-                Follows::LoadRatio(c) => outputs::tyre_load_ratio(car, c, loads[c.index()]),
+                Follows::LoadRatio(c) => {
+                    outputs::tyre_load_ratio(car, c, loads[c.index()]).padded(car.n_dofs())
+                }
             })
             .collect())
     }
