@@ -11,6 +11,7 @@ Examples:
   ridespec modes
   ridespec modes --battery 0.3,-0.2 --charpoly
   ridespec modes --vehicle my_study.toml --formulation paper-as-printed
+  ridespec modes --vehicle paper-ev-mounted      the battery on mounts: 10 DoF
   ridespec modes --vehicle half-car
   ridespec modes --vehicle examples/models/full_car.toml";
 

@@ -11,6 +11,7 @@ pub(crate) const AFTER_HELP: &str = "\
 Examples:
   ridespec static
   ridespec static --battery -0.3,0.2
+  ridespec static --vehicle paper-ev-mounted     with the mounts' static forces
   ridespec static --vehicle half-car --battery 0.5,0";
 
 /// The flags of `ridespec static`.

@@ -10,9 +10,8 @@
 //!
 //! `study` and `map` lines run the whole paper study or map. Their rank-stability Monte Carlo
 //! (`--rank-draws`, default on) costs about 4 s of CPU a line in a debug build, against about
-//! 0.3 s for everything else: with a release binary `target/release/ridespec` beside the test
-//! binary's target directory they run as written with it; without one, with the debug binary
-//! and `--rank-draws 0` added (the test says so on stderr).
+//! 0.3 s for everything else: in a debug build they run with `--rank-draws 0` added (the test
+//! says so on stderr). The binary is always the one cargo built for this test run.
 
 use crate::TestDir;
 use std::path::{Path, PathBuf};
@@ -93,14 +92,6 @@ fn words(line: &str) -> Vec<String> {
     line.split_whitespace().map(str::to_string).collect()
 }
 
-/// The release binary, when one was built in the same target directory.
-fn release_bin() -> Option<PathBuf> {
-    let debug = crate::bin();
-    let target = debug.parent()?.parent()?;
-    let p = target.join("release").join("ridespec");
-    p.is_file().then_some(p)
-}
-
 /// A directory with the repository's examples and the inputs the lines need.
 fn prepared(name: &str) -> TestDir {
     let dir = TestDir::new(name);
@@ -142,22 +133,18 @@ fn copy_dir(from: &Path, to: &Path) {
 
 /// Runs each line in `dir`, in order; returns the lines run with `--rank-draws 0` added.
 fn run_lines(dir: &TestDir, lines: &[String], what: &str) -> Vec<String> {
-    let release = release_bin();
     let mut cheapened = Vec::new();
     for line in lines {
         let mut w = words(line);
         assert_eq!(w[0], "ridespec", "{what}: `{line}`");
         let heavy = matches!(w.get(1).map(String::as_str), Some("study" | "map"))
             && !w.iter().any(|a| a == "--help" || a == "--rank-draws");
-        let bin = match (&release, heavy && cfg!(debug_assertions)) {
-            (_, false) => crate::bin().to_path_buf(),
-            (Some(r), true) => r.clone(),
-            (None, true) => {
-                w.extend(["--rank-draws".to_string(), "0".to_string()]);
-                cheapened.push(line.clone());
-                crate::bin().to_path_buf()
-            }
-        };
+        // The binary under test, never a release binary that may be older than this tree.
+        let bin = crate::bin().to_path_buf();
+        if heavy && cfg!(debug_assertions) {
+            w.extend(["--rank-draws".to_string(), "0".to_string()]);
+            cheapened.push(line.clone());
+        }
         let t0 = Instant::now();
         let out = std::process::Command::new(&bin)
             .current_dir(dir.path())
@@ -206,7 +193,7 @@ clitest!(every_help_example_runs, |_dir, _cmd| {
     let cheap = run_lines(&dir, &lines, "--help example");
     if !cheap.is_empty() {
         eprintln!(
-            "{} study/map lines ran with --rank-draws 0 (debug build, no release binary): {cheap:?}",
+            "{} study/map lines ran with --rank-draws 0 (debug build): {cheap:?}",
             cheap.len()
         );
     }
@@ -248,7 +235,7 @@ clitest!(the_readme_tour_runs_as_written, |_dir, _cmd| {
         }
         let cheap = run_lines(&dir, &std::mem::take(&mut rest), "README tour");
         for s in cheap {
-            eprintln!("ran with --rank-draws 0 (debug build, no release binary): {s}");
+            eprintln!("ran with --rank-draws 0 (debug build): {s}");
         }
     }
 });
