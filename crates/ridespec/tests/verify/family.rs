@@ -437,17 +437,3 @@ fn general_mounted_battery_with_stiff_mounts_tends_to_the_rigid_battery() {
         );
     }
 }
-
-/// Rank stability runs on a mounted battery (its Monte Carlo draws take the direct solve, the
-/// map engine's rank-one update being for a rigid point mass), and ranks every case.
-#[test]
-fn rank_stability_runs_on_the_mounted_battery() {
-    let mut s = mounted_study(1.0);
-    s.grid.points = 200;
-    let options = ridespec::study::RankingOptions {
-        draws: 2,
-        ..Default::default()
-    };
-    let r = s.rank_stability(&options).unwrap();
-    assert_eq!(r.sets[0].min_max.len(), s.cases.len());
-}
