@@ -96,7 +96,7 @@ pub fn static_csv(result: &StudyResult, car: &FullCar) -> String {
 pub fn modes_csv(result: &StudyResult, car: &FullCar) -> String {
     let dof_names = car.dof_names();
     let mut s = String::from(
-        "case,mode,freq_hz,omega_rad_s,damped_freq_hz,damping_ratio,dominant_dof,dominant_energy_share,eigenvalue_re_per_s,eigenvalue_im_per_s\n",
+        "case,mode,freq_hz,omega_rad_s,damped_freq_hz,damping_ratio,dominant_dof,dominant_energy_share,eigenvalue_re_per_s,eigenvalue_im_per_s,shape\n",
     );
     for c in &result.cases {
         for (k, m) in c.modal.modes.iter().enumerate() {
@@ -110,7 +110,7 @@ pub fn modes_csv(result: &StudyResult, car: &FullCar) -> String {
                 s.push(',');
                 num(&mut s, x);
             }
-            s.push('\n');
+            let _ = writeln!(s, ",{}", m.shape_name);
         }
     }
     s

@@ -52,8 +52,9 @@ pub(crate) fn run(a: &ModesArgs) -> Result<(), UserError> {
             "damping ratio",
             "dominant DoF",
             "energy share",
+            "shape",
         ],
-        &[false, false, false, false, false, true, false],
+        &[false, false, false, false, false, true, false, true],
     );
     for (k, m) in modal.modes.iter().enumerate() {
         t.row(vec![
@@ -64,6 +65,7 @@ pub(crate) fn run(a: &ModesArgs) -> Result<(), UserError> {
             format!("{:.4}", m.damping_ratio),
             dof_names[m.dominant_dof].to_string(),
             format!("{:.0} %", 100.0 * m.dominant_share),
+            m.shape_name.clone(),
         ]);
     }
     let mut s = format!("Modes of {title}\n\n");

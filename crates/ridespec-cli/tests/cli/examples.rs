@@ -46,6 +46,10 @@ fn commands(help: &str) -> Vec<String> {
             if !line.starts_with("  ") {
                 break;
             }
+            if line.starts_with("   ") {
+                // A wrapped description, not a command.
+                continue;
+            }
             let name = line.split_whitespace().next().unwrap_or("");
             if !name.is_empty() && name != "help" {
                 out.push(name.to_string());

@@ -62,8 +62,8 @@ clitest!(vehicle_files_select_the_model, |dir, cmd| {
     );
     let out = run_ok(cmd.args(["frf", "--vehicle", "q.toml", "--freqs", "0.001"]));
     assert!(out.contains("quarter-car model"), "{out}");
-    // At 0.001 Hz the body follows the road: |H| = 1 to four decimals.
-    assert!(out.contains("1.0000"), "{out}");
+    // At 0.001 Hz the body follows the road: |H| = 1 to the four significant figures shown.
+    assert!(out.contains(" 1.000 "), "{out}");
     dir.write(
         "s.toml",
         "name = \"x\"\n[vehicle]\nmodel = \"half-car\"\nbattery_e_m = 0.5\n",

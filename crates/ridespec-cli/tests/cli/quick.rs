@@ -12,8 +12,10 @@ clitest!(
         let rows = table_rows(&stdout);
         assert_eq!(rows.len(), 7, "{stdout}");
         let mut body_dofs = BTreeSet::new();
+        let mut wheel_shapes = BTreeSet::new();
         for (k, r) in rows.iter().enumerate() {
-            // mode, freq Hz, omega rad/s, damped Hz, damping ratio, dominant DoF, energy share
+            // mode, freq Hz, omega rad/s, damped Hz, damping ratio, dominant DoF, energy
+            // share, shape
             assert_eq!(r[0], (k + 1).to_string());
             let (f, w, fd, zeta) = (num(&r[1]), num(&r[2]), num(&r[3]), num(&r[4]));
             assert!((w - 2.0 * std::f64::consts::PI * f).abs() < 2e-3, "{r:?}");
@@ -31,10 +33,17 @@ clitest!(
                 assert!((10.0..=11.0).contains(&f), "wheel hop {r:?}");
                 assert!((65.0..=68.0).contains(&w), "wheel hop {r:?}");
                 assert!(r[5].starts_with("wheel_"), "{r:?}");
+                // The last column names the shape: each axle of the symmetric car
+                // has a hop (wheels in phase) and a tramp (antiphase) mode.
+                wheel_shapes.insert(r[7].clone());
             }
         }
         let want: BTreeSet<String> = ["heave", "roll", "pitch"].map(String::from).into();
         assert_eq!(body_dofs, want);
+        let want: BTreeSet<String> = ["front hop", "front tramp", "rear hop", "rear tramp"]
+            .map(String::from)
+            .into();
+        assert_eq!(wheel_shapes, want, "{stdout}");
         drop(dir);
     }
 );

@@ -27,8 +27,9 @@ pub const STUDY_FILES: [&str; 16] = [
 ];
 
 /// Columns holding text rather than numbers.
-const TEXT_COLUMNS: [&str; 13] = [
+const TEXT_COLUMNS: [&str; 14] = [
     "dominant_dof",
+    "shape",
     "output",
     "input",
     "unit",
