@@ -95,83 +95,110 @@ fn kill_test(dir: &TestDir, out: &str, variants: [&[&str]; 2], pause_ms: u64) {
     // What the moments hit: signals handled by ridespec, SIGKILLs that left staging behind.
     let mut handled: Vec<&str> = Vec::new();
     let mut kill_leftovers = 0;
-    for (name, code) in [
+    let signals: [(&str, Option<(i32, i32)>); 3] = [
         ("KILL", None),
         ("TERM", Some((15, 143))),
         ("INT", Some((2, 130))),
-    ] {
-        for frac in [0.1, 0.4, 0.7, 0.95] {
-            let args = variants[k % 2];
-            k += 1;
-            let old = snapshot(&out_path);
-            assert!(!old.is_empty());
-            let mut child = Command::new(bin())
-                .args(args)
-                .current_dir(dir.path())
-                .env(PAUSE_ENV, pause_ms.to_string())
-                .stdout(Stdio::null())
-                .stderr(Stdio::piped())
-                .spawn()
-                .unwrap();
-            std::thread::sleep(took.mul_f64(frac));
-            let sent = Command::new("kill")
-                .args(["-s", name, &child.id().to_string()])
-                .status()
-                .unwrap();
-            assert!(sent.success());
-            let status = child.wait().unwrap();
-            let mut stderr = String::new();
-            use std::io::Read;
-            child
-                .stderr
-                .take()
-                .unwrap()
-                .read_to_string(&mut stderr)
-                .unwrap();
-            crate::assert_no_panic(&stderr);
-            let what = format!("{args:?} after SIG{name} at {frac} of {took:?}");
-            match code {
-                None => {
-                    assert!(
-                        status.signal() == Some(9) || status.code() == Some(0),
-                        "{what}: {status:?}"
-                    );
-                    if !leftovers(&out_path).is_empty() {
-                        kill_leftovers += 1;
+    ];
+    // Every moment is checked; on a loaded machine a moment may land before the handler is
+    // installed or after the run finished, so further moments are tried (up to four rounds)
+    // until each signal has interrupted at least one run mid-write.
+    let hit = |handled: &[&str], kill_leftovers: usize, name: &str| {
+        if name == "KILL" {
+            kill_leftovers > 0
+        } else {
+            handled.contains(&name)
+        }
+    };
+    for round in 0..5 {
+        let fracs: &[f64] = if round == 0 {
+            &[0.1, 0.4, 0.7, 0.95]
+        } else {
+            &[0.2, 0.35, 0.5, 0.65]
+        };
+        for &(name, code) in &signals {
+            if round > 0 && hit(&handled, kill_leftovers, name) {
+                continue;
+            }
+            for &frac in fracs {
+                let args = variants[k % 2];
+                k += 1;
+                let old = snapshot(&out_path);
+                assert!(!old.is_empty());
+                let mut child = Command::new(bin())
+                    .args(args)
+                    .current_dir(dir.path())
+                    .env(PAUSE_ENV, pause_ms.to_string())
+                    .stdout(Stdio::null())
+                    .stderr(Stdio::piped())
+                    .spawn()
+                    .unwrap();
+                std::thread::sleep(took.mul_f64(frac));
+                let sent = Command::new("kill")
+                    .args(["-s", name, &child.id().to_string()])
+                    .status()
+                    .unwrap();
+                assert!(sent.success());
+                let status = child.wait().unwrap();
+                let mut stderr = String::new();
+                use std::io::Read;
+                child
+                    .stderr
+                    .take()
+                    .unwrap()
+                    .read_to_string(&mut stderr)
+                    .unwrap();
+                crate::assert_no_panic(&stderr);
+                let what = format!("{args:?} after SIG{name} at {frac} of {took:?}");
+                match code {
+                    None => {
+                        assert!(
+                            status.signal() == Some(9) || status.code() == Some(0),
+                            "{what}: {status:?}"
+                        );
+                        if !leftovers(&out_path).is_empty() {
+                            kill_leftovers += 1;
+                        }
+                    }
+                    Some((sig, c)) => {
+                        // 128 + the signal from ridespec's handler, 0 when the run had finished,
+                        // or the signal itself when it came before main() installed the handler
+                        // (a loaded machine), before any staging file existed.
+                        assert!(
+                            status.code() == Some(c)
+                                || status.code() == Some(0)
+                                || status.signal() == Some(sig),
+                            "{what}: {status:?}, stderr {stderr}"
+                        );
+                        if status.code() == Some(c) {
+                            handled.push(name);
+                        }
+                        assert_eq!(leftovers(&out_path), Vec::<String>::new(), "{what}");
                     }
                 }
-                Some((sig, c)) => {
-                    // 128 + the signal from ridespec's handler, 0 when the run had finished,
-                    // or the signal itself when it came before main() installed the handler
-                    // (a loaded machine), before any staging file existed.
-                    assert!(
-                        status.code() == Some(c)
-                            || status.code() == Some(0)
-                            || status.signal() == Some(sig),
-                        "{what}: {status:?}, stderr {stderr}"
-                    );
-                    if status.code() == Some(c) {
-                        handled.push(name);
-                    }
-                    assert_eq!(leftovers(&out_path), Vec::<String>::new(), "{what}");
+                let interrupted = snapshot(&out_path);
+                if std::env::var_os("RIDESPEC_TEST_VERBOSE").is_some() {
+                    eprintln!("{what}: {status:?}, left {:?}", leftovers(&out_path));
                 }
-            }
-            let interrupted = snapshot(&out_path);
-            if std::env::var_os("RIDESPEC_TEST_VERBOSE").is_some() {
-                eprintln!("{what}: {status:?}, left {:?}", leftovers(&out_path));
-            }
-            // The rerun completes, removes what a SIGKILL left, and gives the new set.
-            complete(dir, args, 0);
-            assert_eq!(leftovers(&out_path), Vec::<String>::new(), "{what}: rerun");
-            let new = snapshot(&out_path);
-            assert_ne!(old, new, "the two variants must write different sets");
-            assert!(
+                // The rerun completes, removes what a SIGKILL left, and gives the new set.
+                complete(dir, args, 0);
+                assert_eq!(leftovers(&out_path), Vec::<String>::new(), "{what}: rerun");
+                let new = snapshot(&out_path);
+                assert_ne!(old, new, "the two variants must write different sets");
+                assert!(
                 interrupted == old || interrupted == new,
                 "{what}: the folder is neither the old set nor the new one:\n{:?}\nold {:?}\nnew {:?}",
                 describe(&interrupted),
                 describe(&old),
                 describe(&new)
             );
+            }
+        }
+        if signals
+            .iter()
+            .all(|&(name, _)| hit(&handled, kill_leftovers, name))
+        {
+            break;
         }
     }
     assert!(
