@@ -272,5 +272,13 @@ pub fn study_toml(study: &Study) -> String {
         w(&format!("y_m = {}", fmt(p.y_m)));
         w("");
     }
+    w("# Spectral fatigue of the force quantities (docs/fatigue.md): uncomment to write fatigue.csv.");
+    w("# Basquin N·S^k = C, S the cycle's range in N; these numbers are an example, not data for a");
+    w("# real part: give the curve of your component.");
+    w("# [fatigue]");
+    w("# k = 5.0");
+    w("# c = 3.125e24                # 10⁶ cycles of a 5 kN range: C = 10⁶·5000⁵");
+    w("# methods = [\"narrow-band\", \"dirlik\", \"tovo-benasciutti\", \"tovo-benasciutti-alpha075\"]");
+    w("");
     out
 }

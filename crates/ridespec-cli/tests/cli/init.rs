@@ -166,3 +166,43 @@ clitest!(formulation_in_the_file_equals_the_flag, |dir, cmd| {
     }
     assert_eq!(summary(&dir, "F")["formulation"], "paper-as-printed");
 });
+
+// The template's commented `[fatigue]` example works once uncommented: the study writes
+// fatigue.csv with every force quantity and the four methods it lists.
+clitest!(init_fatigue_example_runs_when_uncommented, |dir, cmd| {
+    run_ok(cmd.args(["init", "--out", "study.toml"]));
+    let text = dir.read("study.toml");
+    let start = text
+        .find("# [fatigue]")
+        .expect("the template has a [fatigue] example");
+    let (head, tail) = text.split_at(start);
+    let mut out = head.to_string();
+    for line in tail.lines() {
+        out.push_str(line.strip_prefix("# ").unwrap_or(line));
+        out.push('\n');
+    }
+    dir.write("fatigue.toml", &out);
+    run_ok(dir.command().args([
+        "study",
+        "fatigue.toml",
+        "--out",
+        "F",
+        "--no-figures",
+        "--rank-draws",
+        "0",
+        "-q",
+    ]));
+    let csv = Csv::read(&dir.join("F/fatigue.csv"));
+    let (m, q) = (csv.col("method"), csv.col("quantity"));
+    let methods: std::collections::BTreeSet<String> =
+        csv.rows.iter().map(|r| r[m].clone()).collect();
+    assert_eq!(methods.len(), 4, "{methods:?}");
+    let quantities: std::collections::BTreeSet<String> =
+        csv.rows.iter().map(|r| r[q].clone()).collect();
+    for c in ["fr", "fl", "rr", "rl"] {
+        assert!(
+            quantities.contains(&format!("tyre_force_{c}_n")),
+            "{quantities:?}"
+        );
+    }
+});
