@@ -116,25 +116,7 @@ where
     } else {
         "spatial PSD of both tracks over the ISO 8608 class bands"
     };
-    let mut chart = ChartBuilder::on(&psd_area)
-        .margin(6)
-        .margin_right(24)
-        .caption(cap, label_font())
-        .x_label_area_size(52)
-        .y_label_area_size(100)
-        .build_cartesian_2d((N_RANGE.0..N_RANGE.1).log_scale(), (y.0..y.1).log_scale())?;
-    class_bands(&mut chart, y)?;
-    chart
-        .configure_mesh()
-        .x_desc("Spatial frequency n (cycles/m)")
-        .y_desc("Track PSD Gd(n) (m³)")
-        .label_style(tick_font())
-        .axis_desc_style(label_font())
-        .x_labels(30)
-        .x_label_formatter(&|v| fmt_log_tick_125(*v))
-        .y_label_formatter(&|v| fmt_log_tick(*v))
-        .light_line_style(RGBColor(225, 225, 225))
-        .draw()?;
+    let mut chart = psd_chart(&psd_area, cap, y)?;
     let what = if input.profile.is_some() {
         "estimate"
     } else {
@@ -177,6 +159,38 @@ type PsdChart<'a, DB> = ChartContext<
         plotters::coord::combinators::LogCoord<f64>,
     >,
 >;
+
+/// A log–log spatial-PSD chart on `area` over `N_RANGE` × `y`, with the ISO 8608 class bands
+/// behind and its mesh drawn: the PSD panel of both road figures.
+fn psd_chart<'a, DB: DrawingBackend>(
+    area: &'a DrawingArea<DB, Shift>,
+    caption: &str,
+    y: (f64, f64),
+) -> Result<PsdChart<'a, DB>, Box<dyn std::error::Error>>
+where
+    DB::ErrorType: 'static,
+{
+    let mut chart = ChartBuilder::on(area)
+        .margin(6)
+        .margin_right(24)
+        .caption(caption, label_font())
+        .x_label_area_size(52)
+        .y_label_area_size(100)
+        .build_cartesian_2d((N_RANGE.0..N_RANGE.1).log_scale(), (y.0..y.1).log_scale())?;
+    class_bands(&mut chart, y)?;
+    chart
+        .configure_mesh()
+        .x_desc("Spatial frequency n (cycles/m)")
+        .y_desc("Track PSD Gd(n) (m³)")
+        .label_style(tick_font())
+        .axis_desc_style(label_font())
+        .x_labels(30)
+        .x_label_formatter(&|v| fmt_log_tick_125(*v))
+        .y_label_formatter(&|v| fmt_log_tick(*v))
+        .light_line_style(RGBColor(225, 225, 225))
+        .draw()?;
+    Ok(chart)
+}
 
 /// The ISO 8608 class bands behind a spatial PSD (class k spans [Gd/2, 2·Gd] of its mean at
 /// n0, slope −2), labelled after every band so no band covers a label.
@@ -267,28 +281,11 @@ where
     let (right, left) = (pts(f.grr_m3), pts(f.gll_m3));
     let y = log_range(right.iter().chain(&left).map(|p| p.1), 8.0);
     let y = (y.0 / 10.0, y.1 * 10.0);
-    let mut chart = ChartBuilder::on(&top)
-        .margin(6)
-        .margin_right(24)
-        .caption(
-            "(a) spatial PSD of both tracks over the ISO 8608 class bands, with the fits",
-            label_font(),
-        )
-        .x_label_area_size(52)
-        .y_label_area_size(100)
-        .build_cartesian_2d((N_RANGE.0..N_RANGE.1).log_scale(), (y.0..y.1).log_scale())?;
-    class_bands(&mut chart, y)?;
-    chart
-        .configure_mesh()
-        .x_desc("Spatial frequency n (cycles/m)")
-        .y_desc("Track PSD Gd(n) (m³)")
-        .label_style(tick_font())
-        .axis_desc_style(label_font())
-        .x_labels(30)
-        .x_label_formatter(&|v| fmt_log_tick_125(*v))
-        .y_label_formatter(&|v| fmt_log_tick(*v))
-        .light_line_style(RGBColor(225, 225, 225))
-        .draw()?;
+    let mut chart = psd_chart(
+        &top,
+        "(a) spatial PSD of both tracks over the ISO 8608 class bands, with the fits",
+        y,
+    )?;
     let rc = RGBColor(214, 39, 40);
     let lc = RGBColor(31, 119, 180);
     let clamp = |v: Vec<(f64, f64)>| -> Vec<(f64, f64)> {

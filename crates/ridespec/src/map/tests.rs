@@ -155,10 +155,9 @@ fn cells_equal_the_study_at_the_same_positions() {
     }
 }
 
-/// A road mix: the occurrence-weighted mean of two studies' aggregated RMS and mean squares.
-#[test]
-fn road_mix_is_the_weighted_mean_of_the_roads() {
-    let base = small_study();
+/// The study's road (weight 1) and ISO class C with independent tracks (weight 3), and the
+/// class C road.
+fn two_road_mix(base: &Study) -> (RoadMix, RoadSpectrum) {
     let class_c = RoadSpectrum::new(
         TrackPsd::iso8608(IsoClass::C, ClassBound::Mean),
         Coherence::Independent,
@@ -178,6 +177,14 @@ fn road_mix_is_the_weighted_mean_of_the_roads() {
         },
     ])
     .unwrap();
+    (mix, class_c)
+}
+
+/// A road mix: the occurrence-weighted mean of two studies' aggregated RMS and mean squares.
+#[test]
+fn road_mix_is_the_weighted_mean_of_the_roads() {
+    let base = small_study();
+    let (mix, class_c) = two_road_mix(&base);
     let grid = MapGrid::from_triples([0.3, 0.3, 1.0], [-0.2, 0.4, 2.0]).unwrap();
     let mut spec = MapSpec::new(grid.clone());
     spec.roads = Some(mix);
@@ -298,25 +305,7 @@ fn road_mix_sensitivities_match_finite_differences_of_the_map() {
     use crate::conventions::Corner;
     use crate::study::Parameter;
     let base = small_study();
-    let class_c = RoadSpectrum::new(
-        TrackPsd::iso8608(IsoClass::C, ClassBound::Mean),
-        Coherence::Independent,
-        DEFAULT_BAND_CPM,
-    )
-    .unwrap();
-    let mix = RoadMix::new(vec![
-        MixRoad {
-            label: "a".into(),
-            road: base.road.clone(),
-            weight: 1.0,
-        },
-        MixRoad {
-            label: "c".into(),
-            road: class_c,
-            weight: 3.0,
-        },
-    ])
-    .unwrap();
+    let (mix, _) = two_road_mix(&base);
     let (e, f) = (0.25, -0.15);
     let roads: Vec<(&RoadSpectrum, f64)> =
         mix.roads().iter().map(|r| (&r.road, r.weight)).collect();
