@@ -10,9 +10,9 @@ use crate::frf::FrequencyGrid;
 use crate::model::full_car::outputs;
 use crate::model::full_car::outputs::BodyPoint;
 use crate::model::{OutputRow, QuantityKind, Unit};
-use crate::spectral::{RoadSweep, SweepBlock, WeightedQuantity, Workspace};
+use crate::spectral::{RoadSweep, SweepBlock, WeightedSum, Workspace};
 use crate::statics::static_equilibrium;
-use crate::study::{ComfortRow, Study};
+use crate::study::Study;
 use rayon::prelude::*;
 use std::sync::Mutex;
 use std::time::Instant;
@@ -169,7 +169,7 @@ pub struct MapEngine<'s> {
     base: RankOneBase,
     roads: Vec<RoadSweep>,
     fractions: Vec<f64>,
-    comfort: Vec<WeightedQuantity>,
+    comfort: Vec<WeightedSum>,
     names: Vec<String>,
     units: Vec<Unit>,
     templates: Vec<(OutputRow, Follows)>,
@@ -232,6 +232,17 @@ impl<'s> MapEngine<'s> {
     /// The engine without its baseline: everything [`MapEngine::new`] sets up but the first
     /// case's RMS, so the map's index is not available, only [`MapEngine::aggregated_rms`].
     pub(crate) fn build(study: &'s Study, spec: &MapSpec) -> Result<Self> {
+        Self::build_on(study, spec, None)
+    }
+
+    /// [`MapEngine::build`] reusing the road spectra of `roads` (one per road of the spec's
+    /// mix, built for the same grid and speeds, for any wheelbase,
+    /// [`RoadSweep::for_inputs`]) instead of evaluating the roads again.
+    pub(crate) fn build_on(
+        study: &'s Study,
+        spec: &MapSpec,
+        roads: Option<&[RoadSweep]>,
+    ) -> Result<Self> {
         let t0 = Instant::now();
         study.validate()?;
         if study.vehicle.battery_mounts.is_some() {
@@ -306,21 +317,15 @@ impl<'s> MapEngine<'s> {
                 mb_g: car.battery.mass_kg * GRAVITY,
             }
         };
-        let comfort_rows = if spec.comfort {
-            study.comfort_rows()?
+        let comfort: Vec<WeightedSum> = if spec.comfort {
+            vec![study.comfort_total_sum(grid.freqs_hz())?]
         } else {
             Vec::new()
         };
-        let comfort: Vec<WeightedQuantity> = if spec.comfort {
-            comfort_rows
-                .iter()
-                .cloned()
-                .zip(study.comfort_factors(grid.freqs_hz())?)
-                .map(|(quantity, gain_sq)| WeightedQuantity { quantity, gain_sq })
-                .collect()
-        } else {
-            Vec::new()
-        };
+        let comfort_rows: Vec<OutputRow> = comfort
+            .iter()
+            .flat_map(|s| s.terms.iter().map(|t| t.quantity.clone()))
+            .collect();
         // The DoFs any row reads: the battery's rows read the body, which is always updated.
         let used: Vec<usize> = rows
             .iter()
@@ -335,11 +340,17 @@ impl<'s> MapEngine<'s> {
             Some(m) => m.clone(),
             None => RoadMix::single("study", study.road.clone()),
         };
-        let roads = mix
-            .roads()
-            .iter()
-            .map(|r| study.road_sweep(&study.vehicle, &r.road, &grid))
-            .collect::<Result<Vec<_>>>()?;
+        let roads = match roads {
+            Some(template) if template.len() == mix.roads().len() => template
+                .iter()
+                .map(|r| r.for_inputs(&model.inputs))
+                .collect::<Result<Vec<_>>>()?,
+            _ => mix
+                .roads()
+                .iter()
+                .map(|r| study.road_sweep(&study.vehicle, &r.road, &grid))
+                .collect::<Result<Vec<_>>>()?,
+        };
         let sets: Vec<(String, Vec<usize>)> = study
             .index_sets
             .iter()
@@ -730,7 +741,7 @@ impl<'s> MapEngine<'s> {
                 .update_into(e, f, &mut w.scratch, std::mem::take(&mut w.frf))?;
             let pushed = blocks
                 .iter_mut()
-                .try_for_each(|b| b.push(&frf, &rows, &self.comfort));
+                .try_for_each(|b| b.push_with_sums(&frf, &rows, &[], &self.comfort));
             w.frf = frf.into_buffer();
             pushed
         });
@@ -760,10 +771,8 @@ impl<'s> MapEngine<'s> {
                         ms[q] += share * m;
                     }
                     if let Some(c) = comfort.as_mut() {
-                        let totals = table.iter().zip(&study.speeds_mps).map(|(s, &v)| {
-                            let root = |i: usize| s[nq + i].max(0.0).sqrt();
-                            ComfortRow::new(v, root(0), root(1), root(2)).vibration_total_value_m_s2
-                        });
+                        // The sum's mean square is the total value squared.
+                        let totals = table.iter().map(|s| s[nq].max(0.0).sqrt());
                         *c += share * over_speeds(agg, totals, weights);
                     }
                 }

@@ -61,6 +61,34 @@ pub(crate) enum KernelRow<'a> {
         /// `|a|²`.
         scale: f64,
     },
+    /// A sum of rows, each times a real factor per frequency: the row of a quantity whose
+    /// PSD is the sum of weighted PSDs (the square of a vibration total value). A term that is
+    /// not an earlier row is evaluated from the system's FRF into scratch storage and never
+    /// stored, so the sum costs one matrix-product row however many terms it has.
+    Sum {
+        /// The terms.
+        terms: &'a [SumTerm],
+        /// The system's FRF, for the [`SumSource::Response`] terms.
+        frf: &'a Frf,
+    },
+}
+
+/// One term of a [`KernelRow::Sum`]: `factors[k]` times the coefficients of its source.
+#[derive(Debug, Clone)]
+pub(crate) struct SumTerm {
+    /// Where the coefficients come from.
+    pub(crate) source: SumSource,
+    /// One real factor per frequency.
+    pub(crate) factors: std::sync::Arc<[f64]>,
+}
+
+/// The coefficients a [`SumTerm`] scales.
+#[derive(Debug, Clone)]
+pub(crate) enum SumSource {
+    /// An earlier row of the same group.
+    Row(usize),
+    /// A response quantity of the system's FRF, evaluated for the sum only.
+    Response(OutputRow),
 }
 
 impl SpectralKernel {
@@ -129,6 +157,7 @@ impl SpectralKernel {
                 KernelRow::Response { frf, .. } => frf.freqs_hz().len(),
                 KernelRow::Scaled { factors, .. } => factors.len(),
                 KernelRow::Multiple { .. } => 0,
+                KernelRow::Sum { frf, .. } => frf.freqs_hz().len(),
             });
         }
         let n_freqs = self.n_freqs;
@@ -191,6 +220,51 @@ impl SpectralKernel {
                     }
                     let (base, s) = at[group + of];
                     append_scaled(c, base * row, stride, factors, s);
+                    at.push((stored, 1.0));
+                }
+                KernelRow::Sum { terms, frf } => {
+                    let start = c.len();
+                    c.resize(start + row, 0.0);
+                    let mut scratch = Vec::new();
+                    for (t, term) in terms.iter().enumerate() {
+                        if term.factors.len() != n_freqs {
+                            return Err(Error::Length {
+                                what: format!("factors of term {t} of kernel row {r}"),
+                                expected: n_freqs,
+                                found: term.factors.len(),
+                            });
+                        }
+                        let (done, sum) = c.split_at_mut(start);
+                        match &term.source {
+                            SumSource::Row(of) => {
+                                earlier(r, *of)?;
+                                let (base, s) = at[group + of];
+                                let src = &done[base * row..(base + 1) * row];
+                                accumulate_scaled(sum, src, stride, &term.factors, s);
+                            }
+                            SumSource::Response(q) => {
+                                if frf.n_inputs() != layout.n_inputs
+                                    || frf.freqs_hz().len() != n_freqs
+                                {
+                                    return Err(Error::Length {
+                                        what: format!("FRF of `{}`", q.name),
+                                        expected: layout.n_inputs * n_freqs,
+                                        found: frf.n_inputs() * frf.freqs_hz().len(),
+                                    });
+                                }
+                                let comb = frf.combination(q)?;
+                                scratch.clear();
+                                append_response_coefficients(
+                                    layout,
+                                    frf,
+                                    &comb,
+                                    n_freqs,
+                                    &mut scratch,
+                                );
+                                accumulate_scaled(sum, &scratch, stride, &term.factors, 1.0);
+                            }
+                        }
+                    }
                     at.push((stored, 1.0));
                 }
             }
@@ -408,6 +482,23 @@ fn append_response_coefficients(
         }
         c.extend_from_slice(slots);
         k0 += len;
+    }
+}
+}
+
+multiversion! {
+/// Adds `s·factors[k]` times `src` to `dst` at every frequency k (`stride` values each).
+fn accumulate_scaled(dst: &mut [f64], src: &[f64], stride: usize, factors: &[f64], s: f64) {
+    let stride = stride.max(1);
+    for ((d, x), &a) in dst
+        .chunks_exact_mut(stride)
+        .zip(src.chunks_exact(stride))
+        .zip(factors)
+    {
+        let f = a * s;
+        for (d, &x) in d.iter_mut().zip(x) {
+            *d += x * f;
+        }
     }
 }
 }

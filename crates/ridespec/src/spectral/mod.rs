@@ -57,5 +57,6 @@ pub use psds::SpeedPsds;
 pub use quadrature::{rms, trapezoid_weights};
 pub use speed_factors::InputSpectra;
 pub use sweep::{
-    response_psd, response_rms, ResponseSweep, RoadSweep, SweepBlock, WeightedQuantity, Workspace,
+    response_psd, response_rms, ResponseSweep, RoadSweep, SweepBlock, WeightedQuantity,
+    WeightedSum, Workspace,
 };

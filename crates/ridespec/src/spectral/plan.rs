@@ -9,10 +9,10 @@
 //! ([`Derived`]), and the spectral moments of a derivative come from the base's
 //! (`m_n = s²(2π)^{2p}·M_{n+2p}`).
 
-use super::kernel::{KernelRow, SpectralKernel};
+use super::kernel::{KernelRow, SpectralKernel, SumSource, SumTerm};
 use super::psds::SpeedPsds;
 use super::speed_factors::InputSpectra;
-use super::sweep::WeightedQuantity;
+use super::sweep::{WeightedQuantity, WeightedSum};
 use crate::frf::Frf;
 use crate::model::OutputRow;
 use crate::stats::{self, SpectralStats};
@@ -42,6 +42,9 @@ pub(super) enum PlannedRow {
         factors: Arc<[f64]>,
         derivative: Option<(f64, u32)>,
     },
+    /// A sum of weighted rows ([`WeightedSum`]): each term an earlier base times its factors,
+    /// or a quantity no base covers, evaluated for the sum alone.
+    Sum(Vec<SumTerm>),
 }
 
 impl PlannedRow {
@@ -111,6 +114,16 @@ impl RowPlan {
         weighted: &[WeightedQuantity],
         omega: &[f64],
     ) -> Self {
+        Self::with_sums(quantities, weighted, &[], omega)
+    }
+
+    /// The plan for `quantities`, then `weighted`, then one row per sum of `sums`.
+    pub(super) fn with_sums(
+        quantities: &[OutputRow],
+        weighted: &[WeightedQuantity],
+        sums: &[WeightedSum],
+        omega: &[f64],
+    ) -> Self {
         let mut rows: Vec<PlannedRow> = Vec::new();
         let mut base_ids: Vec<usize> = Vec::new();
         // The row's (base index, (s², p)): an existing base times s²ω^{2p}, or a new base.
@@ -161,6 +174,33 @@ impl RowPlan {
             });
         }
         rows.extend(weighted_rows);
+        for sum in sums {
+            let terms = sum
+                .terms
+                .iter()
+                .map(|wq| {
+                    let w = &wq.gain_sq;
+                    let base = base_ids.iter().find_map(|&b| match &rows[b] {
+                        PlannedRow::Base(base) => wq
+                            .quantity
+                            .proportional_to(base)
+                            .map(|(s, p)| (b, (s * s, p))),
+                        _ => None,
+                    });
+                    match base {
+                        Some((of, d)) => SumTerm {
+                            source: SumSource::Row(of),
+                            factors: factors_of(d).iter().zip(w).map(|(a, b)| a * b).collect(),
+                        },
+                        None => SumTerm {
+                            source: SumSource::Response(wq.quantity.clone()),
+                            factors: w.as_slice().into(),
+                        },
+                    }
+                })
+                .collect();
+            rows.push(PlannedRow::Sum(terms));
+        }
         RowPlan { rows }
     }
 
@@ -180,6 +220,7 @@ impl RowPlan {
                 },
                 PlannedRow::Scaled { of, factors, .. } => KernelRow::Scaled { of: *of, factors },
                 PlannedRow::Base(q) => KernelRow::Response { frf, row: q },
+                PlannedRow::Sum(terms) => KernelRow::Sum { terms, frf },
             })
             .collect()
     }
@@ -198,7 +239,9 @@ impl RowPlan {
             .iter()
             .enumerate()
             .map(|(i, r)| match r {
-                PlannedRow::Base(_) => PsdRow::Stored(kernel.psd_on_band(road, i)),
+                PlannedRow::Base(_) | PlannedRow::Sum(_) => {
+                    PsdRow::Stored(kernel.psd_on_band(road, i))
+                }
                 PlannedRow::Multiple { of, s2 } => PsdRow::Derived(Derived {
                     of: *of,
                     scale: *s2,

@@ -210,25 +210,77 @@ fn fill_factors(
     (k0, k1)
 }
 
+/// A road's temporal two-track spectra at every speed and frequency of a sweep,
+/// `[speed][frequency]`: what the factors of any set of road inputs on that road are made
+/// from. They do not depend on where the inputs are, so vehicles whose wheelbases differ share
+/// them ([`SpeedSweep::from_table`]).
+#[derive(Debug, Clone)]
+pub(crate) struct SpectraTable {
+    n_freqs: usize,
+    spectra: Vec<TwoTrackSpectra>,
+}
+
+impl SpectraTable {
+    /// The spectra of `road` on `freqs_hz` at every speed, in parallel over the speeds.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`] (`speeds[i]`) for a speed that is not positive.
+    pub(crate) fn new(road: &RoadSpectrum, freqs_hz: &[f64], speeds_mps: &[f64]) -> Result<Self> {
+        use rayon::prelude::*;
+        for (i, &v) in speeds_mps.iter().enumerate() {
+            error::positive(&format!("speeds[{i}]"), v)?;
+        }
+        let n_freqs = freqs_hz.len();
+        let mut spectra = vec![TwoTrackSpectra::ZERO; n_freqs * speeds_mps.len()];
+        spectra
+            .par_chunks_mut(n_freqs.max(1))
+            .zip(speeds_mps.par_iter())
+            .for_each(|(out, &v)| {
+                for (o, &f) in out.iter_mut().zip(freqs_hz) {
+                    *o = road.temporal(f, v);
+                }
+            });
+        Ok(SpectraTable { n_freqs, spectra })
+    }
+
+    fn at_speed(&self, s: usize) -> &[TwoTrackSpectra] {
+        &self.spectra[s * self.n_freqs..(s + 1) * self.n_freqs]
+    }
+}
+
 impl SpeedSweep {
-    /// The stacked factors of a road at every speed, computed in parallel straight into one
-    /// buffer (no per-speed copies): what [`SpectralKernel::mean_squares`] needs.
-    pub fn from_road(
+    /// The stacked factors of a road at every speed from its spectra `table` (same speeds and
+    /// grid), computed in parallel straight into one buffer (no per-speed copies): what
+    /// [`SpectralKernel::mean_squares`] needs.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::Length`] for quadrature weights or a table off the grid or the speeds;
+    /// [`Error::InvalidParameter`] (`road`) when the road lacks a property the layout assumes.
+    pub(crate) fn from_table(
         layout: &InputMatrix,
         road: &RoadSpectrum,
+        table: &SpectraTable,
         freqs_hz: &[f64],
         speeds_mps: &[f64],
         quad_weights: &[f64],
     ) -> Result<Self> {
         use rayon::prelude::*;
-        for (i, &v) in speeds_mps.iter().enumerate() {
-            error::positive(&format!("speeds[{i}]"), v)?;
-        }
         if quad_weights.len() != freqs_hz.len() {
             return Err(Error::Length {
                 what: "quad_weights".into(),
                 expected: freqs_hz.len(),
                 found: quad_weights.len(),
+            });
+        }
+        if table.n_freqs != freqs_hz.len()
+            || table.spectra.len() != table.n_freqs * speeds_mps.len()
+        {
+            return Err(Error::Length {
+                what: "road spectra table".into(),
+                expected: freqs_hz.len() * speeds_mps.len(),
+                found: table.spectra.len(),
             });
         }
         check_symmetry(layout, road.symmetry())?;
@@ -237,14 +289,17 @@ impl SpeedSweep {
         let supports = q_dq
             .par_chunks_mut(k.max(1))
             .zip(speeds_mps.par_iter())
-            .map_init(
-                || Vec::with_capacity(freqs_hz.len()),
-                |spectra, (out, &v)| {
-                    spectra.clear();
-                    spectra.extend(freqs_hz.iter().map(|&f| road.temporal(f, v)));
-                    fill_factors(layout, freqs_hz, spectra, v, Some(quad_weights), out)
-                },
-            )
+            .enumerate()
+            .map(|(s, (out, &v))| {
+                fill_factors(
+                    layout,
+                    freqs_hz,
+                    table.at_speed(s),
+                    v,
+                    Some(quad_weights),
+                    out,
+                )
+            })
             .collect();
         Ok(SpeedSweep {
             n_speeds: speeds_mps.len(),

@@ -34,7 +34,7 @@ use super::kernel::SpectralKernel;
 use super::plan::RowPlan;
 use super::psds::SpeedPsds;
 use super::quadrature::trapezoid_weights;
-use super::speed_factors::{InputSpectra, SpeedSweep};
+use super::speed_factors::{InputSpectra, SpectraTable, SpeedSweep};
 use crate::error::{self, Error, Result};
 use crate::frf::{FrequencyGrid, Frf};
 use crate::model::{Formulation, LinearModel, OutputRow, RoadInput};
@@ -84,6 +84,15 @@ pub struct WeightedQuantity {
     pub gain_sq: Vec<f64>,
 }
 
+/// A sum of weighted quantities, reported as one mean square `Σᵢ ∫ |Wᵢ(f)|²·Gᵢ(f) df`: the
+/// square of ISO 2631-1's vibration total value `√(Σᵢ kᵢ²·a_wᵢ²)` when each term's `gain_sq`
+/// is `kᵢ²·|Wᵢ|²`. It costs one row of the sweep's matrix product however many terms it has.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WeightedSum {
+    /// The terms, each a quantity with its `|W(f_k)|²` (any constant factor folded in).
+    pub terms: Vec<WeightedQuantity>,
+}
+
 /// The road side of a response sweep: the input layout, the grid with its quadrature weights,
 /// the speeds and the road's input factors at every speed. It depends on the road inputs'
 /// positions and tracks but not on the vehicle's dynamics, so one serves every vehicle of a
@@ -96,6 +105,9 @@ pub struct RoadSweep {
     weights: Vec<f64>,
     speeds_mps: Vec<f64>,
     sweep: SpeedSweep,
+    /// The road's spectra at every speed, shared with [`RoadSweep::for_inputs`].
+    table: std::sync::Arc<SpectraTable>,
+    formulation: Formulation,
     /// Per-speed factors kept for PSDs ([`RoadSweep::keep_psds_at`]).
     psd_factors: Vec<Option<InputSpectra>>,
 }
@@ -123,7 +135,8 @@ impl RoadSweep {
         let freqs = grid.freqs_hz();
         let weights = trapezoid_weights(freqs, band_hz);
         let layout = InputMatrix::for_road(inputs, formulation, road)?;
-        let sweep = SpeedSweep::from_road(&layout, road, freqs, speeds_mps, &weights)?;
+        let table = SpectraTable::new(road, freqs, speeds_mps)?;
+        let sweep = SpeedSweep::from_table(&layout, road, &table, freqs, speeds_mps, &weights)?;
         Ok(RoadSweep {
             layout,
             road: road.clone(),
@@ -131,7 +144,38 @@ impl RoadSweep {
             weights,
             speeds_mps: speeds_mps.to_vec(),
             sweep,
+            table: std::sync::Arc::new(table),
+            formulation,
             psd_factors: vec![None; speeds_mps.len()],
+        })
+    }
+
+    /// The same road, grid, speeds and band for vehicles with other road inputs (another
+    /// wheelbase): the road's spectra are reused, only the lags and the factors are new. The
+    /// numbers are those of [`RoadSweep::new`] for `inputs`.
+    ///
+    /// # Errors
+    /// As [`RoadSweep::new`].
+    pub fn for_inputs(&self, inputs: &[RoadInput]) -> Result<Self> {
+        let layout = InputMatrix::for_road(inputs, self.formulation, &self.road)?;
+        let sweep = SpeedSweep::from_table(
+            &layout,
+            &self.road,
+            &self.table,
+            self.grid.freqs_hz(),
+            &self.speeds_mps,
+            &self.weights,
+        )?;
+        Ok(RoadSweep {
+            layout,
+            road: self.road.clone(),
+            grid: self.grid.clone(),
+            weights: self.weights.clone(),
+            speeds_mps: self.speeds_mps.clone(),
+            sweep,
+            table: self.table.clone(),
+            formulation: self.formulation,
+            psd_factors: vec![None; self.speeds_mps.len()],
         })
     }
 
@@ -415,7 +459,7 @@ pub struct SweepBlock<'r> {
     road: &'r RoadSweep,
     omega: Vec<f64>,
     kernel: SpectralKernel,
-    /// Per vehicle: (first kernel output, outputs, quantities, weighted quantities).
+    /// Per vehicle: (first kernel output, outputs, quantities, weighted quantities and sums).
     vehicles: Vec<(usize, usize, usize, usize)>,
 }
 
@@ -447,13 +491,35 @@ impl<'r> SweepBlock<'r> {
         quantities: &[OutputRow],
         weighted: &[WeightedQuantity],
     ) -> Result<()> {
+        self.push_with_sums(frf, quantities, weighted, &[])
+    }
+
+    /// [`SweepBlock::push`] with sums of weighted quantities after the weighted quantities,
+    /// one mean square each.
+    ///
+    /// # Errors
+    /// As [`SweepBlock::push`], and [`Error::Length`] for a term's `gain_sq` off the grid.
+    pub fn push_with_sums(
+        &mut self,
+        frf: &Frf,
+        quantities: &[OutputRow],
+        weighted: &[WeightedQuantity],
+        sums: &[WeightedSum],
+    ) -> Result<()> {
         check_sweep_inputs(self.road, frf, weighted)?;
-        let plan = RowPlan::new(quantities, weighted, &self.omega);
+        for s in sums {
+            check_sweep_inputs(self.road, frf, &s.terms)?;
+        }
+        let plan = RowPlan::with_sums(quantities, weighted, sums, &self.omega);
         let first = self.kernel.n_outputs();
         self.kernel
             .append_rows(&self.road.layout, &plan.kernel_rows(frf))?;
-        self.vehicles
-            .push((first, plan.len(), quantities.len(), weighted.len()));
+        self.vehicles.push((
+            first,
+            plan.len(),
+            quantities.len(),
+            weighted.len() + sums.len(),
+        ));
         Ok(())
     }
 
@@ -468,7 +534,7 @@ impl<'r> SweepBlock<'r> {
     }
 
     /// Mean squares `[vehicle][speed][quantity]` (each vehicle's quantities, then its weighted
-    /// quantities), as one matrix product.
+    /// quantities, then its sums), as one matrix product.
     pub fn mean_squares(&self) -> Vec<Vec<Vec<f64>>> {
         let all = self.kernel.mean_squares(&self.road.sweep);
         self.vehicles
@@ -637,6 +703,45 @@ mod tests {
         block.recycle(&mut ws);
     }
 
+    /// A road side moved to another wheelbase (`for_inputs`) gives the mean squares of a road
+    /// side built for that wheelbase from the start, bit for bit, and differs from the
+    /// original's.
+    #[test]
+    fn road_sides_for_other_inputs_equal_fresh_ones() {
+        let grid = FrequencyGrid::new(0.1, 60.0, 150, Default::default()).unwrap();
+        let car = FullCar::paper_ev();
+        let road = RoadSpectrum::paper_default(car.track_width_m()).unwrap();
+        let speeds = [4.0, 21.0];
+        let long = FullCar {
+            a_m: car.a_m * 1.1,
+            ..car.clone()
+        };
+        let side = |c: &FullCar| {
+            let m = c.linear_model(Formulation::Consistent).unwrap();
+            RoadSweep::new(
+                &m.inputs,
+                Formulation::Consistent,
+                &road,
+                &grid,
+                &speeds,
+                None,
+            )
+            .unwrap()
+        };
+        let model = long.linear_model(Formulation::Consistent).unwrap();
+        let moved = side(&car).for_inputs(&model.inputs).unwrap();
+        let fresh = side(&long);
+        let frf = Frf::compute(&model, &grid).unwrap();
+        let rows = outputs::body_displacements();
+        let ms = |s: &RoadSweep| {
+            ResponseSweep::from_frf_in(s, &frf, &rows, &[], &mut Workspace::new())
+                .unwrap()
+                .mean_squares()
+        };
+        assert_eq!(ms(&moved), ms(&fresh));
+        assert_ne!(ms(&side(&car)), ms(&fresh));
+    }
+
     /// `h G_uu hᴴ` at one frequency with `G_uu` written out entry by entry from the road's
     /// temporal spectra: `G_uu[i][j] = G_{track(i),track(j)}·e^{−j2πf(x_j − x_i)/v}`,
     /// `G_LR ∝ E[L·R*]`, `G_RL = conj(G_LR)`.
@@ -714,6 +819,95 @@ mod tests {
             }
         }
         assert!(sweep.psd(3, 0).is_err() && sweep.psds(2).is_err());
+    }
+
+    /// A sum of weighted quantities is one mean square equal to the sum of the terms' weighted
+    /// mean squares from the direct quadratic form, whether a term is a multiple of a quantity
+    /// of the block (roll acceleration of roll) or is evaluated for the sum alone (a body
+    /// point's acceleration); the quantities and a weighted quantity before it keep their
+    /// values.
+    #[test]
+    fn weighted_sums_equal_the_sum_of_direct_weighted_mean_squares() {
+        let (_, model, road, grid) = setup();
+        let f = grid.freqs_hz();
+        let speeds = [9.0, 31.0];
+        let side = RoadSweep::new(
+            &model.inputs,
+            Formulation::Consistent,
+            &road,
+            &grid,
+            &speeds,
+            None,
+        )
+        .unwrap();
+        let frf = Frf::compute(&model, &grid).unwrap();
+        let rows = outputs::body_displacements();
+        let rates = outputs::body_rates();
+        let roll_acc = rates
+            .iter()
+            .find(|r| r.name == "roll_acc_rad_s2")
+            .unwrap()
+            .clone();
+        let point = outputs::BodyPoint {
+            name: "p".into(),
+            x_m: 0.4,
+            y_m: 0.35,
+        };
+        let point_acc = outputs::body_point_motion(&point).swap_remove(2);
+        assert!(rows.iter().all(|r| point_acc.proportional_to(r).is_none()));
+        assert_eq!(roll_acc.proportional_to(&rows[1]).map(|(_, p)| p), Some(2));
+        let gain = |c: f64| -> Vec<f64> { f.iter().map(|x| c / (1.0 + x * x)).collect() };
+        let weighted = vec![WeightedQuantity {
+            quantity: roll_acc.clone(),
+            gain_sq: gain(2.0),
+        }];
+        let sum = WeightedSum {
+            terms: vec![
+                WeightedQuantity {
+                    quantity: point_acc.clone(),
+                    gain_sq: gain(1.0),
+                },
+                WeightedQuantity {
+                    quantity: roll_acc.clone(),
+                    gain_sq: gain(0.4),
+                },
+            ],
+        };
+        let mut ws = Workspace::new();
+        let mut block = SweepBlock::new(&side, &mut ws);
+        block
+            .push_with_sums(&frf, &rows, &weighted, std::slice::from_ref(&sum))
+            .unwrap();
+        let got = &block.mean_squares()[0];
+        let w = trapezoid_weights(f, None);
+        for (s, &v) in speeds.iter().enumerate() {
+            let weighted_ms = |row: &OutputRow, g: &[f64]| -> f64 {
+                let h = frf.output(row).unwrap();
+                (0..f.len())
+                    .map(|k| {
+                        g[k] * w[k]
+                            * direct_psd(h.at(k), &model.inputs, &road.temporal(f[k], v), f[k], v)
+                    })
+                    .sum()
+            };
+            let ones = vec![1.0; f.len()];
+            let mut want: Vec<f64> = rows.iter().map(|r| weighted_ms(r, &ones)).collect();
+            want.push(weighted_ms(&roll_acc, &gain(2.0)));
+            want.push(weighted_ms(&point_acc, &gain(1.0)) + weighted_ms(&roll_acc, &gain(0.4)));
+            assert_eq!(got[s].len(), want.len());
+            for (q, (a, b)) in got[s].iter().zip(&want).enumerate() {
+                assert!(*b > 0.0);
+                assert!((a - b).abs() <= 1e-11 * b, "v {v} q {q}: {a} vs {b}");
+            }
+        }
+        let bad = WeightedSum {
+            terms: vec![WeightedQuantity {
+                quantity: roll_acc,
+                gain_sq: vec![1.0; 3],
+            }],
+        };
+        assert!(block.push_with_sums(&frf, &rows, &[], &[bad]).is_err());
+        block.recycle(&mut ws);
     }
 
     fn rms_of(psd: &[f64], w: &[f64]) -> f64 {

@@ -473,6 +473,30 @@ impl Study {
             .collect()
     }
 
+    /// The square of the seat's ISO 2631-1 vibration total value as one sum of weighted
+    /// quantities: the comfort rows with `gain_sq = k²·|W|²` (factors 1, 0.63, 0.4 of
+    /// [`comfort::comfort_axis`]), so its mean square is `a_v²` ([`comfort::vibration_total_value`]).
+    pub(crate) fn comfort_total_sum(&self, freqs: &[f64]) -> Result<crate::spectral::WeightedSum> {
+        let rows = self.comfort_rows()?;
+        let factors = self.comfort_factors(freqs)?;
+        let terms = rows
+            .into_iter()
+            .zip(factors)
+            .zip([Axis::Z, Axis::Roll, Axis::Pitch])
+            .map(|((quantity, gain_sq), axis)| {
+                let k = comfort::comfort_axis(Location::SeatSurface, axis)
+                    .ok_or_else(|| Error::invalid("comfort", "no seat-surface weighting"))?
+                    .k;
+                let k2 = k * k;
+                Ok(crate::spectral::WeightedQuantity {
+                    quantity,
+                    gain_sq: gain_sq.iter().map(|g| k2 * g).collect(),
+                })
+            })
+            .collect::<Result<_>>()?;
+        Ok(crate::spectral::WeightedSum { terms })
+    }
+
     pub(super) fn speed_index(&self, v: f64) -> Option<usize> {
         self.speeds_mps
             .iter()

@@ -212,7 +212,7 @@ impl Study {
                         let rank_one = self.formulation == Formulation::Consistent
                             && self.vehicle.battery_mounts.is_none();
                         let aggregates = if rank_one {
-                            self.rank_one_aggregates(&car, &names, worker)?
+                            self.rank_one_aggregates(&car, &names, &nominal_road, worker)?
                         } else {
                             let sweep = self.road_sweep(&car, &self.road, &grid)?;
                             self.vehicle_aggregates(&car, &sweep, &names, ws)?
@@ -377,6 +377,7 @@ impl Study {
         &self,
         vehicle: &FullCar,
         names: &[String],
+        road: &RoadSweep,
         worker: &mut MapWorker,
     ) -> Result<Vec<Vec<f64>>> {
         let study = Study {
@@ -391,7 +392,7 @@ impl Study {
             comfort: false,
             ..MapSpec::new(grid)
         };
-        let engine = MapEngine::build(&study, &spec)?;
+        let engine = MapEngine::build_on(&study, &spec, Some(std::slice::from_ref(road)))?;
         let positions: Vec<(f64, f64)> = self.cases.iter().map(|c| (c.e_m, c.f_m)).collect();
         let rms = engine.aggregated_rms(&positions, worker)?;
         let cols = columns(names, engine.quantities());
@@ -663,8 +664,13 @@ mod tests {
         {
             study.aggregation = aggregation;
             let car = perturbed_vehicle(&study.vehicle, 3, d as u64, 0.1);
+            // The template is the nominal car's road side: the draw's other wheelbase is
+            // put in by `for_inputs`, the direct path builds the draw's own from scratch.
+            let nominal = study
+                .road_sweep(&study.vehicle, &study.road, &grid)
+                .unwrap();
             let fast = study
-                .rank_one_aggregates(&car, &names, &mut MapWorker::default())
+                .rank_one_aggregates(&car, &names, &nominal, &mut MapWorker::default())
                 .unwrap();
             let sweep = study.road_sweep(&car, &study.road, &grid).unwrap();
             let direct = study
