@@ -230,7 +230,7 @@ pub fn encode_png(rgb: &[u8], (w, h): (u32, u32)) -> Result<Vec<u8>, png::Encodi
     {
         let mut enc = png::Encoder::new(&mut out, w, h);
         enc.set_depth(png::BitDepth::Eight);
-        enc.set_compression(png::Compression::Best);
+        enc.set_compression(png::Compression::Default);
         enc.set_adaptive_filter(png::AdaptiveFilterType::Adaptive);
         match palette(rgb) {
             Some((pal, idx)) => {

@@ -444,37 +444,53 @@ fn append_response_coefficients(
         let slots = &mut block[..len * stride];
         let mut col = 0;
         for t in &layout.terms {
+            let (sr, si) = (&mut acc_re[..len], &mut acc_im[..len]);
             for (p, &(i, j, w)) in t.pairs.iter().enumerate() {
                 let (ar, ai) = (&hr[i * B..i * B + len], &hi[i * B..i * B + len]);
                 let (br, bi) = (&hr[j * B..j * B + len], &hi[j * B..j * B + len]);
                 // h_i·conj(h_j) = (ar·br + ai·bi) + j(ai·br − ar·bi); the first pair assigns.
-                let first = p == 0;
-                for ((((sr, si), (&ar, &ai)), &br), &bi) in acc_re[..len]
-                    .iter_mut()
-                    .zip(&mut acc_im[..len])
-                    .zip(ar.iter().zip(ai))
-                    .zip(br)
-                    .zip(bi)
-                {
-                    let (re, im) = (w * (ar * br + ai * bi), w * (ai * br - ar * bi));
-                    if first {
-                        (*sr, *si) = (re, im);
-                    } else {
-                        *sr += re;
-                        *si += im;
+                // A real group keeps only the real part.
+                let quad = || ar.iter().zip(ai).zip(br.iter().zip(bi));
+                match (p == 0, t.real) {
+                    (true, true) => {
+                        for (s, ((&ar, &ai), (&br, &bi))) in sr.iter_mut().zip(quad()) {
+                            *s = w * (ar * br + ai * bi);
+                        }
+                    }
+                    (false, true) => {
+                        for (s, ((&ar, &ai), (&br, &bi))) in sr.iter_mut().zip(quad()) {
+                            *s += w * (ar * br + ai * bi);
+                        }
+                    }
+                    (true, false) => {
+                        for ((s, u), ((&ar, &ai), (&br, &bi))) in
+                            sr.iter_mut().zip(si.iter_mut()).zip(quad())
+                        {
+                            (*s, *u) = (w * (ar * br + ai * bi), w * (ai * br - ar * bi));
+                        }
+                    }
+                    (false, false) => {
+                        for ((s, u), ((&ar, &ai), (&br, &bi))) in
+                            sr.iter_mut().zip(si.iter_mut()).zip(quad())
+                        {
+                            *s += w * (ar * br + ai * bi);
+                            *u += w * (ai * br - ar * bi);
+                        }
                     }
                 }
             }
             if t.pairs.is_empty() {
-                acc_re[..len].fill(0.0);
-                acc_im[..len].fill(0.0);
+                sr.fill(0.0);
+                si.fill(0.0);
             }
-            for (slot, (&re, &im)) in slots
-                .chunks_exact_mut(stride)
-                .zip(acc_re[..len].iter().zip(&acc_im[..len]))
-            {
-                slot[col] = re;
-                if !t.real {
+            let slots = slots.chunks_exact_mut(stride);
+            if t.real {
+                for (slot, &re) in slots.zip(sr.iter()) {
+                    slot[col] = re;
+                }
+            } else {
+                for (slot, (&re, &im)) in slots.zip(sr.iter().zip(si.iter())) {
+                    slot[col] = re;
                     slot[col + 1] = im;
                 }
             }
@@ -489,18 +505,39 @@ fn append_response_coefficients(
 multiversion! {
 /// Adds `s·factors[k]` times `src` to `dst` at every frequency k (`stride` values each).
 fn accumulate_scaled(dst: &mut [f64], src: &[f64], stride: usize, factors: &[f64], s: f64) {
-    let stride = stride.max(1);
-    for ((d, x), &a) in dst
-        .chunks_exact_mut(stride)
-        .zip(src.chunks_exact(stride))
-        .zip(factors)
-    {
-        let f = a * s;
-        for (d, &x) in d.iter_mut().zip(x) {
-            *d += x * f;
+    // A stride known at compile time unrolls the frequency's values into vector operations.
+    match stride {
+        6 => accumulate_n::<6>(dst, src, factors, s),
+        8 => accumulate_n::<8>(dst, src, factors, s),
+        10 => accumulate_n::<10>(dst, src, factors, s),
+        _ => {
+            let stride = stride.max(1);
+            for ((d, x), &a) in dst
+                .chunks_exact_mut(stride)
+                .zip(src.chunks_exact(stride))
+                .zip(factors)
+            {
+                let f = a * s;
+                for (d, &x) in d.iter_mut().zip(x) {
+                    *d += x * f;
+                }
+            }
         }
     }
 }
+}
+
+/// [`accumulate_scaled`] for stride `N`.
+#[inline(always)]
+fn accumulate_n<const N: usize>(dst: &mut [f64], src: &[f64], factors: &[f64], s: f64) {
+    let (dst, _) = dst.as_chunks_mut::<N>();
+    let (src, _) = src.as_chunks::<N>();
+    for ((d, x), &a) in dst.iter_mut().zip(src).zip(factors) {
+        let f = a * s;
+        for i in 0..N {
+            d[i] += x[i] * f;
+        }
+    }
 }
 
 multiversion! {
