@@ -327,24 +327,27 @@ pub(crate) fn run(a: &MapArgs) -> Result<(), UserError> {
         Some(mix) => mix.roads().iter().map(|r| (&r.road, r.weight)).collect(),
         None => vec![(&map_study.road, 1.0)],
     };
-    let sens = match summary.optima.first() {
-        Some(o) => Some(
-            map_study
-                .sensitivities_over_roads(o.e_m, o.f_m, &roads)
-                .map_err(|e| src.locate(e))?,
-        ),
-        None => None,
-    };
-    // The study's own cases, ranked, and how stable their ranks are.
-    let result = map_study
-        .run(ridespec::study::PsdSpeeds::Report, &|_| {})
-        .map_err(|e| src.locate(e))?;
-    let stability = map_study
-        .rank_stability(&ridespec::study::RankingOptions {
-            draws: a.rank_draws,
-            ..Default::default()
-        })
-        .map_err(|e| src.locate(e))?;
+    // The sensitivities are mostly one thread's work: they run beside the ranking's draws.
+    let (sens, ranked) = rayon::join(
+        || {
+            summary
+                .optima
+                .first()
+                .map(|o| map_study.sensitivities_over_roads(o.e_m, o.f_m, &roads))
+                .transpose()
+        },
+        || {
+            // The study's own cases, ranked, and how stable their ranks are.
+            let result = map_study.run(ridespec::study::PsdSpeeds::Report, &|_| {})?;
+            let stability = map_study.rank_stability(&ridespec::study::RankingOptions {
+                draws: a.rank_draws,
+                ..Default::default()
+            })?;
+            Ok::<_, ridespec::Error>((result, stability))
+        },
+    );
+    let sens = sens.map_err(|e| src.locate(e))?;
+    let (result, stability) = ranked.map_err(|e| src.locate(e))?;
     set.write(
         "ranking.csv",
         map_output::ranking_csv(&result, &stability).as_bytes(),
