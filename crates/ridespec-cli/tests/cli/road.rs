@@ -337,3 +337,34 @@ clitest!(single_track_profile_needs_a_stated_coherence, |dir, cmd| {
     );
     run_ok(dir.command().args(["study", "st.toml", "--out", "o", "-q"]));
 });
+
+clitest!(
+    /// The prose `road psd` prints (the estimator line, the short-profile warning) reads as
+    /// sentences: no run of blanks inside a line (a broken string continuation once put 18
+    /// spaces in the middle of both).
+    road_psd_prose_has_no_runs_of_blanks,
+    |dir, cmd| {
+        run_ok(cmd.args([
+            "road", "synth", "--class", "B", "--length-m", "500", "--dx-m", "0.1", "--out", "b.erd", "-q",
+        ]));
+        let out = dir
+            .command()
+            .args(["road", "psd", "b.erd", "--out", "psd"])
+            .output()
+            .unwrap();
+        assert!(out.status.success());
+        let stdout = String::from_utf8(out.stdout).unwrap();
+        let stderr = String::from_utf8(out.stderr).unwrap();
+        // A 500 m profile does not reach the band's lower edge: the warning is there.
+        assert!(stderr.starts_with("warning: "), "{stderr}");
+        let prose: Vec<&str> = stdout
+            .lines()
+            .filter(|l| l.starts_with("Road PSD of"))
+            .chain(stderr.lines())
+            .collect();
+        assert_eq!(prose.len(), 2, "{stdout}\n{stderr}");
+        for l in prose {
+            assert!(!l.trim_end().contains("  "), "a run of blanks in {l:?}");
+        }
+    }
+);

@@ -144,7 +144,10 @@ impl Coverage {
     pub fn warning(&self) -> Option<String> {
         self.is_short().then(|| {
             format!(
-                "the profile's spectrum is resolved from {:.4} cycles/m (wavelengths up to                  {:.0} m), above the band's lower edge {} cycles/m; the power law fitted to it                  (w = {:.2}) puts {:.1} % of the band's variance below {:.4} cycles/m, which the                  road spectrum lacks. Use a longer profile or raise the band's lower edge.",
+                "the profile's spectrum is resolved from {:.4} cycles/m (wavelengths up to \
+                 {:.0} m), above the band's lower edge {} cycles/m; the power law fitted to it \
+                 (w = {:.2}) puts {:.1} % of the band's variance below {:.4} cycles/m, which the \
+                 road spectrum lacks. Use a longer profile or raise the band's lower edge.",
                 self.lowest_resolved_cpm,
                 1.0 / self.lowest_resolved_cpm,
                 self.band_cpm.0,

@@ -121,7 +121,8 @@ impl Estimator {
     pub fn describe(&self) -> String {
         match self {
             Estimator::SmoothedPeriodogram(o) => format!(
-                "whole-profile periodogram, linear detrend, Tukey taper {:.0} %, smoothed over                  1/{} octave bands of at least {} bins",
+                "whole-profile periodogram, linear detrend, Tukey taper {:.0} %, smoothed over \
+                 1/{} octave bands of at least {} bins",
                 o.taper_fraction * 100.0,
                 o.bands_per_octave,
                 o.min_bins
