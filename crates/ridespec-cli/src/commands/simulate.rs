@@ -169,6 +169,26 @@ fn positive(flag: &str, v: f64) -> Result<f64, UserError> {
     }
 }
 
+/// Line and column (in characters) of the first row of a speed profile's text whose speed is
+/// `v`, read row by row as `SpeedProfile::parse_csv` reads them (a byte-order mark dropped,
+/// blank and `#` lines skipped, the header first, the speed second): where an error about that
+/// speed points.
+fn place_of_speed(text: &str, v: f64) -> Option<(usize, usize)> {
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    text.lines()
+        .enumerate()
+        .filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'))
+        .skip(1)
+        .find_map(|(i, line)| {
+            let (first, speed) = line.split_once(',')?;
+            if speed.trim().parse::<f64>().ok()? != v {
+                return None;
+            }
+            let lead = speed.chars().take_while(|c| c.is_whitespace()).count();
+            Some((i + 1, first.chars().count() + 1 + lead + 1))
+        })
+}
+
 /// Where the road came from.
 enum RoadSource {
     File { path: PathBuf, sha256: String },
@@ -183,20 +203,28 @@ pub(crate) fn run(a: &SimulateArgs) -> Result<(), UserError> {
     let model = &vehicle.model;
 
     // Speed.
+    let mut speed_text = None;
     let speed = match (a.speed_mps, &a.speed_profile) {
         (Some(v), _) => SpeedProfile::Constant(positive("--speed-mps", v)?),
         (None, Some(path)) => {
             let text = config::read_text(path)?;
-            SpeedProfile::parse_csv(&text).map_err(|e| crate::error::in_file(path, e))?
+            let p = SpeedProfile::parse_csv(&text).map_err(|e| crate::error::in_file(path, e))?;
+            speed_text = Some(text);
+            p
         }
         (None, None) => return Err(UserError("give --speed-mps or --speed-profile".into())),
     };
     let constant = matches!(speed, SpeedProfile::Constant(_));
     let top = speed.speed_range().1;
     if top > MAX_SPEED_MPS {
-        let what = match &a.speed_profile {
-            Some(p) => format!("{}: the speed profile reaches", p.display()),
-            None => "--speed-mps:".to_string(),
+        let what = match (&a.speed_profile, &speed_text) {
+            (Some(p), Some(text)) => match place_of_speed(text, top) {
+                Some((line, col)) => {
+                    format!("{}:{line}:{col}: the speed profile reaches", p.display())
+                }
+                None => format!("{}: the speed profile reaches", p.display()),
+            },
+            _ => "--speed-mps:".to_string(),
         };
         return Err(UserError(format!(
             "{what} {top} m/s, above the {MAX_SPEED_MPS} m/s (360 km/h) that ridespec simulates for road vehicles"
