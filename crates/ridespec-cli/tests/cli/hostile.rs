@@ -264,6 +264,30 @@ spacing = "log"
         let summary: serde_json::Value =
             serde_json::from_str(&dir.read("out/summary.json")).expect("summary.json parses");
         assert!(summary.to_string().contains("alert"), "{summary}");
+        // The map of the same study: its terminal table, figures (the cases drawn on the car),
+        // report and files.
+        let out = run_ok(dir.command().args([
+            "map", "s.toml", "--e-m", "-0.3,0.3,3", "--f-m", "-0.2,0.2,3", "--rank-draws", "0",
+            "--figures", "svg", "--out", "mp",
+        ]));
+        assert!(!raw(&out), "raw control characters on the map's terminal:\n{out:?}");
+        assert!(out.contains("evil\\u{1b}[2J"), "{out}");
+        let mut svgs = 0;
+        for name in dir.listing("mp/figures") {
+            let svg = dir.read(&format!("mp/figures/{name}"));
+            roxmltree::Document::parse(&svg)
+                .unwrap_or_else(|e| panic!("map {name} is not well-formed XML: {e}"));
+            assert!(!svg.contains("<script>"), "map {name} holds raw markup");
+            svgs += 1;
+        }
+        assert!(svgs >= 3, "{:?}", dir.listing("mp/figures"));
+        let report = dir.read("mp/report.html");
+        assert!(!raw(&report.replace('\t', " ")), "raw control characters in the map's report");
+        assert!(!report.contains("<script>"), "raw markup in the map's report");
+        for name in dir.listing("mp").iter().filter(|n| n.ends_with(".csv") || n.ends_with(".json")) {
+            let text = dir.read(&format!("mp/{name}"));
+            assert!(!raw(&text), "raw control characters in the map's {name}");
+        }
         // The same for an error message that quotes a hostile value.
         dir.write("bad.csv", "distance_m,\u{1b}[31mleft_m,right_m\n0,0,0\n0.1,0,0\n");
         let err = run_fails(dir.command().args(["road", "iri", "bad.csv"]));
