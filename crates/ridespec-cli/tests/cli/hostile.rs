@@ -295,3 +295,39 @@ spacing = "log"
         assert!(err.contains("bad.csv:1:12:"), "{err}");
     }
 );
+
+clitest!(
+    /// An input over the stated size limit (1 GiB, config::MAX_INPUT_BYTES) is refused: a
+    /// sparse file one byte over it, as a profile given straight and as a study's
+    /// `road.profile` (placed at that key), as a study and as a speed profile.
+    inputs_over_the_size_limit_are_refused,
+    |dir, cmd| {
+        let limit: u64 = 1 << 30;
+        for name in ["big.erd", "big.toml", "big.csv"] {
+            let f = std::fs::File::create(dir.join(name)).unwrap();
+            f.set_len(limit + 1).unwrap();
+        }
+        let over = format!("is {} bytes, more than the {limit} bytes (1 GiB)", limit + 1);
+        let err = run_fails(cmd.args(["road", "iri", "big.erd"]));
+        assert!(err.starts_with("error: big.erd: ") && err.contains(&over), "{err}");
+        dir.write("s.toml", "[road]\nprofile = \"big.erd\"\n");
+        let err = run_fails(dir.command().args(["study", "s.toml", "--out", "out"]));
+        assert!(err.starts_with("error: s.toml:2:11: `road.profile`: "), "{err}");
+        assert!(err.contains(&over), "{err}");
+        let err = run_fails(dir.command().args(["study", "big.toml", "--out", "out"]));
+        assert!(err.contains("big.toml: ") && err.contains(&over), "{err}");
+        let err = run_fails(dir.command().args([
+            "simulate",
+            "--class",
+            "A",
+            "--speed-profile",
+            "big.csv",
+            "--duration-s",
+            "1",
+            "--out",
+            "out",
+        ]));
+        assert!(err.contains("big.csv: ") && err.contains(&over), "{err}");
+        assert!(!dir.join("out").exists());
+    }
+);
