@@ -137,6 +137,22 @@ clitest!(quiet_silences_every_command_that_writes, |dir, cmd| {
             &["study", "s.toml", "--out", "st", "--no-figures"],
             "st/summary.json",
         ),
+        (
+            &[
+                "map",
+                "s.toml",
+                "--e-m",
+                "0,0.3,2",
+                "--f-m",
+                "0,0.2,2",
+                "--rank-draws",
+                "0",
+                "--no-figures",
+                "--out",
+                "mp",
+            ],
+            "mp/map.csv",
+        ),
     ];
     for (args, file) in runs {
         for quiet in ["-q", "--quiet"] {
