@@ -85,6 +85,21 @@ clitest!(
         let band = &v["fit_band_cpm"];
         assert_eq!(band[0].as_f64(), Some(0.05), "{v}");
         assert_eq!(band[1].as_f64(), Some(2.0), "{v}");
+        // The band reached the synthesis: below 0.05 cycles/m the band-limited road has next to
+        // none of the power the same seed's road on the default band 0.011–2.83 has there.
+        let mut full = synth;
+        full[9] = "0.011,2.83";
+        full[11] = "full.erd";
+        run_ok(dir.command().args(full));
+        run_ok(dir.command().args(["road", "psd", "full.erd", "--out", "psd_full", "-q"]));
+        let low = |folder: &str| -> f64 {
+            let csv = crate::Csv::read(&dir.join(&format!("{folder}/road_psd.csv")));
+            let (n_hi, g) = (csv.f64s("n_hi_cpm"), csv.f64s("gll_m3"));
+            n_hi.iter().zip(&g).filter(|(n, _)| **n < 0.04).map(|(_, g)| g).sum()
+        };
+        let (limited, unlimited) = (low("psd"), low("psd_full"));
+        assert!(unlimited > 0.0, "no bands below 0.04 cycles/m");
+        assert!(limited < 1e-2 * unlimited, "{limited} vs {unlimited}");
         // A malformed pair says what is expected.
         let err = run_fails(dir.command().args(["road", "psd", "r.erd", "--fit-band", "0.05"]));
         assert!(err.contains("--fit-band") && err.contains("LO,HI"), "{err}");
