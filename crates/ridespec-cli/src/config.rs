@@ -307,7 +307,12 @@ pub fn read_text(path: &Path) -> Result<String, UserError> {
 /// as a study file (`ridespec init` writes one), whose other tables are then not read.
 pub fn load_vehicle(path: &Path) -> Result<FullCar, UserError> {
     let text = read_text(path)?;
-    let doc = Located::new(path, &text);
+    vehicle_from_str(path, &text)
+}
+
+/// [`load_vehicle`] of the text `text` read from `path`.
+pub fn vehicle_from_str(path: &Path, text: &str) -> Result<FullCar, UserError> {
+    let doc = Located::new(path, text);
     let table: toml::Table = parse(&doc)?;
     if table.contains_key("vehicle") {
         /// A document with a `[vehicle]` table; its other keys (a study's) are not read here.

@@ -7,6 +7,8 @@
 mod args;
 mod commands;
 mod config;
+#[cfg(test)]
+mod corpus_replay;
 mod error;
 mod fatigue_output;
 mod figures;
