@@ -74,6 +74,103 @@ pub fn to_json(obj: &Bound<'_, PyAny>) -> PyResult<String> {
     json.getattr("dumps")?.call1((obj,))?.extract()
 }
 
+/// A description (the dict of `FullCar.from_dict`, `Road.from_dict`, `Study.from_dict`) read
+/// from its JSON text: an error names the key it is about (`cases[1].e_m`, after `prefix.`),
+/// or starts with `what` when it is about the whole description.
+pub fn from_description<T: serde::de::DeserializeOwned>(
+    text: &str,
+    what: &str,
+    prefix: Option<&str>,
+) -> PyResult<T> {
+    serde_json::from_str(text).map_err(|e| {
+        // `json.dumps` writes one line; the column is that of the value's last character.
+        let key = if e.line() == 1 {
+            json_key_at(text, e.column())
+        } else {
+            String::new()
+        };
+        let full = e.to_string();
+        let msg = full
+            .rfind(" at line ")
+            .map_or(full.as_str(), |i| &full[..i]);
+        match (key.is_empty(), prefix) {
+            (true, _) => err(format!("{what}: {msg}")),
+            (false, Some(p)) => err(format!("`{p}.{key}`: {msg}")),
+            (false, None) => err(format!("`{key}`: {msg}")),
+        }
+    })
+}
+
+/// The dotted key path (`cases[1].e_m`) of the value being read at byte `offset` of the
+/// one-line JSON `text` (what `json.dumps` writes): where a serde error about a value points.
+fn json_key_at(text: &str, offset: usize) -> String {
+    enum Frame {
+        Object(Option<String>),
+        Array(usize),
+    }
+    let bytes = text.as_bytes();
+    let end = offset.min(bytes.len());
+    let mut stack: Vec<Frame> = Vec::new();
+    let mut i = 0;
+    // Whether the next string in the innermost object is a key.
+    let mut want_key = false;
+    while i < end {
+        match bytes[i] {
+            b'{' => {
+                stack.push(Frame::Object(None));
+                want_key = true;
+            }
+            b'[' => stack.push(Frame::Array(0)),
+            b'}' | b']' => {
+                stack.pop();
+                want_key = false;
+            }
+            b',' => match stack.last_mut() {
+                Some(Frame::Array(n)) => *n += 1,
+                Some(Frame::Object(k)) => {
+                    *k = None;
+                    want_key = true;
+                }
+                None => {}
+            },
+            b'"' => {
+                let start = i + 1;
+                i += 1;
+                while i < bytes.len() && bytes[i] != b'"' {
+                    if bytes[i] == b'\\' {
+                        i += 1;
+                    }
+                    i += 1;
+                }
+                if want_key {
+                    if let Some(Frame::Object(k)) = stack.last_mut() {
+                        let raw = &text[start..i.min(text.len())];
+                        let unescaped = serde_json::from_str::<String>(&format!("\"{raw}\""));
+                        *k = Some(unescaped.unwrap_or_else(|_| raw.to_string()));
+                    }
+                    want_key = false;
+                }
+            }
+            _ => {}
+        }
+        i += 1;
+    }
+    let mut path = String::new();
+    for f in &stack {
+        match f {
+            Frame::Object(Some(k)) => {
+                if !path.is_empty() {
+                    path.push('.');
+                }
+                path.push_str(k);
+            }
+            Frame::Object(None) => {}
+            Frame::Array(n) => path.push_str(&format!("[{n}]")),
+        }
+    }
+    path
+}
+
 /// JSON text as a Python object.
 pub fn from_json<'py>(py: Python<'py>, text: &str) -> PyResult<Bound<'py, PyAny>> {
     py.import("json")?.getattr("loads")?.call1((text,))
@@ -129,8 +226,7 @@ impl PyFullCar {
     #[staticmethod]
     fn from_dict(description: &Bound<'_, PyAny>) -> PyResult<Self> {
         let text = to_json(description)?;
-        let d: VehicleDescription =
-            serde_json::from_str(&text).map_err(|e| err(format!("vehicle: {e}")))?;
+        let d: VehicleDescription = from_description(&text, "vehicle", None)?;
         Ok(PyFullCar {
             car: d.resolve().map_err(lib_err)?,
         })

@@ -148,8 +148,7 @@ impl PyRoad {
     #[pyo3(signature = (description, track_width_m=None))]
     fn from_dict(description: &Bound<'_, PyAny>, track_width_m: Option<f64>) -> PyResult<Self> {
         let text = to_json(description)?;
-        let d: RoadDescription =
-            serde_json::from_str(&text).map_err(|e| err(format!("road: {e}")))?;
+        let d: RoadDescription = car::from_description(&text, "road", Some("road"))?;
         if d.profile.is_some() {
             return Err(err(
                 "`road.profile`: read the profile with `read_profile` and use `Road.from_profile`",

@@ -60,8 +60,7 @@ impl PyStudy {
     #[staticmethod]
     fn from_dict(description: &Bound<'_, PyAny>) -> PyResult<Self> {
         let text = to_json(description)?;
-        let d: StudyDescription =
-            serde_json::from_str(&text).map_err(|e| err(format!("study: {e}")))?;
+        let d: StudyDescription = crate::car::from_description(&text, "study", None)?;
         let (study, _) = d.resolve("study", None).map_err(lib_err)?;
         Ok(PyStudy { study })
     }

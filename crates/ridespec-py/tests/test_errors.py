@@ -152,6 +152,14 @@ CALLS = [
     ("report_mps[0]", lambda c, r, p: ridespec.Study.paper().with_speeds([1.0], report_mps=[3.0])),
     ("psd_speeds", lambda c, r, p: ridespec.Study.paper().run("x")),
     ("road.iso8608_class", lambda c, r, p: ridespec.Study.from_dict({"road": {"iso8608_class": "Q"}})),
+    # A value of the wrong type in a dict names its key, as in a file (the JSON position the
+    # dict was turned into means nothing to the caller).
+    ("road.iso8608_class", lambda c, r, p: ridespec.Road.from_dict({"iso8608_class": 3})),
+    ("battery.e_m", lambda c, r, p: ridespec.FullCar.from_dict({"preset": "paper-ev", "battery": {"e_m": "far"}})),
+    ("body_mass_kg", lambda c, r, p: ridespec.FullCar.from_dict({"body_mass_kg": "heavy", "preset": "paper-ev"})),
+    ("cases[1].e_m", lambda c, r, p: ridespec.Study.from_dict({"cases": [{"name": "a", "e_m": 0.0, "f_m": 0.0}, {"name": "b", "e_m": "x", "f_m": 0.0}]})),
+    ("speeds.list_mps[1]", lambda c, r, p: ridespec.Study.from_dict({"speeds": {"list_mps": [1.0, "fast"]}})),
+    ("cases[0]", lambda c, r, p: ridespec.Study.from_dict({"cases": [{"name": "a", "e_m": 0.0}]})),
     ("table", lambda c, r, p: ridespec.Study.paper().with_speeds([5.0]).run().to_pandas("x")),
     ("set", lambda c, r, p: ridespec.Study.paper().with_speeds([5.0]).run().index("x")),
 ]
@@ -162,6 +170,12 @@ def test_bad_arguments_raise_naming_the_argument(things, key, call):
     with pytest.raises(ridespec.Error) as e:
         call(*things)
     assert f"`{key}`" in str(e.value)
+
+
+def test_a_dict_error_carries_no_json_position():
+    with pytest.raises(ridespec.Error) as e:
+        ridespec.Study.from_dict({"speeds": {"list_mps": [1.0, "fast"]}})
+    assert "column" not in str(e.value) and "line" not in str(e.value), str(e.value)
 
 
 def test_a_missing_file_names_the_file(tmp_path, cli):
