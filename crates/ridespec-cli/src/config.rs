@@ -57,8 +57,15 @@ impl<'a> Located<'a> {
                 );
             }
         }
-        match start.and_then(|o| self.key_at(o)) {
-            Some(key) if !msg.contains(&format!("`{key}`")) => {
+        // An unknown key's span is the key itself, not a value: its path is read from the text,
+        // and it leads the message even when the message quotes the key's own name.
+        let unknown = msg.starts_with("unknown field");
+        let key = start.and_then(|o| {
+            self.key_at(o)
+                .or_else(|| unknown.then(|| self.written_key_at(o)).flatten())
+        });
+        match key {
+            Some(key) if unknown || !msg.contains(&format!("`{key}`")) => {
                 self.at(start, &format!("`{key}`: {msg}"))
             }
             _ => self.at(start, &msg),

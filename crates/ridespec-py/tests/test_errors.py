@@ -24,9 +24,8 @@ BAD_VEHICLES = [
     ("[vehicle]\npreset = \"paper-ev\"\nbody_mass_kg = -3.0\n", "vehicle.body_mass_kg"),
     ("[vehicle]\npreset = \"paper-ev\"\nspring_n_per_m = [1.0, 2.0, 3.0, -4.0]\n", "vehicle.spring_n_per_m[3]"),
     ("preset = \"paper-ev\"\nwheel_mass_kg = [45.0, 45.0]\n", "wheel_mass_kg"),
-    # An unknown key in [vehicle]: the CLI's message (today "unknown field `vehicle`", from its
-    # fallback to a bare vehicle table) is the package's too.
-    ("[vehicle]\npreset = \"paper-ev\"\nbody_mass = 1500.0\n", None),
+    # An unknown key in [vehicle]: located and named by its path, as the CLI names it.
+    ("[vehicle]\npreset = \"paper-ev\"\nbody_mass = 1500.0\n", "vehicle.body_mass"),
     ("[vehicle\npreset = 1\n", None),
 ]
 
