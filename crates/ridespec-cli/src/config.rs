@@ -57,8 +57,15 @@ impl<'a> Located<'a> {
                 );
             }
         }
-        match start.and_then(|o| self.key_at(o)) {
-            Some(key) if !msg.contains(&format!("`{key}`")) => {
+        // An unknown key's span is the key itself, not a value: its path is read from the text,
+        // and it leads the message even when the message quotes the key's own name.
+        let unknown = msg.starts_with("unknown field");
+        let key = start.and_then(|o| {
+            self.key_at(o)
+                .or_else(|| unknown.then(|| self.written_key_at(o)).flatten())
+        });
+        match key {
+            Some(key) if unknown || !msg.contains(&format!("`{key}`")) => {
                 self.at(start, &format!("`{key}`: {msg}"))
             }
             _ => self.at(start, &msg),
@@ -307,7 +314,12 @@ pub fn read_text(path: &Path) -> Result<String, UserError> {
 /// as a study file (`ridespec init` writes one), whose other tables are then not read.
 pub fn load_vehicle(path: &Path) -> Result<FullCar, UserError> {
     let text = read_text(path)?;
-    let doc = Located::new(path, &text);
+    vehicle_from_str(path, &text)
+}
+
+/// [`load_vehicle`] of the text `text` read from `path`.
+pub fn vehicle_from_str(path: &Path, text: &str) -> Result<FullCar, UserError> {
+    let doc = Located::new(path, text);
     let table: toml::Table = parse(&doc)?;
     if table.contains_key("vehicle") {
         /// A document with a `[vehicle]` table; its other keys (a study's) are not read here.

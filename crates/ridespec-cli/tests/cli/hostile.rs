@@ -264,10 +264,70 @@ spacing = "log"
         let summary: serde_json::Value =
             serde_json::from_str(&dir.read("out/summary.json")).expect("summary.json parses");
         assert!(summary.to_string().contains("alert"), "{summary}");
+        // The map of the same study: its terminal table, figures (the cases drawn on the car),
+        // report and files.
+        let out = run_ok(dir.command().args([
+            "map", "s.toml", "--e-m", "-0.3,0.3,3", "--f-m", "-0.2,0.2,3", "--rank-draws", "0",
+            "--figures", "svg", "--out", "mp",
+        ]));
+        assert!(!raw(&out), "raw control characters on the map's terminal:\n{out:?}");
+        assert!(out.contains("evil\\u{1b}[2J"), "{out}");
+        let mut svgs = 0;
+        for name in dir.listing("mp/figures") {
+            let svg = dir.read(&format!("mp/figures/{name}"));
+            roxmltree::Document::parse(&svg)
+                .unwrap_or_else(|e| panic!("map {name} is not well-formed XML: {e}"));
+            assert!(!svg.contains("<script>"), "map {name} holds raw markup");
+            svgs += 1;
+        }
+        assert!(svgs >= 3, "{:?}", dir.listing("mp/figures"));
+        let report = dir.read("mp/report.html");
+        assert!(!raw(&report.replace('\t', " ")), "raw control characters in the map's report");
+        assert!(!report.contains("<script>"), "raw markup in the map's report");
+        for name in dir.listing("mp").iter().filter(|n| n.ends_with(".csv") || n.ends_with(".json")) {
+            let text = dir.read(&format!("mp/{name}"));
+            assert!(!raw(&text), "raw control characters in the map's {name}");
+        }
         // The same for an error message that quotes a hostile value.
         dir.write("bad.csv", "distance_m,\u{1b}[31mleft_m,right_m\n0,0,0\n0.1,0,0\n");
         let err = run_fails(dir.command().args(["road", "iri", "bad.csv"]));
         assert!(!raw(&err.replace('\n', "")), "raw control characters in the error: {err:?}");
         assert!(err.contains("bad.csv:1:12:"), "{err}");
+    }
+);
+
+clitest!(
+    /// An input over the stated size limit (1 GiB, config::MAX_INPUT_BYTES) is refused: a
+    /// sparse file one byte over it, as a profile given straight and as a study's
+    /// `road.profile` (placed at that key), as a study and as a speed profile.
+    inputs_over_the_size_limit_are_refused,
+    |dir, cmd| {
+        let limit: u64 = 1 << 30;
+        for name in ["big.erd", "big.toml", "big.csv"] {
+            let f = std::fs::File::create(dir.join(name)).unwrap();
+            f.set_len(limit + 1).unwrap();
+        }
+        let over = format!("is {} bytes, more than the {limit} bytes (1 GiB)", limit + 1);
+        let err = run_fails(cmd.args(["road", "iri", "big.erd"]));
+        assert!(err.starts_with("error: big.erd: ") && err.contains(&over), "{err}");
+        dir.write("s.toml", "[road]\nprofile = \"big.erd\"\n");
+        let err = run_fails(dir.command().args(["study", "s.toml", "--out", "out"]));
+        assert!(err.starts_with("error: s.toml:2:11: `road.profile`: "), "{err}");
+        assert!(err.contains(&over), "{err}");
+        let err = run_fails(dir.command().args(["study", "big.toml", "--out", "out"]));
+        assert!(err.contains("big.toml: ") && err.contains(&over), "{err}");
+        let err = run_fails(dir.command().args([
+            "simulate",
+            "--class",
+            "A",
+            "--speed-profile",
+            "big.csv",
+            "--duration-s",
+            "1",
+            "--out",
+            "out",
+        ]));
+        assert!(err.contains("big.csv: ") && err.contains(&over), "{err}");
+        assert!(!dir.join("out").exists());
     }
 );
