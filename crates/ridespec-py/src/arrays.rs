@@ -92,8 +92,3 @@ pub fn cube<'py, T: numpy::Element>(
         .map(|a| a.into_pyarray(py))
         .map_err(|e| err(format!("internal shape error: {e}")))
 }
-
-/// The names of an `outputs=` argument: `None` gives `default`.
-pub fn names(outputs: Option<Vec<String>>, default: &[&str]) -> Vec<String> {
-    outputs.unwrap_or_else(|| default.iter().map(|s| s.to_string()).collect())
-}

@@ -1,13 +1,16 @@
 //! The vehicle: `FullCar`, its matrices and static equilibrium, `modes` and `frf`.
 
-use crate::arrays::{self, cube, mat, vec1, F64Arg};
+use crate::arrays::{cube, mat, vec1, F64Arg};
+use crate::family::Vehicle;
 use crate::{err, lib_err, user_err};
 use numpy::{Complex64, PyArray1, PyArray2};
 use pyo3::prelude::*;
 use ridespec::description::VehicleDescription;
 use ridespec::frf::{FrequencyGrid, Frf};
 use ridespec::model::full_car::outputs;
-use ridespec::model::{Formulation, FullCar, LinearModel, OutputRow};
+use ridespec::model::{
+    BatteryMounts, Formulation, FullCar, LinearModel, Mount, OutputRow, Payload, Seat,
+};
 use std::path::Path;
 
 /// The paper's outputs, the default of `frf`, `response_psd` and `simulate`.
@@ -68,6 +71,47 @@ fn with_battery(car: FullCar, battery: Option<(f64, f64)>) -> PyResult<FullCar> 
     Ok(car)
 }
 
+/// A car checked, as a Python `FullCar`; errors name the key (`payload[1].name`).
+fn checked(car: FullCar) -> PyResult<PyFullCar> {
+    car.validate().map_err(lib_err)?;
+    Ok(PyFullCar { car })
+}
+
+/// A `mounts=` list: tuples `(name, x_m, y_m, stiffness_n_per_m[, damping_n_s_per_m])` or dicts
+/// with those keys.
+fn mount_list(list: &Bound<'_, PyAny>) -> PyResult<Vec<Mount>> {
+    let mut mounts = Vec::new();
+    for (j, m) in list.try_iter()?.enumerate() {
+        let m = m?;
+        let mount = if let Ok((name, x_m, y_m, k)) = m.extract::<(String, f64, f64, f64)>() {
+            Mount {
+                name,
+                x_m,
+                y_m,
+                stiffness_n_per_m: k,
+                damping_n_s_per_m: 0.0,
+            }
+        } else if let Ok((name, x_m, y_m, k, c)) = m.extract::<(String, f64, f64, f64, f64)>() {
+            Mount {
+                name,
+                x_m,
+                y_m,
+                stiffness_n_per_m: k,
+                damping_n_s_per_m: c,
+            }
+        } else if m.is_instance_of::<pyo3::types::PyDict>() {
+            serde_json::from_str::<Mount>(&to_json(&m)?)
+                .map_err(|e| err(format!("`mounts[{j}]`: {e}")))?
+        } else {
+            return Err(err(format!(
+                "`mounts[{j}]`: expected (name, x_m, y_m, stiffness_n_per_m, damping_n_s_per_m) or a dict with those keys"
+            )));
+        };
+        mounts.push(mount);
+    }
+    Ok(mounts)
+}
+
 /// A Python dict (or anything `json.dumps` takes) as JSON text.
 pub fn to_json(obj: &Bound<'_, PyAny>) -> PyResult<String> {
     let json = obj.py().import("json")?;
@@ -79,12 +123,15 @@ pub fn from_json<'py>(py: Python<'py>, text: &str) -> PyResult<Bound<'py, PyAny>
     py.import("json")?.getattr("loads")?.call1((text,))
 }
 
-/// The 7-DoF full car of docs/conventions.md#model: body heave, roll and pitch, four wheel
-/// hops, a battery as a point mass at (e, f) on the body, corners FR, FL, RR, RL.
+/// The full car of docs/conventions.md#model: body heave, roll and pitch, four wheel hops, a
+/// battery at (e, f) on the body, corners FR, FL, RR, RL; with payload point masses, the
+/// battery as a pack on elastic mounts (3 more DoFs) and a driver seat mass (1 more DoF) as
+/// options (the model family, docs/models.md).
 ///
-/// Make one with `FullCar.paper_ev(battery=(e, f))`, `FullCar.preset(name)`,
-/// `FullCar.from_toml(path)` or `FullCar.from_dict({...})`; it is immutable
-/// (`car.with_battery(e, f)` returns a moved copy).
+/// Make one with `FullCar.paper_ev(battery=(e, f))`, `FullCar.paper_ev_mounted()`,
+/// `FullCar.preset(name)`, `FullCar.from_toml(path)` or `FullCar.from_dict({...})`; it is
+/// immutable (`car.with_battery(e, f)`, `with_payload(...)`, `with_battery_mounts(...)`,
+/// `with_seat(...)` return modified copies).
 #[pyclass(module = "ridespec", name = "FullCar", frozen)]
 #[derive(Clone)]
 pub struct PyFullCar {
@@ -103,7 +150,18 @@ impl PyFullCar {
         })
     }
 
-    /// An embedded preset by name (`paper-ev`), battery at `battery=(e, f)` m.
+    /// The preset `paper-ev-mounted`: the paper's car with its battery a pack on four
+    /// illustrative elastic mounts (10 DoF; docs/conventions.md#mounted-battery), the pack's CG
+    /// at `battery=(e, f)` m.
+    #[staticmethod]
+    #[pyo3(signature = (battery=None))]
+    fn paper_ev_mounted(battery: Option<(f64, f64)>) -> PyResult<Self> {
+        Ok(PyFullCar {
+            car: with_battery(FullCar::paper_ev_mounted(), battery)?,
+        })
+    }
+
+    /// An embedded preset by name (`paper-ev`, `paper-ev-mounted`), battery at `battery=(e, f)` m.
     #[staticmethod]
     #[pyo3(signature = (name, battery=None))]
     fn preset(name: &str, battery: Option<(f64, f64)>) -> PyResult<Self> {
@@ -147,6 +205,147 @@ impl PyFullCar {
         Ok(PyFullCar {
             car: with_battery(self.car.clone(), Some((e_m, f_m)))?,
         })
+    }
+
+    /// The same car carrying one more payload point mass `name` of `mass_kg` at body point
+    /// (`x_m` forward, `y_m` left of the body CG), m: a passenger, cargo
+    /// (docs/conventions.md#payloads). It adds its mass, its inertia about the body CG and its
+    /// heave–roll–pitch coupling to M, and its weight to W.
+    fn with_payload(&self, name: &str, mass_kg: f64, x_m: f64, y_m: f64) -> PyResult<Self> {
+        let mut car = self.car.clone();
+        car.payloads.push(Payload {
+            name: name.to_string(),
+            mass_kg,
+            x_m,
+            y_m,
+        });
+        checked(car)
+    }
+
+    /// The same car without its payloads (the battery stays).
+    fn without_payloads(&self) -> Self {
+        let mut car = self.car.clone();
+        car.payloads.clear();
+        PyFullCar { car }
+    }
+
+    /// The payloads besides the battery, `(name, mass_kg, x_m, y_m)`.
+    #[getter]
+    fn payloads(&self) -> Vec<(String, f64, f64, f64)> {
+        self.car
+            .payloads
+            .iter()
+            .map(|p| (p.name.clone(), p.mass_kg, p.x_m, p.y_m))
+            .collect()
+    }
+
+    /// The same car with its battery a rigid pack on elastic mounts (10 DoF, or 11 with a
+    /// seat; docs/conventions.md#mounted-battery). Every argument left out keeps the car's
+    /// current pack, else the illustrative pack of `paper-ev-mounted`: `mounts` a list of
+    /// `(name, x_m, y_m, stiffness_n_per_m, damping_n_s_per_m)` at pack-frame points (from the
+    /// pack CG), or dicts with those keys; the pack's own inertias about its CG and its
+    /// footprint (for the corner accelerations).
+    #[pyo3(signature = (mounts=None, roll_inertia_kg_m2=None, pitch_inertia_kg_m2=None, length_m=None, width_m=None))]
+    fn with_battery_mounts(
+        &self,
+        mounts: Option<&Bound<'_, PyAny>>,
+        roll_inertia_kg_m2: Option<f64>,
+        pitch_inertia_kg_m2: Option<f64>,
+        length_m: Option<f64>,
+        width_m: Option<f64>,
+    ) -> PyResult<Self> {
+        let mut pack = self
+            .car
+            .battery_mounts
+            .clone()
+            .unwrap_or_else(BatteryMounts::illustrative);
+        if let Some(list) = mounts {
+            pack.mounts = mount_list(list)?;
+        }
+        pack.roll_inertia_kg_m2 = roll_inertia_kg_m2.unwrap_or(pack.roll_inertia_kg_m2);
+        pack.pitch_inertia_kg_m2 = pitch_inertia_kg_m2.unwrap_or(pack.pitch_inertia_kg_m2);
+        pack.length_m = length_m.unwrap_or(pack.length_m);
+        pack.width_m = width_m.unwrap_or(pack.width_m);
+        let mut car = self.car.clone();
+        car.battery_mounts = Some(pack);
+        checked(car)
+    }
+
+    /// The same car with its battery rigid at (e, f) again: the 7-DoF limit of stiff mounts,
+    /// the pack's own inertias added to the body's (docs/conventions.md#mounted-battery).
+    fn rigid_battery(&self) -> Self {
+        PyFullCar {
+            car: self.car.rigid_battery_limit(),
+        }
+    }
+
+    /// The battery pack on its mounts as a dict (`roll_inertia_kg_m2`, `pitch_inertia_kg_m2`,
+    /// `length_m`, `width_m`, `mounts`), or None for a rigid battery.
+    #[getter]
+    fn battery_mounts<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyAny>>> {
+        self.car
+            .battery_mounts
+            .as_ref()
+            .map(|p| {
+                let text = serde_json::to_string(p).map_err(|e| err(e.to_string()))?;
+                from_json(py, &text)
+            })
+            .transpose()
+    }
+
+    /// The same car with a driver seat mass on a cushion spring and damper at body point
+    /// (`x_m`, `y_m`) (8 DoF, or 11 with a mounted battery; docs/conventions.md#seat): seat
+    /// comfort then comes from the seat mass (`seat_acc_m_s2`). Every argument left out keeps
+    /// the car's current seat, else the illustrative seat (60 kg, 48 000 N/m, 1 200 N·s/m at
+    /// (0.1, 0.37) m).
+    #[pyo3(signature = (mass_kg=None, stiffness_n_per_m=None, damping_n_s_per_m=None, x_m=None, y_m=None))]
+    fn with_seat(
+        &self,
+        mass_kg: Option<f64>,
+        stiffness_n_per_m: Option<f64>,
+        damping_n_s_per_m: Option<f64>,
+        x_m: Option<f64>,
+        y_m: Option<f64>,
+    ) -> PyResult<Self> {
+        let s = self.car.seat.clone().unwrap_or_else(Seat::illustrative);
+        let seat = Seat {
+            mass_kg: mass_kg.unwrap_or(s.mass_kg),
+            stiffness_n_per_m: stiffness_n_per_m.unwrap_or(s.stiffness_n_per_m),
+            damping_n_s_per_m: damping_n_s_per_m.unwrap_or(s.damping_n_s_per_m),
+            x_m: x_m.unwrap_or(s.x_m),
+            y_m: y_m.unwrap_or(s.y_m),
+        };
+        let mut car = self.car.clone();
+        car.seat = Some(seat);
+        checked(car)
+    }
+
+    /// The same car without a seat mass.
+    fn without_seat(&self) -> Self {
+        let mut car = self.car.clone();
+        car.seat = None;
+        PyFullCar { car }
+    }
+
+    /// The seat as a dict (`mass_kg`, `stiffness_n_per_m`, `damping_n_s_per_m`, `x_m`, `y_m`),
+    /// or None.
+    #[getter]
+    fn seat<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyAny>>> {
+        self.car
+            .seat
+            .as_ref()
+            .map(|p| {
+                let text = serde_json::to_string(p).map_err(|e| err(e.to_string()))?;
+                from_json(py, &text)
+            })
+            .transpose()
+    }
+
+    /// Which model of the full-car family this is: `full-car`, `full-car-mounted-battery`,
+    /// `full-car-seat` or `full-car-mounted-battery-seat`.
+    #[getter]
+    fn model(&self) -> &'static str {
+        self.car.model_name().name()
     }
 
     /// The battery position (e, f), m.
@@ -204,7 +403,8 @@ impl PyFullCar {
         .map_err(lib_err)
     }
 
-    /// `(M, C, K, F)`: mass, damping and stiffness (7×7) and input stiffness (7×4) of
+    /// `(M, C, K, F)`: mass, damping and stiffness (n×n: 7, 8 with a seat, 10 with a mounted
+    /// battery, 11 with both) and input stiffness (n×4) of
     /// `M q̈ + C q̇ + K q = F u`, SI units, rows in the order of `dofs`, F's columns in the order
     /// of `inputs`. `formulation` is `"consistent"` (default) or `"paper-as-printed"`.
     #[pyo3(signature = (formulation="consistent"))]
@@ -232,7 +432,7 @@ impl PyFullCar {
         ))
     }
 
-    /// The gravity load W (7), N and N·m, of `M q̈ + C q̇ + K q = F u + W`.
+    /// The gravity load W (n), N and N·m, of `M q̈ + C q̇ + K q = F u + W`.
     #[pyo3(signature = (formulation="consistent"))]
     fn gravity_load<'py>(
         &self,
@@ -246,7 +446,7 @@ impl PyFullCar {
         Ok(vec1(py, model.gravity_load))
     }
 
-    /// The static equilibrium δ_st = K⁻¹W (7), m and rad, from the unloaded springs.
+    /// The static equilibrium δ_st = K⁻¹W (n), m and rad, from the unloaded springs.
     #[pyo3(signature = (formulation="consistent"))]
     fn static_equilibrium<'py>(
         &self,
@@ -270,11 +470,13 @@ impl PyFullCar {
     fn __repr__(&self) -> String {
         let c = &self.car;
         format!(
-            "FullCar(body_mass_kg={}, battery_mass_kg={}, battery=({}, {}), wheelbase_m={}, track_width_m={})",
+            "FullCar(model='{}', body_mass_kg={}, battery_mass_kg={}, battery=({}, {}), payloads={}, wheelbase_m={}, track_width_m={})",
+            c.model_name(),
             c.body_mass_kg,
             c.battery.mass_kg,
             c.battery.e_m,
             c.battery.f_m,
+            c.payloads.len(),
             c.wheelbase_m(),
             c.track_width_m()
         )
@@ -282,7 +484,7 @@ impl PyFullCar {
 }
 
 /// A vehicle file, or the vehicle of a study file (a document with keys besides `vehicle`).
-fn load_vehicle_or_study(path: &Path) -> Result<FullCar, crate::error::UserError> {
+pub(crate) fn load_vehicle_or_study(path: &Path) -> Result<FullCar, crate::error::UserError> {
     let text = crate::config::read_text(path)?;
     let is_study = toml::from_str::<toml::Table>(&text)
         .is_ok_and(|t| t.contains_key("vehicle") && t.len() > 1);
@@ -349,14 +551,14 @@ impl PyModes {
     }
 }
 
-/// Natural frequencies, damping ratios, dominant DoFs and mode shapes of `car`
-/// (docs/conventions.md#modes): eigen-analysis of the state matrix
-/// A = [[0, I], [−M⁻¹K, −M⁻¹C]].
+/// Natural frequencies, damping ratios, dominant DoFs and mode shapes of `car` (a `FullCar`,
+/// `QuarterCar`, `HalfCar` or `GeneralModel`; docs/conventions.md#modes): eigen-analysis of
+/// the state matrix A = [[0, I], [−M⁻¹K, −M⁻¹C]].
 #[pyfunction]
 #[pyo3(signature = (car, formulation="consistent"))]
-fn modes(py: Python<'_>, car: &Bound<'_, PyFullCar>, formulation: &str) -> PyResult<PyModes> {
+fn modes(py: Python<'_>, car: &Bound<'_, PyAny>, formulation: &str) -> PyResult<PyModes> {
     let form = self::formulation(formulation)?;
-    let car = &car.get().car;
+    let car = Vehicle::extract(car)?;
     let (analysis, dofs) = py
         .detach(|| {
             let model = car.linear_model(form)?;
@@ -393,29 +595,31 @@ fn modes(py: Python<'_>, car: &Bound<'_, PyFullCar>, formulation: &str) -> PyRes
     })
 }
 
-/// Frequency response of output quantities to the four road inputs
-/// (docs/conventions.md#frf): H(f) = (K − ω²M + jωC)⁻¹F, ω = 2πf, and each quantity's row
-/// `(Dq + jω Dv − ω² Da) H + Du`.
+/// Frequency response of output quantities to the road inputs of `car` (a `FullCar`,
+/// `QuarterCar`, `HalfCar` or `GeneralModel`; docs/conventions.md#frf):
+/// H(f) = (K − ω²M + jωC)⁻¹(F + jωF_c), ω = 2πf, and each quantity's row
+/// `(Dq + jω Dv − ω² Da) H + Du + jω Du̇`.
 ///
-/// Returns a complex array of shape (len(freq_hz), len(outputs), 4): `H[k, i, j]` is output i
-/// per unit road displacement at input j (FR, FL, RR, RL) at `freq_hz[k]`.
+/// Returns a complex array of shape (len(freq_hz), len(outputs), len(car.inputs)):
+/// `H[k, i, j]` is output i per unit road displacement at input j (the full car's FR, FL, RR,
+/// RL) at `freq_hz[k]`. Default outputs: the full car's heave, roll and pitch, the quarter
+/// car's body and wheel, the half car's heave and pitch, a general model's rigid-body DoFs.
 #[pyfunction]
 #[pyo3(signature = (car, freq_hz, outputs=None, formulation="consistent"))]
 fn frf<'py>(
     py: Python<'py>,
-    car: &Bound<'py, PyFullCar>,
+    car: &Bound<'py, PyAny>,
     freq_hz: &Bound<'py, PyAny>,
     outputs: Option<Vec<String>>,
     formulation: &str,
 ) -> PyResult<Bound<'py, numpy::PyArray3<Complex64>>> {
     let form = self::formulation(formulation)?;
-    let names = arrays::names(outputs, &BODY_DISPLACEMENTS);
     let f = F64Arg::new(freq_hz, "freq_hz")?;
     let f = f.vector()?;
-    let car = &car.get().car;
+    let car = Vehicle::extract(car)?;
     let (values, dims) = py
         .detach(|| -> ridespec::Result<_> {
-            let (model, rows) = model_and_rows(car, form, &names)?;
+            let (model, rows) = car.model_and_rows(form, outputs.as_deref())?;
             let grid = grid(f)?;
             let h = Frf::compute(&model, &grid)?;
             let (nf, no, ni) = (grid.len(), rows.len(), model.n_inputs());

@@ -14,6 +14,7 @@ use pyo3::prelude::*;
 
 mod arrays;
 mod car;
+mod family;
 mod road;
 mod sim;
 mod study;
@@ -28,6 +29,8 @@ mod config;
 #[allow(dead_code)]
 #[path = "../../ridespec-cli/src/error.rs"]
 mod error;
+#[path = "../../ridespec-cli/src/family_file.rs"]
+mod family_file;
 #[allow(dead_code)]
 #[path = "../../ridespec-cli/src/road_file.rs"]
 mod road_file;
@@ -61,6 +64,7 @@ fn _ridespec(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("Error", m.py().get_type::<Error>())?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     car::register(m)?;
+    family::register(m)?;
     road::register(m)?;
     study::register(m)?;
     sim::register(m)?;

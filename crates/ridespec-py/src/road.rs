@@ -1,8 +1,9 @@
 //! Roads: `Road` (spectra), `Profile`, `read_profile`, `welch`, `iso8608_fit`, `iri`,
 //! `synthesize`, and the response spectra `response_psd` and `response_rms`.
 
-use crate::arrays::{self, mat, vec1, F64Arg};
-use crate::car::{self, model_and_rows, rekey, to_json, PyFullCar, BODY_DISPLACEMENTS};
+use crate::arrays::{mat, vec1, F64Arg};
+use crate::car::{self, rekey, to_json};
+use crate::family::Vehicle;
 use crate::{err, lib_err, user_err};
 use numpy::{Complex64, PyArray1, PyArray2};
 use pyo3::prelude::*;
@@ -674,16 +675,17 @@ fn build_grid(f: Option<Vec<f64>>) -> ridespec::Result<ridespec::frf::FrequencyG
     }
 }
 
-/// One-sided response PSDs of `outputs` (default heave_m, roll_rad, pitch_rad) of `car` on
-/// `road` at `speed_mps` m/s (docs/conventions.md#rms): G_y(f) = h G_uu hᴴ with the input
-/// spectral matrix of the four wheels, the rear ones delayed by L/v. Returns an array of shape
+/// One-sided response PSDs of `outputs` of `car` (a `FullCar`, `QuarterCar`, `HalfCar` or
+/// `GeneralModel`; default outputs as `frf`'s) on `road` at `speed_mps` m/s
+/// (docs/conventions.md#rms): G_y(f) = h G_uu hᴴ with the input spectral matrix of the wheels,
+/// each input delayed by its distance behind the front one over v. Returns an array of shape
 /// (len(freq_hz), len(outputs)), unit²/Hz; `freq_hz` defaults to 2048 log-spaced points
 /// 0.01–200 Hz.
 #[pyfunction]
 #[pyo3(signature = (car, road, speed_mps, freq_hz=None, outputs=None, formulation="consistent"))]
 fn response_psd<'py>(
     py: Python<'py>,
-    car: &Bound<'py, PyFullCar>,
+    car: &Bound<'py, PyAny>,
     road: &Bound<'py, PyRoad>,
     speed_mps: f64,
     freq_hz: Option<&Bound<'py, PyAny>>,
@@ -691,12 +693,11 @@ fn response_psd<'py>(
     formulation: &str,
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
     let form = car::formulation(formulation)?;
-    let names = arrays::names(outputs, &BODY_DISPLACEMENTS);
     let f = grid_arg(freq_hz)?;
-    let (c, r) = (&car.get().car, &road.get().road);
+    let (c, r) = (Vehicle::extract(car)?, &road.get().road);
     let (v, nf, no) = py
         .detach(|| -> ridespec::Result<_> {
-            let (model, rows) = model_and_rows(c, form, &names)?;
+            let (model, rows) = c.model_and_rows(form, outputs.as_deref())?;
             let grid = build_grid(f)?;
             let sweep = ResponseSweep::new(&model, form, r, &grid, &[speed_mps], &rows, None)
                 .map_err(|e| rekey(rekey(e, "speeds[0]", "speed_mps"), "speeds", "speed_mps"))?;
@@ -713,7 +714,7 @@ fn response_psd<'py>(
     mat(py, v, nf, no)
 }
 
-/// RMS of `outputs` (default heave_m, roll_rad, pitch_rad) of `car` on `road` at every speed
+/// RMS of `outputs` (default as `frf`'s) of `car` (any vehicle) on `road` at every speed
 /// of `speeds_mps`, from their PSDs on `freq_hz` integrated over `band_hz` (default the whole
 /// grid) by the trapezoidal rule: an array of shape (len(speeds_mps), len(outputs)), about
 /// static equilibrium, SI units.
@@ -722,7 +723,7 @@ fn response_psd<'py>(
 #[allow(clippy::too_many_arguments)]
 fn response_rms<'py>(
     py: Python<'py>,
-    car: &Bound<'py, PyFullCar>,
+    car: &Bound<'py, PyAny>,
     road: &Bound<'py, PyRoad>,
     speeds_mps: &Bound<'py, PyAny>,
     freq_hz: Option<&Bound<'py, PyAny>>,
@@ -731,14 +732,13 @@ fn response_rms<'py>(
     formulation: &str,
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
     let form = car::formulation(formulation)?;
-    let names = arrays::names(outputs, &BODY_DISPLACEMENTS);
     let f = grid_arg(freq_hz)?;
     let speeds = F64Arg::new(speeds_mps, "speeds_mps")?;
     let speeds = speeds.vector()?;
-    let (c, r) = (&car.get().car, &road.get().road);
+    let (c, r) = (Vehicle::extract(car)?, &road.get().road);
     let (rms, no) = py
         .detach(|| -> ridespec::Result<_> {
-            let (model, rows) = model_and_rows(c, form, &names)?;
+            let (model, rows) = c.model_and_rows(form, outputs.as_deref())?;
             let grid = build_grid(f)?;
             let rms =
                 ridespec::spectral::response_rms(&model, form, r, &grid, speeds, &rows, band_hz)

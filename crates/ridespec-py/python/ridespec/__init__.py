@@ -1,7 +1,10 @@
 """ridespec: random-vibration analysis of road vehicles, with NumPy arrays in and out.
 
 The same compiled engine as the ``ridespec`` command line and Rust library: a 7-DoF full car
-with a battery at (e, f), ISO 8608 roads, frequency responses, response PSDs and RMS over a speed
+with a battery at (e, f) and its family (payloads, the battery on elastic mounts, a driver seat:
+``FullCar.paper_ev_mounted()``, ``car.with_payload(...)``, ``car.with_seat()``), the quarter car,
+the half car and general models of named parts (``QuarterCar()``, ``HalfCar()``,
+``read_vehicle(path)``), ISO 8608 roads, frequency responses, response PSDs and RMS over a speed
 sweep, the paper's battery-position study, road profiles (ERD/CSV, Welch, ISO 8608 fit, IRI,
 synthesis) and a time-domain simulator. Conventions: docs/conventions.md of the repository
 (ISO 8855 axes, corners FR, FL, RR, RL, one-sided PSDs in Hz, SI units in every name).
@@ -20,10 +23,13 @@ file, line, column and key.
 from ._ridespec import (
     Error,
     FullCar,
+    GeneralModel,
+    HalfCar,
     Iri,
     IsoFit,
     Modes,
     Profile,
+    QuarterCar,
     Road,
     Study,
     StudyResult,
@@ -34,6 +40,7 @@ from ._ridespec import (
     iso8608_fit,
     modes,
     read_profile,
+    read_vehicle,
     response_psd,
     response_rms,
     simulate,
@@ -44,10 +51,13 @@ from ._ridespec import (
 __all__ = [
     "Error",
     "FullCar",
+    "GeneralModel",
+    "HalfCar",
     "Iri",
     "IsoFit",
     "Modes",
     "Profile",
+    "QuarterCar",
     "Road",
     "Study",
     "StudyResult",
@@ -58,6 +68,7 @@ __all__ = [
     "iso8608_fit",
     "modes",
     "read_profile",
+    "read_vehicle",
     "response_psd",
     "response_rms",
     "simulate",

@@ -19,15 +19,22 @@ class Error(ValueError):
     argument, or the file, line, column and key."""
 
 class FullCar:
-    """The 7-DoF full car (docs/conventions.md#model): heave, roll, pitch, four wheel hops, a
-    battery point mass at (e, f) on the body; corners FR, FL, RR, RL. Immutable."""
+    """The full car (docs/conventions.md#model): heave, roll, pitch, four wheel hops, a battery
+    at (e, f) on the body; corners FR, FL, RR, RL. Options (docs/models.md): payload point
+    masses, the battery as a pack on elastic mounts (+3 DoFs: pack_heave, pack_roll,
+    pack_pitch), a driver seat mass (+1 DoF: seat). Immutable: the `with_*` methods return
+    modified copies."""
 
     @staticmethod
     def paper_ev(battery: Optional[Tuple[float, float]] = None) -> FullCar:
         """The paper's car (Table 2), battery at (e, f) m from the body CG (e forward, f left)."""
     @staticmethod
+    def paper_ev_mounted(battery: Optional[Tuple[float, float]] = None) -> FullCar:
+        """The preset `paper-ev-mounted`: the paper's car, its battery a pack on four
+        illustrative elastic mounts (10 DoF), the pack's CG at (e, f) m."""
+    @staticmethod
     def preset(name: str, battery: Optional[Tuple[float, float]] = None) -> FullCar:
-        """An embedded preset by name (`paper-ev`)."""
+        """An embedded preset by name (`paper-ev`, `paper-ev-mounted`)."""
     @staticmethod
     def from_toml(path: Path) -> FullCar:
         """The `[vehicle]` of a study file, or a vehicle file; errors as the CLI's."""
@@ -38,6 +45,46 @@ class FullCar:
         """Every parameter, by the keys of a vehicle file."""
     def with_battery(self, e_m: float, f_m: float) -> FullCar:
         """The same car with its battery at (e_m, f_m), m."""
+    def with_payload(self, name: str, mass_kg: float, x_m: float, y_m: float) -> FullCar:
+        """The same car with one more payload point mass at body point (x_m, y_m), m."""
+    def without_payloads(self) -> FullCar: ...
+    @property
+    def payloads(self) -> list[Tuple[str, float, float, float]]:
+        """The payloads besides the battery, (name, mass_kg, x_m, y_m)."""
+    def with_battery_mounts(
+        self,
+        mounts: Optional[Sequence[Union[Tuple[str, float, float, float, float], dict]]] = None,
+        roll_inertia_kg_m2: Optional[float] = None,
+        pitch_inertia_kg_m2: Optional[float] = None,
+        length_m: Optional[float] = None,
+        width_m: Optional[float] = None,
+    ) -> FullCar:
+        """The battery as a pack on elastic mounts: mounts (name, x_m, y_m, stiffness_n_per_m,
+        damping_n_s_per_m) at pack-frame points; what is left out keeps the car's pack, else
+        the illustrative one of `paper-ev-mounted`."""
+    def rigid_battery(self) -> FullCar:
+        """The stiff-mount limit: the battery rigid at (e, f), the pack's inertias added to the
+        body's."""
+    @property
+    def battery_mounts(self) -> Optional[dict]:
+        """The pack and its mounts, or None for a rigid battery."""
+    def with_seat(
+        self,
+        mass_kg: Optional[float] = None,
+        stiffness_n_per_m: Optional[float] = None,
+        damping_n_s_per_m: Optional[float] = None,
+        x_m: Optional[float] = None,
+        y_m: Optional[float] = None,
+    ) -> FullCar:
+        """A driver seat mass on a cushion at body point (x_m, y_m); what is left out keeps the
+        car's seat, else the illustrative one (60 kg, 48 000 N/m, 1 200 N·s/m at (0.1, 0.37))."""
+    def without_seat(self) -> FullCar: ...
+    @property
+    def seat(self) -> Optional[dict]: ...
+    @property
+    def model(self) -> str:
+        """`full-car`, `full-car-mounted-battery`, `full-car-seat` or
+        `full-car-mounted-battery-seat`."""
     @property
     def battery(self) -> Tuple[float, float]:
         """The battery position (e, f), m."""
@@ -57,12 +104,78 @@ class FullCar:
     def outputs(self) -> list[str]:
         """Every quantity name `outputs=` accepts (docs/quantities.md)."""
     def matrices(self, formulation: Formulation = "consistent") -> Tuple[F64, F64, F64, F64]:
-        """(M, C, K, F): 7×7, 7×7, 7×7, 7×4, of M q̈ + C q̇ + K q = F u, SI units."""
+        """(M, C, K, F): n×n, n×n, n×n, n×4 (n = len(dofs)), of M q̈ + C q̇ + K q = F u, SI units."""
     def gravity_load(self, formulation: Formulation = "consistent") -> F64:
-        """The gravity load W (7), N and N·m."""
+        """The gravity load W (n), N and N·m."""
     def static_equilibrium(self, formulation: Formulation = "consistent") -> F64:
-        """δ_st = K⁻¹W (7), m and rad."""
+        """δ_st = K⁻¹W (n), m and rad."""
     def __eq__(self, other: object) -> bool: ...
+
+class _Model:
+    """What QuarterCar, HalfCar and GeneralModel share (docs/models.md)."""
+
+    @property
+    def dofs(self) -> list[str]:
+        """The generalized coordinates, in the order of the matrices' rows."""
+    @property
+    def inputs(self) -> list[str]:
+        """The road inputs, the columns of F and of `u`."""
+    @property
+    def outputs(self) -> list[str]:
+        """Every quantity name `outputs=` accepts."""
+    @property
+    def model(self) -> str:
+        """`quarter-car`, `half-car` or `general`."""
+    def matrices(self) -> Tuple[F64, F64, F64, F64]:
+        """(M, C, K, F) of M q̈ + C q̇ + K q = F u + F_c u̇, SI units."""
+    def input_damping(self) -> F64:
+        """F_c, the tyre damping's force per unit road velocity (zero without tyre damping)."""
+    def gravity_load(self) -> F64: ...
+    def static_equilibrium(self) -> F64: ...
+    def __eq__(self, other: object) -> bool: ...
+
+class QuarterCar(_Model):
+    """The 2-DoF quarter car: q = [body, wheel], one road input u. `QuarterCar()` is the preset
+    `quarter-car`; keywords override its parameters (`sprung_mass_kg`, `unsprung_mass_kg`,
+    `spring_n_per_m`, `damper_n_s_per_m`, `tyre_stiffness_n_per_m`, `tyre_damping_n_s_per_m`)."""
+
+    def __init__(self, **parameters: float) -> None: ...
+    @staticmethod
+    def from_dict(description: dict) -> QuarterCar: ...
+    @staticmethod
+    def from_toml(path: Path) -> QuarterCar:
+        """A `model = "quarter-car"` file; errors as the CLI's."""
+    def to_dict(self) -> dict: ...
+
+class HalfCar(_Model):
+    """The 4-DoF half car: q = [heave, pitch, wheel_f, wheel_r], inputs u_f, u_r in one track.
+    `HalfCar()` is the preset `half-car`; keywords override its parameters (`body_mass_kg`,
+    `pitch_inertia_kg_m2`, `a_m`, `b_m`, per axle [front, rear] `spring_n_per_m`, …,
+    `battery_mass_kg`, `battery_e_m`)."""
+
+    def __init__(self, **parameters: Union[float, Sequence[float]]) -> None: ...
+    @staticmethod
+    def from_dict(description: dict) -> HalfCar: ...
+    @staticmethod
+    def from_toml(path: Path) -> HalfCar:
+        """A `model = "half-car"` file; errors as the CLI's."""
+    def to_dict(self) -> dict: ...
+
+class GeneralModel(_Model):
+    """A model of named parts: bodies (with payloads), point masses, springs, dampers, wheels,
+    outputs (docs/models.md#the-general-model)."""
+
+    @staticmethod
+    def from_dict(description: dict) -> GeneralModel: ...
+    @staticmethod
+    def from_toml(path: Path) -> GeneralModel:
+        """A `model = "general"` file; errors as the CLI's."""
+
+Vehicle = Union[FullCar, QuarterCar, HalfCar, GeneralModel]
+
+def read_vehicle(path: Path) -> Vehicle:
+    """Any vehicle file: a FullCar (a full-car file, or a study file's [vehicle]), or the
+    QuarterCar, HalfCar or GeneralModel its `model` key names; errors as the CLI's."""
 
 class Modes:
     """The modes of a car, sorted by natural frequency."""
@@ -81,17 +194,19 @@ class Modes:
     dofs: list[str]
     def __len__(self) -> int: ...
 
-def modes(car: FullCar, formulation: Formulation = "consistent") -> Modes:
+def modes(car: Vehicle, formulation: Formulation = "consistent") -> Modes:
     """Natural frequencies, damping ratios, dominant DoFs and mode shapes of `car`."""
 
 def frf(
-    car: FullCar,
+    car: Vehicle,
     freq_hz: ArrayLike,
     outputs: Optional[Sequence[str]] = None,
     formulation: Formulation = "consistent",
 ) -> C128:
-    """Frequency response, complex (len(freq_hz), len(outputs), 4), of `outputs` (default
-    heave_m, roll_rad, pitch_rad) to the road inputs FR, FL, RR, RL."""
+    """Frequency response, complex (len(freq_hz), len(outputs), len(car.inputs)), of `outputs`
+    to the road inputs (the full car's FR, FL, RR, RL). Default outputs: the full car's heave_m,
+    roll_rad, pitch_rad; the quarter car's body_m, wheel_m; the half car's heave_m, pitch_rad;
+    a general model's rigid-body DoFs."""
 
 class Road:
     """A two-track road described by spectra: track PSDs, band and left/right coherence."""
@@ -233,7 +348,7 @@ def synthesize(
     """A seeded two-track profile realising the road's spectra and coherence."""
 
 def response_psd(
-    car: FullCar,
+    car: Vehicle,
     road: Road,
     speed_mps: float,
     freq_hz: Optional[ArrayLike] = None,
@@ -243,7 +358,7 @@ def response_psd(
     """One-sided response PSDs (len(freq_hz), len(outputs)), unit²/Hz."""
 
 def response_rms(
-    car: FullCar,
+    car: Vehicle,
     road: Road,
     speeds_mps: ArrayLike,
     freq_hz: Optional[ArrayLike] = None,
@@ -254,7 +369,7 @@ def response_rms(
     """RMS (len(speeds_mps), len(outputs)) about static equilibrium, SI units."""
 
 def simulate(
-    car: FullCar,
+    car: Vehicle,
     u: ArrayLike,
     dt_s: float,
     outputs: Optional[Sequence[str]] = None,

@@ -20,6 +20,7 @@ mod family;
 mod fatigue;
 mod frf;
 mod full_car_family;
+mod general_family;
 mod modal;
 mod model_props;
 mod multisine;
