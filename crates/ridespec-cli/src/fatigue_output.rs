@@ -42,7 +42,8 @@ pub(crate) fn load(arg: &str, study: &Study) -> Result<Option<FatigueInput>, Use
     Ok(Some(FatigueInput { spec, path, text }))
 }
 
-/// Computes the study's fatigue, writes `fatigue.csv` into `set` and returns the terminal line.
+/// Computes the study's fatigue, writes `fatigue.csv` into `set` and returns the terminal line
+/// and the result (for the report's fatigue section).
 ///
 /// # Errors
 /// A damage rate that overflows (placed at its key in the study file), or a write error.
@@ -50,12 +51,12 @@ pub(crate) fn write(
     set: &OutputSet,
     study: &Study,
     input: &FatigueInput,
-) -> Result<String, UserError> {
+) -> Result<(String, StudyFatigue), UserError> {
     let result = study
         .fatigue(&input.spec)
         .map_err(|e| Located::new(&input.path, &input.text).lib_error(e))?;
     set.write(FILE, csv(&result).as_bytes())?;
-    Ok(summary_line(study, &result))
+    Ok((summary_line(study, &result), result))
 }
 
 /// A value in the shortest form that reads back exactly; `inf` for an infinite life.

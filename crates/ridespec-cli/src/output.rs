@@ -71,7 +71,8 @@ pub fn psd_column(name: &str, unit: Unit) -> String {
 }
 
 /// `static.csv`: per case the static DoFs (a mounted pack's and a seat's after the 7 of the
-/// full car, [`FullCar::dof_names`]) and the static tyre loads.
+/// full car, [`FullCar::dof_names`]), the static tyre loads and, for a mounted battery, each
+/// mount's static deflection and force ([`ridespec::statics::mount_loads`]).
 pub fn static_csv(result: &StudyResult, car: &FullCar) -> String {
     let mut s = String::from("case,e_m,f_m,heave_m,roll_rad,pitch_rad,z1_m,z2_m,z3_m,z4_m");
     for name in car.dof_names().iter().skip(7) {
@@ -82,11 +83,19 @@ pub fn static_csv(result: &StudyResult, car: &FullCar) -> String {
         };
         let _ = write!(s, ",{name}_{unit}");
     }
-    s.push_str(",tyre_load_fr_n,tyre_load_fl_n,tyre_load_rr_n,tyre_load_rl_n\n");
+    s.push_str(",tyre_load_fr_n,tyre_load_fl_n,tyre_load_rr_n,tyre_load_rl_n");
+    for m in car.battery_mounts.iter().flat_map(|p| &p.mounts) {
+        let _ = write!(s, ",mount_deflection_{0}_m,mount_force_{0}_n", m.name);
+    }
+    s.push('\n');
     for c in &result.cases {
         let mut xs = vec![c.case.e_m, c.case.f_m];
         xs.extend(&c.static_q);
         xs.extend(&c.static_tyre_loads_n);
+        let at_case = car.with_battery_at(c.case.e_m, c.case.f_m);
+        for l in ridespec::statics::mount_loads(&at_case, &c.static_q).unwrap_or_default() {
+            xs.extend([l.deflection_m, l.force_n]);
+        }
         line(&mut s, c.number, &xs);
     }
     s

@@ -12,6 +12,7 @@ use ridespec::study::{Study, StudyResult};
 use std::fmt::Write as _;
 
 mod decisions;
+mod fatigue;
 
 pub use decisions::{sig, BatteryTestReport};
 
@@ -26,6 +27,8 @@ pub struct Extras<'a> {
     pub battery_test: Option<&'a BatteryTestReport>,
     /// The study under the other formulation.
     pub other: Option<&'a StudyResult>,
+    /// The fatigue of a study with a `[fatigue]` table.
+    pub fatigue: Option<&'a ridespec::fatigue::StudyFatigue>,
 }
 
 /// The study under the other formulation when `--compare-formulations` asks for it.
@@ -326,7 +329,11 @@ fn html(
             study.vehicle.payloads.len()
         );
     }
-    h.push_str("<nav><a href=\"#headline\">Headline</a><a href=\"#ranking\">Ranking</a><a href=\"#comfort\">Comfort</a><a href=\"#road-holding\">Road holding</a><a href=\"#rank-stability\">Rank stability</a><a href=\"#modes\">Modes</a><a href=\"#figures\">Figures</a><a href=\"#inputs\">Inputs</a>");
+    h.push_str("<nav><a href=\"#headline\">Headline</a><a href=\"#ranking\">Ranking</a><a href=\"#comfort\">Comfort</a><a href=\"#road-holding\">Road holding</a>");
+    if extras.fatigue.is_some() {
+        h.push_str("<a href=\"#fatigue\">Fatigue</a>");
+    }
+    h.push_str("<a href=\"#rank-stability\">Rank stability</a><a href=\"#modes\">Modes</a><a href=\"#figures\">Figures</a><a href=\"#inputs\">Inputs</a>");
     if compare.is_some() {
         h.push_str("<a href=\"#formulations\">Formulations</a>");
     }
@@ -488,6 +495,7 @@ fn html(
     decisions::battery_comfort(&mut h, r, figures::second_index(r));
     decisions::battery_test(&mut h, extras.battery_test);
     decisions::road_holding(&mut h, r);
+    fatigue::section(&mut h, study, extras.fatigue);
     decisions::exceedance(&mut h, study, r);
     decisions::modes(&mut h, r);
     decisions::outputs(&mut h, r);

@@ -100,17 +100,19 @@ pub(crate) fn run(a: &StaticArgs) -> Result<(), UserError> {
             "N".into(),
         ]);
     }
-    if let Some(pack) = &car.battery_mounts {
-        // The static force in each mount, tension positive: negative while it carries the pack.
-        for m in &pack.mounts {
-            let row = car.mount_deflection_row(m);
-            let s: f64 = row.iter().zip(&q).map(|(a, b)| a * b).sum();
-            t.row(vec![
-                format!("mount force {}", m.name),
-                format!("{:.1}", m.stiffness_n_per_m * s),
-                "N".into(),
-            ]);
-        }
+    // Each mount's static deflection and force, tension positive: negative while it carries
+    // the pack (static.csv has the same numbers in m and N).
+    for l in ridespec::statics::mount_loads(&car, &q)? {
+        t.row(vec![
+            format!("mount deflection {}", l.name),
+            format!("{:.3}", l.deflection_m * 1e3),
+            "mm".into(),
+        ]);
+        t.row(vec![
+            format!("mount force {}", l.name),
+            format!("{:.1}", l.force_n),
+            "N".into(),
+        ]);
     }
     if a.quiet.quiet {
         return Ok(());

@@ -323,9 +323,12 @@ fn run_study(
     for (name, text) in &small {
         set.write(name, text.as_bytes())?;
     }
-    let fatigue_line = match &fatigue {
-        Some(input) => Some(crate::fatigue_output::write(&set, &study, input)?),
-        None => None,
+    let (fatigue_line, fatigue_result) = match &fatigue {
+        Some(input) => {
+            let (line, result) = crate::fatigue_output::write(&set, &study, input)?;
+            (Some(line), Some(result))
+        }
+        None => (None, None),
     };
     if !sens.is_empty() {
         let items: Vec<(usize, &ridespec::study::Sensitivities)> =
@@ -369,6 +372,7 @@ fn run_study(
             stability: Some(&stability),
             battery_test: bt_report.as_ref(),
             other: other.as_ref(),
+            fatigue: fatigue_result.as_ref(),
         },
     )?);
     let report_ms = tr.elapsed().as_secs_f64() * 1e3;

@@ -285,6 +285,12 @@ where
             })
         }))?;
         draw_car(&mut chart, car)?;
+        draw_pack(
+            &mut chart,
+            car,
+            (case.case.e_m, case.case.f_m),
+            RGBColor(60, 60, 60),
+        )?;
         // Nodal line w = 0, clipped to the body outline.
         let mut pts = Vec::new();
         if theta.abs() > 1e-12 {

@@ -57,10 +57,42 @@ clitest!(
                 - stat.get(r, "pack_heave_m");
             let want = 300.0 * 9.81 / (4.0 * 7.6e5);
             assert!((sag - want).abs() < 1e-3 * want, "case {r}: sag {sag} m");
+            // Each mount's static deflection is the pack point minus the body point under it
+            // (SPEC §10, from the DoF columns of the same row), its force k·s; the forces
+            // (tension positive) balance the pack's weight at its CG: Σ F = −Mb·g and their
+            // moments about the pack CG vanish.
+            let (mut sum, mut roll, mut pitch) = (0.0, 0.0, 0.0);
+            for (name, x, y) in [("fr", 0.7, -0.5), ("fl", 0.7, 0.5), ("rr", -0.7, -0.5), ("rl", -0.7, 0.5)] {
+                let g = |c: &str| stat.get(r, c);
+                let (e, f) = (g("e_m"), g("f_m"));
+                let s = g("pack_heave_m") + y * g("pack_roll_rad") - x * g("pack_pitch_rad")
+                    - (g("heave_m") + (f + y) * g("roll_rad") - (e + x) * g("pitch_rad"));
+                let d = g(&format!("mount_deflection_{name}_m"));
+                let force = g(&format!("mount_force_{name}_n"));
+                assert!((d - s).abs() < 1e-6 * s.abs(), "case {r} mount {name}: {d} vs {s}");
+                assert!((force - 7.6e5 * d).abs() < 1e-6 * force.abs(), "mount {name}");
+                sum += force;
+                roll += force * y;
+                pitch += force * x;
+            }
+            let weight = 300.0 * 9.81;
+            assert!((sum + weight).abs() < 1e-6 * weight, "case {r}: Σ F = {sum} N");
+            assert!(roll.abs() < 1e-6 * weight && pitch.abs() < 1e-6 * weight, "case {r}: {roll}, {pitch}");
         }
         let index = dir.read("out/index.csv");
         assert!(index.contains("pack_acc_m_s2_aggregated"), "{index}");
-        assert!(dir.join("out/figures/battery_positions.svg").exists());
+        // The figures that draw the car draw its payload (a diamond and its label) and the
+        // mounted pack's mounts (a triangle each): the battery positions at both cases' packs,
+        // the mode shapes (three panels) at case 1's.
+        for (figure, panels, packs) in [("battery_positions", 1, 2), ("mode_shapes", 3, 1)] {
+            let svg = dir.read(&format!("out/figures/{figure}.svg"));
+            assert_eq!(svg.matches("driver 75 kg").count(), panels, "{figure}: payload label");
+            assert_eq!(
+                svg.matches("<polygon").count(),
+                panels * (1 + 4 * packs),
+                "{figure}: one diamond per panel and a triangle per mount of each pack drawn"
+            );
+        }
     }
 );
 
@@ -76,6 +108,18 @@ clitest!(
             .map(|r| r[1].parse::<f64>().unwrap())
             .sum();
         assert!((total + 300.0 * 9.81).abs() < 0.5, "{total} N\n{out}");
+        // Each mount's deflection (mm) times its stiffness (7.6e5 N/m) is its force.
+        let rows = table_rows(&out);
+        for m in ["fr", "fl", "rr", "rl"] {
+            let value = |label: &str| {
+                rows.iter()
+                    .find(|r| r.first().is_some_and(|c| c == label))
+                    .map(|r| r[1].parse::<f64>().unwrap())
+                    .unwrap_or_else(|| panic!("no row `{label}`\n{out}"))
+            };
+            let (d_mm, f_n) = (value(&format!("mount deflection {m}")), value(&format!("mount force {m}")));
+            assert!(d_mm < 0.0 && (7.6e5 * d_mm * 1e-3 - f_n).abs() < 1.0, "{m}: {d_mm} mm, {f_n} N");
+        }
         let modes = run_ok(
             dir.command()
                 .args(["modes", "--vehicle", "paper-ev-mounted"]),

@@ -140,8 +140,129 @@ clitest!(
         );
         let summary = dir.read("out/summary.json");
         assert!(summary.contains("fatigue.csv"), "summary.json lists it");
+        report_fatigue_section_is_fatigue_csv(&dir.read("out/report.html"), &csv, methods);
     }
 );
+
+/// The text of a table cell or header: its text nodes joined.
+fn cell_text(n: roxmltree::Node) -> String {
+    n.descendants()
+        .filter(|d| d.is_text())
+        .filter_map(|d| d.text())
+        .collect::<String>()
+        .trim()
+        .to_string()
+}
+
+/// A number the report printed: `∞` is infinite, else a float (three significant figures).
+fn printed(s: &str) -> f64 {
+    if s == "∞" {
+        f64::INFINITY
+    } else {
+        s.parse()
+            .unwrap_or_else(|_| panic!("not a number in the report: `{s}`"))
+    }
+}
+
+/// `a` (printed to three significant figures) is `b` (full precision from fatigue.csv).
+fn same_3sf(what: &str, a: f64, b: f64) {
+    let ok = if b.is_infinite() {
+        a == b
+    } else {
+        (a - b).abs() <= 5e-3 * b.abs()
+    };
+    assert!(ok, "{what}: report {a} vs fatigue.csv {b}");
+}
+
+/// report.html's fatigue section, parsed as XML (well-formed), holds the numbers of the same
+/// run's fatigue.csv: per case, quantity and method the aggregate damage rate and life in
+/// hours, and the life at the report speed (20 m/s); the navigation links to it.
+fn report_fatigue_section_is_fatigue_csv(html: &str, csv: &Csv, n_methods: usize) {
+    assert!(
+        html.contains("<a href=\"#fatigue\">Fatigue</a>"),
+        "nav link"
+    );
+    let start = html.find("<h2 id=\"fatigue\">").expect("a fatigue section");
+    let end = html[start + 4..]
+        .find("<h2 ")
+        .map_or(html.len(), |e| start + 4 + e);
+    let section = format!("<div>{}</div>", &html[start..end]);
+    let doc = roxmltree::Document::parse(&section)
+        .unwrap_or_else(|e| panic!("the fatigue section is not well-formed: {e}\n{section}"));
+    let table = |id: &str| -> Vec<Vec<String>> {
+        let t = doc
+            .descendants()
+            .find(|n| n.attribute("id") == Some(id))
+            .unwrap_or_else(|| panic!("no table {id}"));
+        t.children()
+            .filter(|n| n.has_tag_name("tr"))
+            .map(|tr| {
+                tr.children()
+                    .filter(|c| c.is_element())
+                    .map(cell_text)
+                    .collect()
+            })
+            .collect()
+    };
+    let col = |r: &Vec<String>, name: &str| r[csv.col(name)].clone();
+    let find = |case: &str, q: &str, speeds: &str, method: &str, speed: Option<f64>| {
+        csv.rows
+            .iter()
+            .find(|r| {
+                col(r, "case") == case
+                    && col(r, "quantity") == q
+                    && col(r, "speeds") == speeds
+                    && col(r, "method") == method
+                    && speed.is_none_or(|v| num(&col(r, "speed_m_s")) == v)
+            })
+            .unwrap_or_else(|| panic!("no fatigue.csv row {case} {q} {speeds} {method}"))
+            .clone()
+    };
+    let agg = table("table-fatigue");
+    let header = &agg[0];
+    let methods: Vec<String> = header[3..]
+        .iter()
+        .step_by(2)
+        .map(|h| h.trim_end_matches(" damage rate (1/s)").to_string())
+        .collect();
+    assert_eq!(methods.len(), n_methods, "{header:?}");
+    let rows = &agg[1..];
+    let aggregates = csv
+        .rows
+        .iter()
+        .filter(|r| col(r, "speeds") == "distribution")
+        .count();
+    assert_eq!(
+        rows.len() * n_methods,
+        aggregates,
+        "one row per case and quantity"
+    );
+    for r in rows {
+        for (j, m) in methods.iter().enumerate() {
+            let c = find(&r[0], &r[2], "distribution", m, None);
+            let what = format!("case {} {} {m}", r[0], r[2]);
+            same_3sf(
+                &what,
+                printed(&r[3 + 2 * j]),
+                num(&col(&c, "damage_rate_per_s")),
+            );
+            same_3sf(&what, printed(&r[4 + 2 * j]), num(&col(&c, "life_h")));
+        }
+    }
+    let at = table("table-fatigue-speeds");
+    assert_eq!(at.len() - 1, rows.len(), "one report speed");
+    for r in &at[1..] {
+        assert_eq!(printed(&r[2]), 20.0);
+        for (j, m) in methods.iter().enumerate() {
+            let c = find(&r[0], &r[1], "one", m, Some(20.0));
+            same_3sf(
+                &format!("case {} {} {m} at 20 m/s", r[0], r[1]),
+                printed(&r[3 + j]),
+                num(&col(&c, "life_h")),
+            );
+        }
+    }
+}
 
 /// `STUDY` with the line `old` replaced by `new`; the 1-based line of the replacement.
 fn edit(old: &str, new: &str) -> (String, usize) {

@@ -180,3 +180,71 @@ proptest! {
         check_balance(&car);
     }
 }
+
+/// The static mount loads of a mounted battery balance the pack's weight (a rigid pack at rest:
+/// its weight at its CG and the mount forces are its only loads): the forces (tension positive)
+/// sum to −Mb·g, and their moments about the pack CG, Σ F_j·y_j (roll) and Σ F_j·x_j (pitch),
+/// vanish. Checked on the preset moved off centre with payloads, and on three unequal mounts at
+/// an irregular footprint (whose load shares are not equal), with each force k_j times its
+/// deflection. Tolerance 1e-9 of the weight: one solve of K.
+#[test]
+fn mount_loads_balance_the_pack_weight() {
+    use ridespec::model::{Mount, Payload};
+    use ridespec::statics::mount_loads;
+    let mut preset = FullCar::paper_ev_mounted().with_battery_at(0.3, -0.2);
+    preset.payloads.push(Payload {
+        name: "driver".into(),
+        mass_kg: 75.0,
+        x_m: 0.1,
+        y_m: 0.37,
+    });
+    let mut three = FullCar::paper_ev_mounted().with_battery_at(-0.4, 0.1);
+    if let Some(pack) = three.battery_mounts.as_mut() {
+        let mount = |name: &str, x_m: f64, y_m: f64, k: f64| Mount {
+            name: name.into(),
+            x_m,
+            y_m,
+            stiffness_n_per_m: k,
+            damping_n_s_per_m: 900.0,
+        };
+        pack.mounts = vec![
+            mount("front", 0.8, 0.1, 9.0e5),
+            mount("rear_left", -0.5, 0.6, 4.0e5),
+            mount("rear_right", -0.6, -0.4, 6.5e5),
+        ];
+    }
+    for car in [preset, three] {
+        let model = car.linear_model(Formulation::Consistent).unwrap();
+        let q = static_equilibrium(&model).unwrap();
+        let loads = mount_loads(&car, &q).unwrap();
+        let pack = car.battery_mounts.as_ref().unwrap();
+        assert_eq!(loads.len(), pack.mounts.len());
+        let weight = car.battery.mass_kg * GRAVITY;
+        let (mut sum, mut roll, mut pitch) = (0.0, 0.0, 0.0);
+        for (l, m) in loads.iter().zip(&pack.mounts) {
+            assert_eq!(l.name, m.name);
+            assert!(
+                l.force_n < 0.0,
+                "mount {} carries the pack in compression",
+                l.name
+            );
+            assert!((l.force_n - m.stiffness_n_per_m * l.deflection_m).abs() <= 1e-12 * weight);
+            sum += l.force_n;
+            roll += l.force_n * m.y_m;
+            pitch += l.force_n * m.x_m;
+        }
+        assert!(
+            (sum + weight).abs() <= 1e-9 * weight,
+            "Σ F = {sum} N, −Mb·g = {}",
+            -weight
+        );
+        assert!(roll.abs() <= 1e-9 * weight, "Σ F·y = {roll} N·m");
+        assert!(pitch.abs() <= 1e-9 * weight, "Σ F·x = {pitch} N·m");
+    }
+    // A rigid battery has no mounts.
+    let rigid = FullCar::paper_ev();
+    let q = static_equilibrium(&rigid.linear_model(Formulation::Consistent).unwrap()).unwrap();
+    assert!(mount_loads(&rigid, &q).unwrap().is_empty());
+    // The wrong number of values is refused.
+    assert!(mount_loads(&FullCar::paper_ev_mounted(), &q).is_err());
+}
