@@ -157,19 +157,56 @@ fn load(path: &Path) -> Result<Option<Family>, crate::error::UserError> {
     crate::family_file::load_family(path)
 }
 
-/// A model of `kind` from a dict with the keys of its vehicle file.
-fn family_from_dict(kind: &str, description: &Bound<'_, PyAny>) -> PyResult<Family> {
-    let text = to_json(description)?;
-    let parsed = match kind {
+/// The description of `kind` in JSON `text`.
+fn parse_description(kind: &str, text: &str) -> Result<FamilyDescription, serde_json::Error> {
+    match kind {
         "quarter-car" => {
-            serde_json::from_str::<QuarterCarDescription>(&text).map(FamilyDescription::QuarterCar)
+            serde_json::from_str::<QuarterCarDescription>(text).map(FamilyDescription::QuarterCar)
         }
         "half-car" => {
-            serde_json::from_str::<HalfCarDescription>(&text).map(FamilyDescription::HalfCar)
+            serde_json::from_str::<HalfCarDescription>(text).map(FamilyDescription::HalfCar)
         }
-        _ => serde_json::from_str::<GeneralDescription>(&text).map(FamilyDescription::General),
+        _ => serde_json::from_str::<GeneralDescription>(text).map(FamilyDescription::General),
+    }
+}
+
+/// A model of `kind` from a dict with the keys of its vehicle file. When the dict does not
+/// parse, each key is tried alone so that the message names the key at fault (a wrong type, a
+/// NaN).
+fn family_from_dict(kind: &str, description: &Bound<'_, PyAny>) -> PyResult<Family> {
+    let py = description.py();
+    let dumps = py.import("json")?.getattr("dumps")?;
+    let strict = pyo3::types::PyDict::new(py);
+    strict.set_item("allow_nan", false)?;
+    let to_strict_json = |obj: &Bound<'_, PyAny>| -> Option<String> {
+        dumps
+            .call((obj,), Some(&strict))
+            .and_then(|t| t.extract::<String>())
+            .ok()
     };
-    let d = parsed.map_err(|e| err(format!("{kind}: {e}")))?;
+    let parsed = to_strict_json(description).and_then(|text| parse_description(kind, &text).ok());
+    let d = match parsed {
+        Some(d) => d,
+        None => {
+            if let Ok(dict) = description.cast::<pyo3::types::PyDict>() {
+                for (k, v) in dict.iter() {
+                    let key: String = k.str()?.extract()?;
+                    let one = pyo3::types::PyDict::new(py);
+                    one.set_item(&k, &v)?;
+                    let Some(text) = to_strict_json(one.as_any()) else {
+                        return Err(err(format!(
+                            "{kind}: `{key}`: numbers must be finite (no nan or inf)"
+                        )));
+                    };
+                    if let Err(e) = parse_description(kind, &text) {
+                        return Err(err(format!("{kind}: `{key}`: {e}")));
+                    }
+                }
+            }
+            let text = to_json(description)?;
+            parse_description(kind, &text).map_err(|e| err(format!("{kind}: {e}")))?
+        }
+    };
     resolve_family(&d).map_err(lib_err)
 }
 
