@@ -198,3 +198,33 @@ clitest!(
         assert!(err.contains("full-car-seat"), "{err}");
     }
 );
+
+clitest!(
+    /// The map's figures draw the car with what it carries: the payloads' diamonds and labels
+    /// beside the body outline (the map runs the 7-DoF car with payloads; a seat or a mounted
+    /// pack is refused).
+    map_figures_draw_the_payloads,
+    |dir, cmd| {
+        let vehicle = "[vehicle]\npreset = \"paper-ev\"\n\
+                       [[vehicle.payload]]\nname = \"driver\"\nmass_kg = 75\nx_m = 0.4\ny_m = 0.35\n\
+                       [[vehicle.payload]]\nname = \"cargo\"\nmass_kg = 40\nx_m = -2.0\ny_m = 0.0\n";
+        let study = dir.write(
+            "s.toml",
+            &format!(
+                "{}[map]\ne_m = [-0.3, 0.3, 3]\nf_m = [-0.2, 0.2, 3]\n",
+                small_study(vehicle)
+            ),
+        );
+        run_ok(cmd.args(["map", study.to_str().unwrap(), "--out", "m", "-q"]).args([
+            "--figures",
+            "svg",
+        ]));
+        for figure in ["map_index_paper", "map_heave"] {
+            let svg = dir.read(&format!("m/figures/{figure}.svg"));
+            roxmltree::Document::parse(&svg).unwrap_or_else(|e| panic!("{figure}: {e}"));
+            assert!(svg.contains("driver 75 kg"), "{figure}: the payload's label");
+            assert!(svg.contains("cargo 40 kg"), "{figure}: the payload's label");
+            assert!(svg.matches("<polygon").count() >= 2, "{figure}: the payloads' diamonds");
+        }
+    }
+);
