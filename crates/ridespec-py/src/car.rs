@@ -186,9 +186,7 @@ impl PyFullCar {
     /// (`{"preset": "paper-ev", "body_mass_kg": 1600, "battery": {"e_m": 0.3}}`).
     #[staticmethod]
     fn from_dict(description: &Bound<'_, PyAny>) -> PyResult<Self> {
-        let text = to_json(description)?;
-        let d: VehicleDescription =
-            serde_json::from_str(&text).map_err(|e| err(format!("vehicle: {e}")))?;
+        let d: VehicleDescription = crate::family::parse_keyed("vehicle", description)?;
         Ok(PyFullCar {
             car: d.resolve().map_err(lib_err)?,
         })

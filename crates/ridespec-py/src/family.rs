@@ -7,10 +7,7 @@ use crate::car::{to_json, PyFullCar, BODY_DISPLACEMENTS};
 use crate::{err, lib_err, user_err};
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
-use ridespec::description::{
-    resolve_family, FamilyDescription, GeneralDescription, HalfCarDescription,
-    QuarterCarDescription,
-};
+use ridespec::description::{resolve_family, FamilyDescription};
 use ridespec::model::{Family, Formulation, FullCar, LinearModel, OutputRow};
 use std::path::Path;
 
@@ -157,23 +154,14 @@ fn load(path: &Path) -> Result<Option<Family>, crate::error::UserError> {
     crate::family_file::load_family(path)
 }
 
-/// The description of `kind` in JSON `text`.
-fn parse_description(kind: &str, text: &str) -> Result<FamilyDescription, serde_json::Error> {
-    match kind {
-        "quarter-car" => {
-            serde_json::from_str::<QuarterCarDescription>(text).map(FamilyDescription::QuarterCar)
-        }
-        "half-car" => {
-            serde_json::from_str::<HalfCarDescription>(text).map(FamilyDescription::HalfCar)
-        }
-        _ => serde_json::from_str::<GeneralDescription>(text).map(FamilyDescription::General),
-    }
-}
-
-/// A model of `kind` from a dict with the keys of its vehicle file. When the dict does not
-/// parse, each key is tried alone so that the message names the key at fault (a wrong type, a
-/// NaN).
-fn family_from_dict(kind: &str, description: &Bound<'_, PyAny>) -> PyResult<Family> {
+/// A dict (or anything `json.dumps` takes) parsed as `T`, the messages prefixed by `what`.
+/// When the whole does not parse, each key of a dict is tried alone so that the message names
+/// the key at fault (a wrong type, a NaN, an unknown key): serde's own message names no key for
+/// a wrong type.
+pub fn parse_keyed<T: serde::de::DeserializeOwned>(
+    what: &str,
+    description: &Bound<'_, PyAny>,
+) -> PyResult<T> {
     let py = description.py();
     let dumps = py.import("json")?.getattr("dumps")?;
     let strict = pyo3::types::PyDict::new(py);
@@ -184,28 +172,38 @@ fn family_from_dict(kind: &str, description: &Bound<'_, PyAny>) -> PyResult<Fami
             .and_then(|t| t.extract::<String>())
             .ok()
     };
-    let parsed = to_strict_json(description).and_then(|text| parse_description(kind, &text).ok());
-    let d = match parsed {
-        Some(d) => d,
-        None => {
-            if let Ok(dict) = description.cast::<pyo3::types::PyDict>() {
-                for (k, v) in dict.iter() {
-                    let key: String = k.str()?.extract()?;
-                    let one = pyo3::types::PyDict::new(py);
-                    one.set_item(&k, &v)?;
-                    let Some(text) = to_strict_json(one.as_any()) else {
-                        return Err(err(format!(
-                            "{kind}: `{key}`: numbers must be finite (no nan or inf)"
-                        )));
-                    };
-                    if let Err(e) = parse_description(kind, &text) {
-                        return Err(err(format!("{kind}: `{key}`: {e}")));
-                    }
+    if let Some(Ok(t)) = to_strict_json(description).map(|text| serde_json::from_str::<T>(&text)) {
+        return Ok(t);
+    }
+    if let Ok(dict) = description.cast::<pyo3::types::PyDict>() {
+        for (k, v) in dict.iter() {
+            let key: String = k.str()?.extract()?;
+            let one = pyo3::types::PyDict::new(py);
+            one.set_item(&k, &v)?;
+            let Some(text) = to_strict_json(one.as_any()) else {
+                return Err(err(format!(
+                    "{what}: `{key}`: numbers must be finite (no nan or inf)"
+                )));
+            };
+            match serde_json::from_str::<T>(&text) {
+                // A key alone may lack the keys that `T` needs with it: not this key's fault.
+                Err(e) if !e.to_string().starts_with("missing field") => {
+                    return Err(err(format!("{what}: `{key}`: {e}")));
                 }
+                _ => {}
             }
-            let text = to_json(description)?;
-            parse_description(kind, &text).map_err(|e| err(format!("{kind}: {e}")))?
         }
+    }
+    let text = to_json(description)?;
+    serde_json::from_str::<T>(&text).map_err(|e| err(format!("{what}: {e}")))
+}
+
+/// A model of `kind` from a dict with the keys of its vehicle file; errors name the key.
+fn family_from_dict(kind: &str, description: &Bound<'_, PyAny>) -> PyResult<Family> {
+    let d = match kind {
+        "quarter-car" => FamilyDescription::QuarterCar(parse_keyed(kind, description)?),
+        "half-car" => FamilyDescription::HalfCar(parse_keyed(kind, description)?),
+        _ => FamilyDescription::General(parse_keyed(kind, description)?),
     };
     resolve_family(&d).map_err(lib_err)
 }

@@ -297,6 +297,8 @@ def test_bad_model_files_raise_the_clis_message(tmp_path, cli, text, key):
         (lambda: ridespec.HalfCar(b_m=float("nan")), "b_m"),
         (lambda: ridespec.QuarterCar(spring_n_per_m="stiff"), "spring_n_per_m"),
         (lambda: ridespec.HalfCar(wheel_mass_kg=[45.0]), "wheel_mass_kg"),
+        (lambda: ridespec.FullCar.from_dict({"preset": "paper-ev", "body_mass_kg": "heavy"}), "body_mass_kg"),
+        (lambda: ridespec.FullCar.from_dict({"preset": "paper-ev", "a_m": float("inf")}), "a_m"),
         (lambda: ridespec.FullCar.paper_ev().with_payload("a b", 1.0, 0.0, 0.0), "payload[0].name"),
         (lambda: ridespec.FullCar.paper_ev().with_payload("p", 1.0, 0.0, 0.0).with_payload("p", 2.0, 0.0, 0.0),
          "payload[1].name"),
