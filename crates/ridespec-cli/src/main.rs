@@ -10,6 +10,7 @@ mod config;
 #[cfg(test)]
 mod corpus_replay;
 mod error;
+mod family_file;
 mod fatigue_output;
 mod figures;
 mod map_output;
