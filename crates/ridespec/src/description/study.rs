@@ -8,11 +8,11 @@ use super::within;
 use crate::error::{Error, Result};
 use crate::frf::GridSpec;
 use crate::model::full_car::outputs::{self, BodyPoint};
-use crate::model::{Formulation, FullCar};
+use crate::model::{Family, Formulation, FullCar};
 use crate::road::welch::RoadPsd;
 use crate::study::{
-    battery_comfort_index_for, paper_cases, paper_index, Aggregation, Case, IndexSet, Study,
-    DEFAULT_REPORT_SPEEDS_MPS,
+    battery_comfort_index_for, paper_cases, paper_index, Aggregation, Case, FamilyVehicle,
+    IndexSet, Study, DEFAULT_REPORT_SPEEDS_MPS,
 };
 
 /// A study file's content. What is left out is the paper study's: the `paper-ev` vehicle, the
@@ -69,6 +69,10 @@ pub struct StudyDescription {
     /// tracks); default false, and such a position is an error naming `e_m` or `f_m`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub allow_outside_footprint: Option<bool>,
+    /// The payload a general model's cases move (default `battery`); only for a study whose
+    /// vehicle is a general model ([`StudyDescription::resolve_family`]).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub moves: Option<String>,
 }
 
 /// The `[speeds]` table: either `list_mps`, or `from_mps` and `to_mps` with an optional
@@ -159,16 +163,109 @@ impl StudyDescription {
         default_name: &str,
         profile: Option<&MeasuredProfile>,
     ) -> Result<(Study, Option<RoadPsd>)> {
-        let (vehicle, (speeds, report)) = self.vehicle_and_speeds()?;
+        let (vehicle, _) = self.vehicle_and_speeds()?;
+        if self.moves.is_some() {
+            return Err(Error::invalid(
+                "moves",
+                "`moves` names the payload a general model's cases move; the full car's cases \
+                 move its battery",
+            ));
+        }
+        let width = vehicle.track_width_m();
+        let (study, estimate) = self.build(default_name, profile, vehicle, width)?;
+        study.validate()?;
+        Ok((study, estimate))
+    }
+
+    /// The study of a quarter car, a half car or a general model (docs/models.md#studies),
+    /// `family` being the vehicle that the caller resolved from the file's `[vehicle]` table
+    /// (which this description then leaves out: `vehicle` must be `None`). What is left out is
+    /// the model's: its default cases and index sets ([`FamilyVehicle::default_cases`],
+    /// [`FamilyVehicle::default_index_sets`]), no study points; the road's coherence is the
+    /// isotropic one over the model's `track_width_m` when its wheels run in both tracks, and
+    /// `identical` (it does not enter) when they run in one, unless the road names one.
+    ///
+    /// # Errors
+    /// As [`StudyDescription::resolve`]; `vehicle` when the description has a vehicle table,
+    /// `points` when it has study points, `vehicle.track_width_m` for a general model with
+    /// wheels in both tracks and no track width, and [`FamilyVehicle::check_case`]'s.
+    pub fn resolve_family(
+        &self,
+        default_name: &str,
+        profile: Option<&MeasuredProfile>,
+        family: Family,
+    ) -> Result<(Study, Option<RoadPsd>)> {
+        if self.vehicle.is_some() {
+            return Err(Error::invalid(
+                "vehicle",
+                "the vehicle of a family study is resolved by the caller",
+            ));
+        }
+        if self.points.is_some() {
+            return Err(Error::invalid(
+                "points",
+                format!(
+                    "study points are body points of the full car; the {} model names its \
+                     outputs in its own description",
+                    family.kind()
+                ),
+            ));
+        }
+        let one_track = {
+            let model = family.linear_model().map_err(|e| within("vehicle", e))?;
+            let first = model.inputs.first().map(|i| i.track);
+            model.inputs.iter().all(|i| Some(i.track) == first)
+        };
+        let width =
+            match (family.track_width_m(), one_track) {
+                (Some(w), _) => w,
+                (None, true) => FullCar::paper_ev().track_width_m(),
+                (None, false) => return Err(Error::invalid(
+                    "vehicle.track_width_m",
+                    "the model's wheels run in both tracks: give `track_width_m` for the road's \
+                     left/right coherence",
+                )),
+            };
+        let (mut study, estimate) =
+            self.build(default_name, profile, FullCar::paper_ev(), width)?;
+        let vehicle = FamilyVehicle {
+            model: family,
+            moves: self.moves.clone(),
+        };
+        if self.cases.is_none() {
+            study.cases = vehicle.default_cases();
+        }
+        if self.index.as_ref().and_then(|i| i.sets.as_ref()).is_none() {
+            study.index_sets = vehicle.default_index_sets()?;
+        }
+        let road_coherence = self.road.as_ref().and_then(|r| r.coherence.as_ref());
+        if one_track && road_coherence.is_none() {
+            study.road.coherence = crate::road::Coherence::Identical;
+        }
+        study.points = Vec::new();
+        study.family = Some(vehicle);
+        study.validate()?;
+        Ok((study, estimate))
+    }
+
+    /// The study before it is checked, on `vehicle`, its road's coherence over `track_width_m`.
+    fn build(
+        &self,
+        default_name: &str,
+        profile: Option<&MeasuredProfile>,
+        vehicle: FullCar,
+        track_width_m: f64,
+    ) -> Result<(Study, Option<RoadPsd>)> {
+        let (speeds, report) = self.speeds()?;
         let cases = self.cases.clone().unwrap_or_else(paper_cases);
         let default_road = RoadDescription::default();
         let road_desc = self.road.as_ref().unwrap_or(&default_road);
         let (road, estimate) = match (&road_desc.profile, profile) {
             (Some(_), Some(m)) => {
-                let (r, est) = road_desc.resolve_measured(m, vehicle.track_width_m())?;
+                let (r, est) = road_desc.resolve_measured(m, track_width_m)?;
                 (r, Some(est))
             }
-            (None, None) => (road_desc.resolve(vehicle.track_width_m())?, None),
+            (None, None) => (road_desc.resolve(track_width_m)?, None),
             (Some(file), None) => {
                 return Err(Error::invalid(
                     "road.profile",
@@ -214,8 +311,8 @@ impl StudyDescription {
                 .unwrap_or_else(|| vec![outputs::default_seat()]),
             index_sets: index.and_then(|i| i.sets.clone()).unwrap_or(default_sets),
             allow_outside_footprint: self.allow_outside_footprint.unwrap_or(false),
+            family: None,
         };
-        study.validate()?;
         Ok((study, estimate))
     }
 
@@ -225,14 +322,18 @@ impl StudyDescription {
             Some(v) => v.resolve().map_err(|e| within("vehicle", e))?,
             None => FullCar::paper_ev(),
         };
-        let speeds = match &self.speeds {
-            None => (
+        Ok((vehicle, self.speeds()?))
+    }
+
+    /// The sweep and report speeds.
+    fn speeds(&self) -> Result<Speeds> {
+        match &self.speeds {
+            None => Ok((
                 (1..=46).map(f64::from).collect(),
                 DEFAULT_REPORT_SPEEDS_MPS.to_vec(),
-            ),
-            Some(s) => s.resolve()?,
-        };
-        Ok((vehicle, speeds))
+            )),
+            Some(s) => s.resolve(),
+        }
     }
 }
 

@@ -262,6 +262,7 @@ impl Study {
     /// (`fatigue.k`, see [`damage_rate`]).
     pub fn fatigue(&self, spec: &FatigueSpec) -> Result<StudyFatigue> {
         self.validate()?;
+        self.full_car_only("fatigue")?;
         let chosen = self.fatigue_quantities(spec)?;
         let (weights, weight_source) = self.fatigue_weights(spec)?;
         let all = Study {

@@ -204,6 +204,7 @@ impl<'s> MapEngine<'s> {
     /// of an index set has a zero aggregated RMS at the baseline (the study's first case), and
     /// the baseline's own errors; [`Error::Singular`] for a singular dynamic stiffness.
     pub fn new(study: &'s Study, spec: &MapSpec) -> Result<Self> {
+        study.full_car_only("the rank-one map engine")?;
         let t0 = Instant::now();
         let mut engine = Self::build(study, spec)?;
         let first = &study.cases[0];

@@ -2,6 +2,7 @@
 //! index sets, with the paper's defaults and the checks that name study-file keys.
 
 use super::index::Aggregation;
+use super::vehicle::FamilyVehicle;
 use crate::comfort::{self, Axis, Location};
 use crate::error::{self, Error, Result};
 use crate::frf::GridSpec;
@@ -62,6 +63,10 @@ pub struct Study {
     /// tracks: `e > a`, `e < −b`, `f > d`, `f < −c`) are allowed; [`Study::validate`] refuses
     /// them otherwise.
     pub allow_outside_footprint: bool,
+    /// A quarter car, a half car or a general model in place of the full car
+    /// (docs/models.md#studies): when given, it is the study's vehicle and [`Study::vehicle`]
+    /// is not used; each case moves the half car's battery or the general model's named payload.
+    pub family: Option<FamilyVehicle>,
 }
 
 /// A named set of quantities over which a compound vibration index is computed.
@@ -158,6 +163,7 @@ impl Study {
             points: vec![outputs::default_seat()],
             index_sets: vec![paper_index(), battery_comfort_index()],
             allow_outside_footprint: false,
+            family: None,
         }
     }
 
@@ -169,7 +175,12 @@ impl Study {
     /// [`Error::InvalidParameter`] (`outputs[i]`) for a name in [`Study::outputs`] that is not in
     /// the catalogue.
     pub fn quantities(&self, car: &FullCar, static_q: &[f64]) -> Result<Vec<OutputRow>> {
-        let all = outputs::catalogue(car, static_q, &self.points);
+        self.select_quantities(outputs::catalogue(car, static_q, &self.points))
+    }
+
+    /// The quantities of `all` that the study reports: those of [`Study::outputs`] and of the
+    /// index sets, or every one when `outputs` is `None`.
+    pub(crate) fn select_quantities(&self, all: Vec<OutputRow>) -> Result<Vec<OutputRow>> {
         match &self.outputs {
             None => Ok(all),
             Some(names) => {
@@ -202,6 +213,9 @@ impl Study {
     /// The vehicle's ([`FullCar::linear_model`], a singular stiffness in the static
     /// equilibrium) and those of [`Study::quantities`].
     pub fn reference_quantities(&self) -> Result<Vec<OutputRow>> {
+        if let Some(f) = &self.family {
+            return self.select_quantities(f.quantities(&f.model)?);
+        }
         let model = self.vehicle.linear_model(self.formulation)?;
         let q = static_equilibrium(&model)?;
         self.quantities(&self.vehicle, &q)
@@ -235,16 +249,45 @@ impl Study {
     /// [`Study::allow_outside_footprint`]; a name given twice (`cases[i].name`,
     /// `points[i].name`, `index.sets[i].name`, the second of the two).
     pub fn validate(&self) -> Result<()> {
-        self.vehicle.validate().map_err(|e| prefix("vehicle", e))?;
         if self.cases.is_empty() {
             return Err(Error::invalid("cases", "the study has no cases"));
         }
-        let b = &self.vehicle.battery;
-        self.inside_footprint("vehicle.battery", b.e_m, b.f_m)?;
-        for (i, c) in self.cases.iter().enumerate() {
-            error::finite(&format!("cases[{i}].e_m"), c.e_m)?;
-            error::finite(&format!("cases[{i}].f_m"), c.f_m)?;
-            self.inside_footprint(&format!("cases[{i}]"), c.e_m, c.f_m)?;
+        match &self.family {
+            Some(f) => {
+                f.model.linear_model().map_err(|e| prefix("vehicle", e))?;
+                for (i, c) in self.cases.iter().enumerate() {
+                    f.check_case(i, c, self.allow_outside_footprint)?;
+                }
+                if self.formulation != Formulation::Consistent {
+                    return Err(Error::invalid(
+                        "formulation",
+                        format!(
+                            "the paper's printed equations are those of its full car; the {} \
+                             model has the consistent equations only",
+                            f.kind()
+                        ),
+                    ));
+                }
+                if !self.points.is_empty() {
+                    return Err(Error::invalid(
+                        "points",
+                        format!(
+                            "study points are body points of the full car; the {} model names                              its outputs in its own description",
+                            f.kind()
+                        ),
+                    ));
+                }
+            }
+            None => {
+                self.vehicle.validate().map_err(|e| prefix("vehicle", e))?;
+                let b = &self.vehicle.battery;
+                self.inside_footprint("vehicle.battery", b.e_m, b.f_m)?;
+                for (i, c) in self.cases.iter().enumerate() {
+                    error::finite(&format!("cases[{i}].e_m"), c.e_m)?;
+                    error::finite(&format!("cases[{i}].f_m"), c.f_m)?;
+                    self.inside_footprint(&format!("cases[{i}]"), c.e_m, c.f_m)?;
+                }
+            }
         }
         unique("cases", "case", self.cases.iter().map(|c| c.name.as_str()))?;
         unique(
@@ -487,7 +530,10 @@ impl Study {
         road: &RoadSpectrum,
         grid: &crate::frf::FrequencyGrid,
     ) -> Result<crate::spectral::RoadSweep> {
-        let model = vehicle.linear_model(self.formulation)?;
+        let model = match &self.family {
+            Some(f) => f.model.linear_model()?,
+            None => vehicle.linear_model(self.formulation)?,
+        };
         crate::spectral::RoadSweep::new(
             &model.inputs,
             self.formulation,

@@ -18,6 +18,8 @@
 //! - `sensitivity`: [`Study::sensitivities`], analytic derivatives of aggregated RMS and
 //!   indices with respect to every vehicle [`Parameter`];
 //! - `ranking`: [`Study::rank_stability`], how often each case keeps its rank;
+//! - `vehicle`: [`FamilyVehicle`], a study on the quarter car, the half car or a general
+//!   model ([`Study::family`]): what each case moves, the quantities and index sets;
 //! - `results`: [`StudyResult`], [`CaseResult`], [`ComfortRow`], [`RoadHoldingRow`],
 //!   [`QuantityStats`].
 
@@ -27,6 +29,7 @@ mod ranking;
 mod results;
 mod run;
 mod sensitivity;
+mod vehicle;
 
 pub use crate::frf::GridSpec;
 pub use crate::spectral::SpeedPsds;
@@ -42,3 +45,4 @@ pub use results::{
 };
 pub use run::PsdSpeeds;
 pub use sensitivity::{Parameter, ParameterValue, Sensitivities};
+pub use vehicle::{FamilyVehicle, DEFAULT_MOVED_PAYLOAD};

@@ -144,6 +144,7 @@ impl Study {
     /// tyre lifts off or a singular stiffness, nominally or in a draw (`ranking.draw[d]`).
     pub fn rank_stability(&self, options: &RankingOptions) -> Result<RankStability> {
         self.validate()?;
+        self.full_car_only("rank stability")?;
         for (i, &n) in options.band_lower_edges_cpm.iter().enumerate() {
             crate::error::positive(&format!("ranking.band_lower_edges_cpm[{i}]"), n)?;
             if n >= self.road.band_cpm.1 {

@@ -4,6 +4,7 @@
 use super::definition::{prefix, Study};
 use super::index::{Aggregation, VibrationIndex};
 use super::results::{CaseResult, ComfortRow, QuantityStats, RoadHoldingRow, StudyResult};
+use super::vehicle::CaseModel;
 use crate::conventions::Corner;
 use crate::error::{Error, Result};
 use crate::frf::OutputFrf;
@@ -115,15 +116,25 @@ impl Study {
         };
         // Only the speeds whose PSDs are kept need their factors one by one.
         road.keep_psds_at(&psd_speed_idx)?;
-        // The three ISO 2631-1 weighted comfort quantities follow the study's quantities.
-        let comfort: Vec<WeightedQuantity> = self
-            .comfort_rows()?
+        // The three ISO 2631-1 weighted comfort quantities follow the study's quantities (a
+        // quarter car, a half car or a general model without a seat has none).
+        let comfort_rows = match &self.family {
+            None => Some(self.comfort_rows()?),
+            Some(f) => {
+                let model = f.model.linear_model()?;
+                f.comfort_rows(&f.quantities(&f.model)?, &model)
+            }
+        };
+        let has_comfort = comfort_rows.is_some();
+        let comfort: Vec<WeightedQuantity> = comfort_rows
+            .unwrap_or_default()
             .into_iter()
             .zip(self.comfort_factors(freqs)?)
             .map(|(quantity, gain_sq)| WeightedQuantity { quantity, gain_sq })
             .collect();
-        // Then the road-holding quantities, unweighted: the four suspension travels and the four
-        // dynamic tyre forces (they do not depend on the battery position).
+        // Then the full car's road-holding quantities, unweighted: the four suspension travels
+        // and the four dynamic tyre forces (they do not depend on the battery position).
+        let road_holding_rows = self.family.is_none();
         let extras: Vec<WeightedQuantity> = comfort
             .into_iter()
             .chain(
@@ -138,7 +149,8 @@ impl Study {
                     .map(|quantity| WeightedQuantity {
                         quantity: quantity.padded(self.vehicle.n_dofs()),
                         gain_sq: vec![1.0; freqs.len()],
-                    }),
+                    })
+                    .filter(|_| road_holding_rows),
             )
             .collect();
         let done = std::sync::atomic::AtomicUsize::new(0);
@@ -156,62 +168,48 @@ impl Study {
                         Error::InvalidParameter { .. } => e,
                         other => Error::invalid(format!("cases[{i}]"), other.to_string()),
                     };
-                    let overflow = |what: &str| {
-                        Error::invalid(
-                            format!("cases[{i}]"),
-                            format!(
-                                "the {what} is not a finite number: the vehicle's parameters are \
-                                 too large or too small for the arithmetic (an overflow to \
-                                 infinity or NaN)"
-                            ),
-                        )
+                    let overflow = |what: &str| overflow(i, what);
+                    let CaseModel {
+                        model,
+                        static_q,
+                        static_tyre_loads_n,
+                        quantities,
+                        frf_rows,
+                    } = match &self.family {
+                        Some(f) => f.case_model(self, i, case).map_err(at_case)?,
+                        None => self.full_car_case(i, case)?,
                     };
-                    let car = self.vehicle.with_battery_at(case.e_m, case.f_m);
-                    let model = car
-                        .linear_model(self.formulation)
-                        .map_err(|e| prefix(&format!("cases[{i}]"), e))?;
-                    let static_q = static_equilibrium(&model).map_err(at_case)?;
-                    if static_q.iter().any(|v| !v.is_finite()) {
-                        return Err(overflow("static equilibrium"));
-                    }
-                    let static_tyre_loads_n: Vec<f64> = (0..4)
-                        .map(|c| -car.tyre_stiffness_n_per_m[c] * static_q[3 + c])
-                        .collect();
-                    if let Some(c) = static_tyre_loads_n.iter().position(|&l| l <= 0.0) {
-                        return Err(Error::invalid(
-                            format!("cases[{i}]"),
-                            format!(
-                                "the static load on tyre {} is not positive: the wheel lifts off",
-                                c + 1
-                            ),
-                        ));
-                    }
-                    let quantities = self.quantities(&car, &static_q)?;
                     let modal = modal_analysis(&model).map_err(at_case)?;
                     // Each worker keeps its workspace (kernel coefficients, FRF) from case to case.
                     let frf = ws.frf(&model, &grid).map_err(at_case)?;
                     let sweep = ResponseSweep::from_frf_in(&road, &frf, &quantities, &extras, ws)
                         .map_err(at_case)?;
-                    // The paper's FRF rows (heave, roll, pitch) for the files and figures.
-                    let body_frf: Vec<OutputFrf> = outputs::body_displacements()
-                        .into_iter()
-                        .map(|q| frf.output(&q.padded(model.n_dofs())))
+                    // The paper's FRF rows (heave, roll, pitch; the model's own for the other
+                    // families) for the files and figures.
+                    let body_frf: Vec<OutputFrf> = frf_rows
+                        .iter()
+                        .map(|q| frf.output(q))
                         .collect::<Result<_>>()?;
                     let nq = quantities.len();
                     let mut rms: Vec<Vec<f64>> = Vec::with_capacity(self.speeds_mps.len());
                     let mut comfort = Vec::with_capacity(self.speeds_mps.len());
                     let mut road_holding = Vec::with_capacity(self.speeds_mps.len());
+                    let nc = if has_comfort { 3 } else { 0 };
                     for (root, &v) in sweep.rms().into_iter().zip(&self.speeds_mps) {
-                        comfort.push(ComfortRow::new(v, root[nq], root[nq + 1], root[nq + 2]));
-                        let at = |k: usize| -> [f64; 4] {
-                            std::array::from_fn(|c| root[nq + 3 + 4 * k + c])
-                        };
-                        road_holding.push(RoadHoldingRow::new(
-                            v,
-                            at(0),
-                            at(1),
-                            &static_tyre_loads_n,
-                        ));
+                        if has_comfort {
+                            comfort.push(ComfortRow::new(v, root[nq], root[nq + 1], root[nq + 2]));
+                        }
+                        if road_holding_rows {
+                            let at = |k: usize| -> [f64; 4] {
+                                std::array::from_fn(|c| root[nq + nc + 4 * k + c])
+                            };
+                            road_holding.push(RoadHoldingRow::new(
+                                v,
+                                at(0),
+                                at(1),
+                                &static_tyre_loads_n,
+                            ));
+                        }
                         rms.push(root[..nq].to_vec());
                     }
                     if rms.iter().flatten().any(|v| !v.is_finite()) {
@@ -290,4 +288,57 @@ impl Study {
             aggregation: self.aggregation,
         })
     }
+}
+
+impl Study {
+    /// Case `i` of the full car: the battery moved, the model built, its static equilibrium
+    /// (every tyre loaded) and the study's quantities.
+    fn full_car_case(&self, i: usize, case: &super::Case) -> Result<CaseModel> {
+        let car = self.vehicle.with_battery_at(case.e_m, case.f_m);
+        let model = car
+            .linear_model(self.formulation)
+            .map_err(|e| prefix(&format!("cases[{i}]"), e))?;
+        let static_q = static_equilibrium(&model).map_err(|e| match e {
+            Error::InvalidParameter { .. } => e,
+            other => Error::invalid(format!("cases[{i}]"), other.to_string()),
+        })?;
+        if static_q.iter().any(|v| !v.is_finite()) {
+            return Err(overflow(i, "static equilibrium"));
+        }
+        let static_tyre_loads_n: Vec<f64> = (0..4)
+            .map(|c| -car.tyre_stiffness_n_per_m[c] * static_q[3 + c])
+            .collect();
+        if let Some(c) = static_tyre_loads_n.iter().position(|&l| l <= 0.0) {
+            return Err(Error::invalid(
+                format!("cases[{i}]"),
+                format!(
+                    "the static load on tyre {} is not positive: the wheel lifts off",
+                    c + 1
+                ),
+            ));
+        }
+        let quantities = self.quantities(&car, &static_q)?;
+        let frf_rows = outputs::body_displacements()
+            .into_iter()
+            .map(|q| q.padded(model.n_dofs()))
+            .collect();
+        Ok(CaseModel {
+            model,
+            static_q,
+            static_tyre_loads_n,
+            quantities,
+            frf_rows,
+        })
+    }
+}
+
+/// Case `i`'s `what` is not a finite number.
+fn overflow(i: usize, what: &str) -> Error {
+    Error::invalid(
+        format!("cases[{i}]"),
+        format!(
+            "the {what} is not a finite number: the vehicle's parameters are too large or too \
+             small for the arithmetic (an overflow to infinity or NaN)"
+        ),
+    )
 }

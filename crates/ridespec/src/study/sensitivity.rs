@@ -574,6 +574,7 @@ impl Study {
         roads: &[(&RoadSpectrum, f64)],
     ) -> Result<Sensitivities> {
         self.validate()?;
+        self.full_car_only("sensitivities")?;
         let model = self.vehicle.model_name();
         if self.vehicle.n_dofs() != N {
             // The derivatives below are those of the 7-DoF matrices (payloads, which no

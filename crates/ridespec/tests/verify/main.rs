@@ -17,6 +17,7 @@ mod coherence;
 mod description;
 mod drive;
 mod family;
+mod family_study;
 mod fatigue;
 mod frf;
 mod full_car_family;
