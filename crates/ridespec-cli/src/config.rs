@@ -415,6 +415,25 @@ pub fn printable_names(study: &mut Study) {
 pub fn study_from_str(path: &Path, text: &str) -> Result<(Study, Option<ProfileInfo>), UserError> {
     let doc = Located::new(path, text);
     let description: StudyDescription = parse(&doc)?;
+    study_from_description(path, text, &description, |d, name, profile| {
+        d.resolve(name, profile)
+    })
+}
+
+/// A study document parsed into `description` and resolved by `resolve` (with the study's
+/// default name and its measured profile, read relative to the study file); errors are placed
+/// in `text`.
+pub fn study_from_description(
+    path: &Path,
+    text: &str,
+    description: &StudyDescription,
+    resolve: impl FnOnce(
+        &StudyDescription,
+        &str,
+        Option<&MeasuredProfile>,
+    ) -> ridespec::Result<(Study, Option<ridespec::road::welch::RoadPsd>)>,
+) -> Result<(Study, Option<ProfileInfo>), UserError> {
+    let doc = Located::new(path, text);
     let source = description.profile_source().map_err(|e| doc.lib_error(e))?;
     let loaded =
         match source {
@@ -443,9 +462,8 @@ pub fn study_from_str(path: &Path, text: &str) -> Result<(Study, Option<ProfileI
     let default_name = path
         .file_stem()
         .map_or("study".into(), |s| s.to_string_lossy().into_owned());
-    let (study, estimate) = description
-        .resolve(&default_name, measured.as_ref())
-        .map_err(|e| doc.lib_error(e))?;
+    let (study, estimate) =
+        resolve(description, &default_name, measured.as_ref()).map_err(|e| doc.lib_error(e))?;
     let profile = match (loaded, estimate) {
         (Some((_, path, loaded)), Some(est)) => {
             let p = loaded.profile;

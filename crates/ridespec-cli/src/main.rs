@@ -8,6 +8,7 @@ mod args;
 mod commands;
 mod config;
 mod error;
+mod family_output;
 mod fatigue_output;
 mod figures;
 mod map_output;

@@ -94,7 +94,11 @@ pub fn static_csv(result: &StudyResult, car: &FullCar) -> String {
 
 /// `modes.csv`.
 pub fn modes_csv(result: &StudyResult, car: &FullCar) -> String {
-    let dof_names = car.dof_names();
+    modes_csv_named(result, &car.dof_names())
+}
+
+/// `modes.csv` of a model whose DoFs are named `dof_names`.
+pub fn modes_csv_named(result: &StudyResult, dof_names: &[&str]) -> String {
     let mut s = String::from(
         "case,mode,freq_hz,omega_rad_s,damped_freq_hz,damping_ratio,dominant_dof,dominant_energy_share,eigenvalue_re_per_s,eigenvalue_im_per_s,shape\n",
     );
@@ -118,14 +122,31 @@ pub fn modes_csv(result: &StudyResult, car: &FullCar) -> String {
 
 /// `mode_shapes.csv`: the normalised complex mode shapes.
 pub fn mode_shapes_csv(result: &StudyResult, car: &FullCar) -> String {
-    let dof_names = car.dof_names();
+    let names = car.dof_names();
+    let rotation: Vec<bool> = names
+        .iter()
+        .map(|n| matches!(*n, "roll" | "pitch" | "pack_roll" | "pack_pitch"))
+        .collect();
+    mode_shapes_csv_named(result, &names, &rotation)
+}
+
+/// `mode_shapes.csv` of a model whose DoFs are named `dof_names`, `rotation[i]` for a DoF in
+/// rad.
+pub fn mode_shapes_csv_named(
+    result: &StudyResult,
+    dof_names: &[&str],
+    rotation: &[bool],
+) -> String {
     let mut s = String::from("case,mode,dof,unit,re,im,magnitude,phase_deg\n");
     for c in &result.cases {
         for (k, m) in c.modal.modes.iter().enumerate() {
             for (i, v) in m.shape.iter().enumerate() {
                 let name = dof_names.get(i).copied().unwrap_or("?");
-                let rotation = matches!(name, "roll" | "pitch" | "pack_roll" | "pack_pitch");
-                let unit = if rotation { "rad" } else { "m" };
+                let unit = if rotation.get(i).copied().unwrap_or(false) {
+                    "rad"
+                } else {
+                    "m"
+                };
                 let _ = write!(s, "{},{},{},{unit}", c.number, k + 1, name);
                 for x in [v.re, v.im, v.norm(), v.arg().to_degrees()] {
                     s.push(',');
@@ -628,7 +649,7 @@ pub fn summary_json(
                 "e_m": r.case.e_m,
                 "f_m": r.case.f_m,
                 "static": {
-                    "heave_m": r.static_q[0], "roll_rad": r.static_q[1], "pitch_rad": r.static_q[2],
+                    "heave_m": r.static_q.first(), "roll_rad": r.static_q.get(1), "pitch_rad": r.static_q.get(2),
                 },
                 "aggregated_rms": agg,
                 "change_vs_case_1": change,

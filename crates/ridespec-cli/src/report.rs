@@ -12,8 +12,10 @@ use ridespec::study::{Study, StudyResult};
 use std::fmt::Write as _;
 
 mod decisions;
+mod family;
 
 pub use decisions::{sig, BatteryTestReport};
+pub use family::write_family;
 
 /// What the study run hands the report besides its result: the rank stability
 /// (ranking.csv), the battery test comparison (with `--battery-test`) and the study under the

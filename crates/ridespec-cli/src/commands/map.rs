@@ -162,9 +162,14 @@ struct Gathered {
 /// `ridespec map`.
 pub(crate) fn run(a: &MapArgs) -> Result<(), UserError> {
     let t0 = Instant::now();
-    super::models::refuse_in_study(&a.study, "map")?;
-    let (study, source, _profile) = config::load_study(&a.study)?;
-    let file = config::map_description(&a.study)?;
+    let (study, source, _profile) = match super::models::family_study(&a.study, "map")? {
+        Some(loaded) => loaded,
+        None => config::load_study(&a.study)?,
+    };
+    let file = match &study.family {
+        Some(_) => super::models::family_map_description(&a.study)?,
+        None => config::map_description(&a.study)?,
+    };
     let (mut desc, study_road, doc_parts) = match &file {
         Some((path, text, d)) => (
             d.map.clone().unwrap_or_default(),
@@ -229,9 +234,26 @@ pub(crate) fn run(a: &MapArgs) -> Result<(), UserError> {
         (Some(SpeedSource::DriveCycle(_)), Some(r)) => Some(SpeedTable::DriveCycle(r)),
         _ => None,
     };
+    if let Some(f) = &study.family {
+        super::map_family::default_grid(&f.model, &mut desc).map_err(|e| src.locate(e))?;
+    }
     let (map_study, spec) = desc
         .resolve(&study, study_road.as_ref(), table)
         .map_err(|e| src.locate(e))?;
+    if map_study.family.is_some() {
+        return super::map_family::run(
+            &map_study,
+            &spec,
+            &source,
+            &|e| src.locate(e),
+            super::map_family::Facts {
+                out: &a.out.out,
+                quiet: a.quiet.quiet,
+                aggregation: desc.aggregation().name(),
+                t0,
+            },
+        );
+    }
     let engine = MapEngine::new(&map_study, &spec).map_err(|e| src.locate(e))?;
 
     // Every input is checked: only now is anything written.

@@ -4,6 +4,7 @@
 pub(crate) mod frf;
 pub(crate) mod init;
 pub(crate) mod map;
+pub(crate) mod map_family;
 pub(crate) mod models;
 pub(crate) mod modes;
 pub(crate) mod road;

@@ -1,19 +1,22 @@
 //! The quarter car, the half car and the general model on the single-vehicle commands
 //! (`modes`, `frf`, `static`, `simulate`): `--vehicle quarter-car|half-car`, or a vehicle file
 //! whose `model` key (top level, or in its `[vehicle]` table) selects one of them
-//! (docs/models.md). Anything else is the full-car family's, as before.
+//! (docs/models.md). Anything else is the full-car family's, as before. A study file whose
+//! `[vehicle]` table selects one of them runs `ridespec study` and `ridespec map` on it
+//! ([`family_study`]).
 
 use crate::args::VehicleArgs;
-use crate::config::{self, Located};
+use crate::config::{self, Located, ProfileInfo, StudySource};
 use crate::error::UserError;
 use ridespec::description::{
     is_family, resolve_family, FamilyDescription, GeneralDescription, HalfCarDescription,
-    QuarterCarDescription,
+    QuarterCarDescription, StudyDescription,
 };
 use ridespec::model::full_car::outputs::BodyPoint;
 use ridespec::model::{Family, Formulation, FullCar, LinearModel, OutputRow};
 use ridespec::road::RoadSpectrum;
 use ridespec::sim::QuasiStationary;
+use ridespec::study::Study;
 use serde::Deserialize;
 use std::path::Path;
 
@@ -146,31 +149,97 @@ pub(crate) fn other_vehicle(args: &VehicleArgs) -> Result<Option<Other>, UserErr
     }))
 }
 
-/// Refuses a study whose vehicle is a quarter car, a half car or a general model: the study
-/// (its cases move the full car's battery) runs the full-car family only.
-pub(crate) fn refuse_in_study(arg: &str, command: &str) -> Result<(), UserError> {
+/// The study of a study file whose `[vehicle]` table selects a quarter car, a half car or a
+/// general model (`model = "quarter-car" | "half-car" | "general"`, docs/models.md#studies):
+/// the vehicle parsed from that table, the rest of the file as any study's, both with their
+/// positions in the file. `None` for any other study (`paper`, a full-car file). A vehicle
+/// file (the `model` key at its top level) is refused: a study needs a study file.
+pub(crate) fn family_study(
+    arg: &str,
+    command: &str,
+) -> Result<Option<(Study, StudySource, Option<ProfileInfo>)>, UserError> {
     let path = Path::new(arg);
     if !path.is_file() {
-        return Ok(());
+        return Ok(None);
     }
-    let Ok(text) = config::read_text(path) else {
-        return Ok(());
-    };
+    let text = config::read_text(path)?;
     let Ok(table) = toml::from_str::<toml::Table>(&text) else {
-        return Ok(());
+        // A syntax error: the study loader reports it where it is.
+        return Ok(None);
     };
+    let doc = Located::new(path, &text);
     match model_key(&table) {
-        Some((prefix, model)) if is_family(&model) => {
-            let doc = Located::new(path, &text);
-            Err(doc.key_error(
-                &format!("{prefix}model"),
+        Some(("vehicle.", model)) if is_family(&model) => {}
+        Some((_, model)) if is_family(&model) => {
+            return Err(doc.key_error(
+                "model",
                 &format!(
-                    "`ridespec {command}` runs the full-car family only (its cases move the full car's battery); a `{model}` model runs with `ridespec modes`, `frf`, `static` and `simulate --vehicle {arg}`"
+                    "this is a `{model}` vehicle file; `ridespec {command}` takes a study file \
+                     with the vehicle in its `[vehicle]` table (examples/models/*_study.toml, \
+                     docs/models.md#studies)"
                 ),
             ))
         }
-        _ => Ok(()),
+        _ => return Ok(None),
     }
+    let Some(family) = load_family(path)? else {
+        return Ok(None);
+    };
+    let description = without_vehicle(&doc, &text)?;
+    let (mut study, profile) =
+        config::study_from_description(path, &text, &description, |d, name, p| {
+            d.resolve_family(name, p, family)
+        })?;
+    config::printable_names(&mut study);
+    Ok(Some((
+        study,
+        StudySource::File(path.to_path_buf()),
+        profile,
+    )))
+}
+
+/// A family study file's description without its `[vehicle]` table (the model's, read by
+/// [`load_family`]), its values keeping their positions in the whole text.
+fn without_vehicle(doc: &Located, text: &str) -> Result<StudyDescription, UserError> {
+    let mut root = toml::de::DeTable::parse(text).map_err(|e| doc.serde_error(&e))?;
+    root.get_mut().remove("vehicle");
+    StudyDescription::deserialize(toml::de::Deserializer::from(root))
+        .map_err(|e| doc.serde_error(&e))
+}
+
+/// [`config::map_description`] of a family study file (its `[map]` and `[road]` tables), `None`
+/// for any other study.
+pub(crate) fn family_map_description(
+    arg: &str,
+) -> Result<Option<(std::path::PathBuf, String, StudyDescription)>, UserError> {
+    let path = Path::new(arg);
+    if !path.is_file() {
+        return Ok(None);
+    }
+    let text = config::read_text(path)?;
+    let Ok(table) = toml::from_str::<toml::Table>(&text) else {
+        return Ok(None);
+    };
+    if !matches!(model_key(&table), Some(("vehicle.", m)) if is_family(&m)) {
+        return Ok(None);
+    }
+    let description = without_vehicle(&Located::new(path, &text), &text)?;
+    Ok(Some((path.to_path_buf(), text, description)))
+}
+
+/// The DoF names of a family study's model, and which are rotations.
+pub(crate) fn family_dofs(family: &Family) -> Result<Vec<(String, bool)>, UserError> {
+    let model = family.linear_model()?;
+    Ok(model
+        .dofs
+        .iter()
+        .map(|d| {
+            (
+                d.name.clone(),
+                d.kind.unit() == ridespec::model::Unit::Radian,
+            )
+        })
+        .collect())
 }
 
 /// The vehicle of `ridespec simulate`: the full car with its catalogue, or another family with

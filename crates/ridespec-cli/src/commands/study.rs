@@ -141,8 +141,13 @@ fn run_study(
     rank_draws: usize,
 ) -> Result<(), UserError> {
     let t0 = Instant::now();
-    super::models::refuse_in_study(arg, "study")?;
-    let (mut study, source, profile) = config::load_study(arg)?;
+    let (mut study, source, profile) = match super::models::family_study(arg, "study")? {
+        Some(loaded) => loaded,
+        None => config::load_study(arg)?,
+    };
+    if let Some(f) = &study.family {
+        family_flags(f.kind(), formulation, &report_opts, sensitivities)?;
+    }
     if let Some(w) = profile.as_ref().and_then(|p| p.estimate.coverage.warning()) {
         super::warn(&w);
     }
@@ -191,19 +196,26 @@ fn run_study(
         StudySource::Embedded => UserError(e.to_string()),
     };
     study.validate().map_err(located)?;
-    let fatigue = crate::fatigue_output::load(arg, &study)?;
+    let fatigue = match &study.family {
+        None => crate::fatigue_output::load(arg, &study)?,
+        Some(f) => {
+            refuse_fatigue(arg, f.kind())?;
+            None
+        }
+    };
     let reference = study.reference_quantities().map_err(located)?;
     let quantities: Vec<String> = reference.iter().map(|q| q.name.clone()).collect();
     let units: Vec<ridespec::model::Unit> = reference.iter().map(|q| q.unit).collect();
     let freqs = study.grid.build().map_err(located)?.freqs_hz().to_vec();
-    let inputs: Vec<String> = study
-        .vehicle
-        .linear_model(study.formulation)
-        .map_err(located)?
-        .inputs
-        .iter()
-        .map(|i| i.name.clone())
-        .collect();
+    let inputs: Vec<String> = match &study.family {
+        Some(f) => f.model.linear_model(),
+        None => study.vehicle.linear_model(study.formulation),
+    }
+    .map_err(located)?
+    .inputs
+    .iter()
+    .map(|i| i.name.clone())
+    .collect();
     let battery = match &test_profile {
         Some((path, table)) => Some(
             output::BatteryTest::new(table, &quantities, BATTERY_ACC, &freqs)
@@ -294,6 +306,72 @@ fn run_study(
     } else {
         Vec::new()
     };
+    if let Some(f) = &study.family {
+        // The quarter car, the half car and the general model: their own tables and report.
+        let compute_ms = tc.elapsed().as_secs_f64() * 1e3;
+        bar.finish_and_clear();
+        let dofs = super::models::family_dofs(&f.model)?;
+        let names: Vec<&str> = dofs.iter().map(|(n, _)| n.as_str()).collect();
+        let rotation: Vec<bool> = dofs.iter().map(|d| d.1).collect();
+        let mut small = vec![
+            (
+                "static.csv",
+                crate::family_output::static_csv(&result, &dofs, &inputs),
+            ),
+            ("modes.csv", output::modes_csv_named(&result, &names)),
+            (
+                "mode_shapes.csv",
+                output::mode_shapes_csv_named(&result, &names, &rotation),
+            ),
+            ("charpoly.csv", output::charpoly_csv(&result)),
+            ("rms.csv", output::rms_csv(&result)),
+            ("index.csv", output::index_csv(&result)),
+        ];
+        if result.cases.iter().any(|c| !c.comfort.is_empty()) {
+            small.push(("comfort.csv", output::comfort_csv(&result)));
+        }
+        for (name, text) in &small {
+            set.write(name, text.as_bytes())?;
+        }
+        let mut names: Vec<String> = ["frf.csv", "psd.csv"]
+            .into_iter()
+            .chain(small.iter().map(|(n, _)| *n))
+            .chain(["stats.csv"])
+            .chain(battery.as_ref().map(|_| "battery_test.csv"))
+            .map(str::to_string)
+            .collect();
+        names.extend(report::write_family(
+            &set,
+            &study,
+            profile.as_ref(),
+            &result,
+            &dofs,
+        )?);
+        names.push("summary.json".into());
+        let json = output::summary_json(
+            &study,
+            &source,
+            profile.as_ref(),
+            &result,
+            &names,
+            compute_ms,
+        );
+        set.write(
+            "summary.json",
+            crate::family_output::patch_summary(&json, f, &result, &dofs, &inputs).as_bytes(),
+        )?;
+        set.commit()?;
+        if !quiet {
+            emit(&crate::family_output::summary_text(
+                &study,
+                &result,
+                &names,
+                out,
+                t0.elapsed().as_secs_f64() * 1e3,
+            ));
+        }
+        return Ok(());
+    }
     let stability = study
         .rank_stability(&ridespec::study::RankingOptions {
             draws: rank_draws,
@@ -634,4 +712,51 @@ fn formulation_table(
         "\nFormulations: consistent against paper-as-printed (mean RMS over speeds; report.html has the details)\n\n{}",
         t.render()
     )
+}
+
+/// Refuses the flags written for the full car on a study of the quarter car, the half car or a
+/// general model (docs/models.md#studies).
+fn family_flags(
+    kind: &str,
+    formulation: Option<Formulation>,
+    opts: &report::Options,
+    sensitivities: bool,
+) -> Result<(), UserError> {
+    if let Some(f) = formulation.filter(|f| *f != Formulation::Consistent) {
+        return Err(UserError(format!(
+            "--formulation {}: the paper's printed equations are those of its full car; the {kind} model has the consistent equations only",
+            f.name()
+        )));
+    }
+    if opts.compare {
+        return Err(UserError(format!(
+            "--compare-formulations: the {kind} model has one formulation (the consistent equations)"
+        )));
+    }
+    if sensitivities {
+        return Err(UserError(format!(
+            "--sensitivities: the analytic derivatives are those of the full car's parameters; the {kind} model's study runs without them"
+        )));
+    }
+    Ok(())
+}
+
+/// Refuses a `[fatigue]` table in a study of the quarter car, the half car or a general model:
+/// the study's fatigue runs on the full-car family.
+fn refuse_fatigue(arg: &str, kind: &str) -> Result<(), UserError> {
+    let path = Path::new(arg);
+    let text = config::read_text(path)?;
+    let has = toml::from_str::<toml::Table>(&text)
+        .map(|t| t.contains_key("fatigue"))
+        .unwrap_or(false);
+    if has {
+        let doc = config::Located::new(path, &text);
+        return Err(doc.key_error(
+            "fatigue",
+            &format!(
+                "the study's spectral fatigue runs on the full-car family, not on the {kind} model"
+            ),
+        ));
+    }
+    Ok(())
 }

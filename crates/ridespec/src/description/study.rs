@@ -226,8 +226,12 @@ impl StudyDescription {
                      left/right coherence",
                 )),
             };
-        let (mut study, estimate) =
-            self.build(default_name, profile, FullCar::paper_ev(), width)?;
+        // The full car in `Study::vehicle` is not used; its track width is the model's, for the
+        // road's coherence wherever the road is resolved again (a map's road mix).
+        let mut placeholder = FullCar::paper_ev();
+        placeholder.c_m = width / 2.0;
+        placeholder.d_m = width / 2.0;
+        let (mut study, estimate) = self.build(default_name, profile, placeholder, width)?;
         let vehicle = FamilyVehicle {
             model: family,
             moves: self.moves.clone(),

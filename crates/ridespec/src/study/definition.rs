@@ -65,7 +65,9 @@ pub struct Study {
     pub allow_outside_footprint: bool,
     /// A quarter car, a half car or a general model in place of the full car
     /// (docs/models.md#studies): when given, it is the study's vehicle and [`Study::vehicle`]
-    /// is not used; each case moves the half car's battery or the general model's named payload.
+    /// is not used (but for its track width, the model's when it resolves a study file, for the
+    /// road's coherence); each case moves the half car's battery or the general model's named
+    /// payload.
     pub family: Option<FamilyVehicle>,
 }
 

@@ -24,6 +24,7 @@
 //!   [`QuantityStats`].
 
 mod definition;
+mod family_map;
 mod index;
 mod ranking;
 mod results;
@@ -37,6 +38,7 @@ pub use definition::{
     battery_comfort_index, battery_comfort_index_for, paper_cases, paper_index, Case, IndexSet,
     Study, DEFAULT_REPORT_SPEEDS_MPS,
 };
+pub use family_map::FamilyMap;
 pub use index::{Aggregation, VibrationIndex};
 pub use ranking::{CaseStability, RankStability, RankingOptions, SetStability};
 pub use results::{
