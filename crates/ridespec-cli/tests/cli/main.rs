@@ -39,6 +39,7 @@ mod battery_test;
 mod browser;
 mod examples;
 mod family;
+mod family_study;
 mod fatigue;
 mod figures;
 mod flags;

@@ -1,6 +1,6 @@
 //! The quarter car, the half car and the general model on the command line (docs/models.md):
-//! `--vehicle quarter-car|half-car` and vehicle files with `model = "..."`, located errors, the
-//! study's refusal, and a half-car simulation whose rear road input is the front one delayed by
+//! `--vehicle quarter-car|half-car` and vehicle files with `model = "..."`, located errors, and
+//! a half-car simulation whose rear road input is the front one delayed by
 //! the wheelbase.
 
 use crate::{run_fails, run_ok, Csv};
@@ -111,21 +111,6 @@ clitest!(general_model_errors_are_located, |dir, cmd| {
     let line = text.lines().position(|l| l.contains("heavy")).unwrap() + 1;
     assert!(err.contains(&format!("type.toml:{line}:")), "{err}");
     assert!(err.contains("mass_kg"), "{err}");
-});
-
-// `study` (and `map`) run the full-car family only: a study whose vehicle is another model is
-// refused before anything is written, at the `model` key.
-clitest!(study_refuses_a_general_model, |dir, cmd| {
-    dir.write(
-        "study.toml",
-        "name = \"small\"\n\n[vehicle]\nmodel = \"quarter-car\"\n",
-    );
-    let err = run_fails(cmd.args(["study", "study.toml", "--out", "out", "--rank-draws", "0"]));
-    assert!(err.contains("study.toml:4:9: `vehicle.model`"), "{err}");
-    assert!(err.contains("full-car family only"), "{err}");
-    assert!(!dir.join("out").exists());
-    let err = run_fails(dir.command().args(["map", "study.toml", "--out", "m"]));
-    assert!(err.contains("full-car family only"), "{err}");
 });
 
 // The half car's rear wheel runs L = 3.1 m behind the front one in the same track: at 20 m/s on
