@@ -28,6 +28,7 @@ Examples:
   ridespec map paper --e-m -0.6,0.6,25 --f-m -0.4,0.4,17 --out map
   ridespec map my_study.toml --speed-histogram speeds.csv --out map
   ridespec map my_study.toml --drive-cycle cycle.csv --no-figures --out map
+  ridespec map examples/models/half_car_study.toml --out half-map   the half car's battery over e
 
 STUDY is `paper` or a study TOML file; its `[map]` table sets the grid and the aggregation:
   [map]
@@ -43,6 +44,9 @@ STUDY is `paper` or a study TOML file; its `[map]` table sets the grid and the a
   class = \"C\"
   weight = 1
 The default grid is the floor inside the axles and wheel tracks less a margin, at 0.05 m.
+A half-car study maps e only (f the single value 0; default e over the wheelbase), a general
+model's moves its payload over the grid it must give, each position a direct solve; both write
+map.csv, map.parquet and map.json (docs/models.md#maps). A quarter car has nothing to map.
 The index of a map is the baseline-normalised index: Σ_q RMS_q / RMS_q(case 1) / n_q.
 Files written to --out: map.csv map.parquet map.json sensitivity.csv ranking.csv, report.html
 and figures/*.svg, figures/*.png: map_index_<set>, map_heave, map_roll, map_pitch, tornado,

@@ -24,9 +24,15 @@ Examples:
   ridespec study paper --out results --no-figures             tables and report only, faster
   ridespec study paper --out results --sensitivities          also sensitivity.csv per case
   ridespec study examples/paper_on_profile.toml --out results-profile   on a road profile
+  ridespec study examples/models/half_car_study.toml --out half-results   the half car
+  ridespec study examples/models/quarter_car_study.toml --out quarter-results
 
 STUDY is `paper` (the embedded study, docs/conventions.md#paper-study) or a TOML file (see
-`ridespec init`).
+`ridespec init`). A file whose `[vehicle]` table says `model = \"quarter-car\"`, `\"half-car\"` or
+`\"general\"` studies that model (docs/models.md#studies): its cases move the half car's
+battery along e, a general model's payload `moves` (default `battery`) over (e, f), and the
+quarter car has one case; it writes the tables that apply (no ranking.csv, road_holding.csv or
+figures; comfort.csv where the model has `seat_acc_m_s2`).
 A road profile (`[road] profile = \"file.erd\"`) enters through its estimated spectra and
 complex coherence (docs/conventions.md#estimator): by default `estimator = \"periodogram\"`, the
 whole profile end-matched and one periodogram smoothed over `bands_per_octave = 12` bands of at

@@ -88,7 +88,15 @@ clitest!(general_example_study_is_the_full_car_study, |dir, cmd| {
         "name = \"full\"\noutputs = [\"heave_m\", \"roll_rad\", \"pitch_rad\", \"battery_acc_m_s2\", \"seat_acc_m_s2\", \"tyre_force_fl_n\"]\n\
          [speeds]\nfrom_mps = 2.0\nto_mps = 40.0\nstep_mps = 2.0\n",
     );
-    run_ok(cmd.args(["study", "full.toml", "--out", "full", "--rank-draws", "0", "--no-figures"]));
+    run_ok(cmd.args([
+        "study",
+        "full.toml",
+        "--out",
+        "full",
+        "--rank-draws",
+        "0",
+        "--no-figures",
+    ]));
     run_ok(dir.command().args([
         "study",
         example("general_study.toml").to_str().unwrap(),
@@ -114,7 +122,10 @@ clitest!(general_example_study_is_the_full_car_study, |dir, cmd| {
         Csv::parse("full static", &dir.read("full/static.csv")),
         Csv::parse("general static", &dir.read("general/static.csv")),
     );
-    for (a, b) in [("tyre_load_fr_n", "tyre_load_fr_n"), ("tyre_load_rl_n", "tyre_load_rl_n")] {
+    for (a, b) in [
+        ("tyre_load_fr_n", "tyre_load_fr_n"),
+        ("tyre_load_rl_n", "tyre_load_rl_n"),
+    ] {
         for (x, y) in fs.f64s(a).iter().zip(gs.f64s(b)) {
             assert!((x - y).abs() <= 1e-10 * x.abs(), "{a}: {x} vs {y}");
         }
@@ -184,8 +195,14 @@ clitest!(family_study_errors_are_located, |dir, cmd| {
     dir.write("general.toml", &general);
     let err = run_fails(dir.command().args(["study", "general.toml", "--out", "o"]));
     let line = line_of(&general, "moves");
-    assert!(err.contains(&format!("general.toml:{line}:9: `moves`")), "{err}");
-    assert!(err.contains("spare_wheel") && err.contains("battery"), "{err}");
+    assert!(
+        err.contains(&format!("general.toml:{line}:9: `moves`")),
+        "{err}"
+    );
+    assert!(
+        err.contains("spare_wheel") && err.contains("battery"),
+        "{err}"
+    );
 
     let sets = "name = \"h\"\n[vehicle]\nmodel = \"half-car\"\n[index]\n[[index.sets]]\nname = \"x\"\nquantities = [\"roll_rad\"]\n";
     dir.write("sets.toml", sets);
@@ -203,7 +220,10 @@ clitest!(family_study_errors_are_located, |dir, cmd| {
         "--out",
         "o",
     ]));
-    assert!(err.contains("--f-m") && err.contains("centre line"), "{err}");
+    assert!(
+        err.contains("--f-m") && err.contains("centre line"),
+        "{err}"
+    );
 
     let err = run_fails(dir.command().args([
         "map",
@@ -213,7 +233,10 @@ clitest!(family_study_errors_are_located, |dir, cmd| {
     ]));
     let q = example_text("quarter_car_study.toml");
     let line = line_of(&q, "model");
-    assert!(err.contains(&format!(":{line}:9: `vehicle.model`")), "{err}");
+    assert!(
+        err.contains(&format!(":{line}:9: `vehicle.model`")),
+        "{err}"
+    );
     assert!(err.contains("nothing to move"), "{err}");
 
     let err = run_fails(dir.command().args([
@@ -222,7 +245,10 @@ clitest!(family_study_errors_are_located, |dir, cmd| {
         "--out",
         "o",
     ]));
-    assert!(err.contains("`model`") && err.contains("study file"), "{err}");
+    assert!(
+        err.contains("`model`") && err.contains("study file"),
+        "{err}"
+    );
 
     let err = run_fails(dir.command().args([
         "study",

@@ -146,7 +146,7 @@ fn quarter_car_study_is_the_direct_integral_of_the_closed_form() {
     let q = QuarterCar::paper_ev();
     let (gd0, n0, wav) = (64e-6, 0.1, 2.0);
     let mut s = small(
-        Some(FamilyVehicle::new(Family::QuarterCar(q.clone()))),
+        Some(FamilyVehicle::new(Family::QuarterCar(q))),
         vec![case("", 0.0, 0.0)],
         vec![set("body", &["body_m", "body_acc_m_s2", "tyre_force_n"])],
     );
