@@ -31,8 +31,9 @@ STUDY is `paper` (the embedded study, docs/conventions.md#paper-study) or a TOML
 `ridespec init`). A file whose `[vehicle]` table says `model = \"quarter-car\"`, `\"half-car\"` or
 `\"general\"` studies that model (docs/models.md#studies): its cases move the half car's
 battery along e, a general model's payload `moves` (default `battery`) over (e, f), and the
-quarter car has one case; it writes the tables that apply (no ranking.csv, road_holding.csv or
-figures; comfort.csv where the model has `seat_acc_m_s2`).
+quarter car has one case; it writes the tables that apply (no ranking.csv or road_holding.csv;
+comfort.csv where the model has `seat_acc_m_s2`) and the rms_vs_speed figure of its own
+quantities.
 A road profile (`[road] profile = \"file.erd\"`) enters through its estimated spectra and
 complex coherence (docs/conventions.md#estimator): by default `estimator = \"periodogram\"`, the
 whole profile end-matched and one periodogram smoothed over `bands_per_octave = 12` bands of at
@@ -352,6 +353,7 @@ fn run_study(
             profile.as_ref(),
             &result,
             &dofs,
+            report_opts,
         )?);
         names.push("summary.json".into());
         let json = output::summary_json(

@@ -9,6 +9,7 @@ mod bars;
 mod car;
 mod common;
 mod decisions;
+pub mod family;
 mod font;
 pub mod map;
 pub mod road;

@@ -4,11 +4,11 @@
 //! with the battery positions, its heave–roll–pitch panels, comfort and road holding per
 //! corner) do not apply and are left out.
 
-use super::{esc, road_text, sig, CSS};
+use super::{esc, inline_svg, road_text, sig, Options, CSS};
 use crate::config::ProfileInfo;
 use crate::error::UserError;
 use crate::family_output::terminal;
-use crate::figures;
+use crate::figures::{self, Formats};
 use crate::output::{self, base_name};
 use ridespec::model::Family;
 use ridespec::study::{Study, StudyResult};
@@ -21,10 +21,29 @@ pub fn write_family(
     profile: Option<&ProfileInfo>,
     result: &StudyResult,
     dofs: &[(String, bool)],
+    opts: Options,
 ) -> Result<Vec<String>, UserError> {
-    let html = html(study, profile, result, dofs);
+    let mut names = Vec::new();
+    let figure = if opts.figures {
+        let (svg, png) =
+            figures::family::render(result, opts.formats != Formats::Svg).map_err(UserError)?;
+        let id = figures::family::ID;
+        if opts.formats != Formats::Png {
+            set.write(&format!("figures/{id}.svg"), svg.as_bytes())?;
+            names.push(format!("figures/{id}.svg"));
+        }
+        if let Some(png) = png {
+            set.write(&format!("figures/{id}.png"), &png)?;
+            names.push(format!("figures/{id}.png"));
+        }
+        Some(svg)
+    } else {
+        None
+    };
+    let html = html(study, profile, result, dofs, figure.as_deref());
     set.write("report.html", html.as_bytes())?;
-    Ok(vec!["report.html".into()])
+    names.push("report.html".into());
+    Ok(names)
 }
 
 fn html(
@@ -32,6 +51,7 @@ fn html(
     profile: Option<&ProfileInfo>,
     r: &StudyResult,
     dofs: &[(String, bool)],
+    figure: Option<&str>,
 ) -> String {
     let Some(fam) = &study.family else {
         return String::new();
@@ -53,7 +73,7 @@ fn html(
     };
     let _ = write!(
         h,
-        "<h1>Ride study <code>{}</code></h1>\n<p class=\"lede\">The <b>{}</b> model ({} DoF: {}), {} case(s) × {} speeds ({}–{} m/s) × {} frequencies. ridespec {}.</p>\n<p>{moves} Figures that draw the full car (its plan view, heave–roll–pitch panels, seat comfort and road holding per corner) do not apply to this model and are left out; the tables below and the CSV files hold every result (docs/models.md#studies).</p>\n",
+        "<h1>Ride study <code>{}</code></h1>\n<p class=\"lede\">The <b>{}</b> model ({} DoF: {}), {} case(s) × {} speeds ({}–{} m/s) × {} frequencies. ridespec {}.</p>\n<p>{moves} Figures that draw the full car (its plan view, heave–roll–pitch panels, seat comfort and road holding per corner) do not apply to this model and are left out; the RMS of the headline index set's quantities against speed is drawn below, and the tables and the CSV files hold every result (docs/models.md#studies).</p>\n",
         esc(&study.name),
         fam.kind(),
         dofs.len(),
@@ -125,6 +145,15 @@ fn html(
         h.push_str("</tr>\n");
     }
     h.push_str("</table></div>\n<p>Per speed: <code>rms.csv</code>; PSDs at the report speeds: <code>psd.csv</code>; spectral statistics: <code>stats.csv</code>.</p>\n");
+
+    if let Some(svg) = figure {
+        let title = "RMS against speed, every case";
+        let _ = writeln!(
+            h,
+            "<figure>{}<figcaption><b>{title}.</b> The headline index set's quantities (at most four), RMS about the static equilibrium at every speed of the sweep, one line a case.</figcaption></figure>",
+            inline_svg(svg, figures::family::ID, title)
+        );
+    }
 
     // Modes of case 1.
     if let Some(c0) = r.cases.first() {

@@ -35,7 +35,8 @@ fn mean_rms(rms: &Csv, case: usize, column: &str) -> f64 {
 }
 
 // Each example study file runs and writes the files that apply to its model; summary.json names
-// the model, and the general model with a seat point has its comfort table.
+// the model, the general model with a seat point has its comfort table, and the one figure is
+// the model's RMS against speed.
 clitest!(each_example_family_study_runs, |dir, cmd| {
     for (name, kind, cases) in [
         ("quarter_car_study.toml", "quarter-car", 1),
@@ -75,6 +76,11 @@ clitest!(each_example_family_study_runs, |dir, cmd| {
             "{name}"
         );
         assert!(!dir.join(&out).join("ranking.csv").exists());
+        // The model's own figure, not the full car's plan view, inline in the report.
+        let figs = dir.listing(&format!("{out}/figures"));
+        assert_eq!(figs, ["rms_vs_speed.png", "rms_vs_speed.svg"], "{name}");
+        let report = dir.read(&format!("{out}/report.html"));
+        assert!(report.contains("id=\"svg-rms_vs_speed\""), "{name}");
     }
     let _ = cmd;
 });
