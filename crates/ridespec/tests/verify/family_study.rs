@@ -140,7 +140,7 @@ fn quarter(q: &QuarterCar, w: f64) -> (C64, C64) {
 /// `√∫ |H(f)|² Gd(f/v)/v df` over the grid's range, with H the closed-form receptance (times
 /// −ω² for the acceleration, `kt(1 − Hu)` for the tyre force), integrated here by composite
 /// Simpson in log f on 20 000 intervals. The study's trapezoid on its 4000-point log grid agrees
-/// to 1e-4 relative.
+/// to 1e-5 relative (7e-7 measured: the trapezoid's error on that grid).
 #[test]
 fn quarter_car_study_is_the_direct_integral_of_the_closed_form() {
     let q = QuarterCar::paper_ev();
@@ -193,7 +193,7 @@ fn quarter_car_study_is_the_direct_integral_of_the_closed_form() {
             let got = rms(&r, name)[0][k];
             let want = sums[j].sqrt();
             assert!(
-                (got - want).abs() <= 1e-4 * want,
+                (got - want).abs() <= 1e-5 * want,
                 "{name} at {v} m/s: {got} vs {want}"
             );
         }
@@ -310,4 +310,86 @@ fn family_study_errors_name_the_key() {
         vec![set("x", &["heave_m"])],
     );
     assert_eq!(s.sensitivities(0).unwrap_err().key(), Some("vehicle.model"));
+}
+
+/// The half car's map over e, by its definition: at each grid point, each quantity's RMS is the
+/// study's at a case there, averaged over speeds by hand here, then weighted over a two-road mix
+/// (class A three times as often as class C) by the occurrence fractions 3/4 and 1/4; the index
+/// is Σ RMS / RMS(case 1) / n over the set. A grid off the centre line is refused at `map.f_m`.
+#[test]
+fn half_car_map_is_the_study_at_each_grid_point() {
+    use ridespec::map::{AxisRange, MapGrid, MapSpec, MixRoad, RoadMix};
+    use ridespec::road::{ClassBound, IsoClass};
+    let half = || Some(FamilyVehicle::new(Family::HalfCar(HalfCar::paper_ev())));
+    let q = ["heave_m", "pitch_rad"];
+    let study = small(half(), vec![case("", 0.0, 0.0)], vec![set("paper", &q)]);
+    let road = |class| {
+        RoadSpectrum::new(
+            TrackPsd::iso8608(class, ClassBound::Mean),
+            Coherence::Identical,
+            (0.011, 2.83),
+        )
+        .unwrap()
+    };
+    let mut spec = MapSpec::new(
+        MapGrid::new(
+            AxisRange::new("map.e_m", -0.5, 0.5, 3).unwrap(),
+            AxisRange::new("map.f_m", 0.0, 0.0, 1).unwrap(),
+        )
+        .unwrap(),
+    );
+    spec.roads = Some(
+        RoadMix::new(vec![
+            MixRoad {
+                label: "a".into(),
+                road: road(IsoClass::A),
+                weight: 3.0,
+            },
+            MixRoad {
+                label: "c".into(),
+                road: road(IsoClass::C),
+                weight: 1.0,
+            },
+        ])
+        .unwrap(),
+    );
+    let map = study.family_map(&spec).unwrap();
+    assert_eq!(map.rows.len(), 3);
+    // The reference: the study with the grid's positions as cases, on each road alone.
+    let cases = vec![
+        case("", 0.0, 0.0),
+        case("", -0.5, 0.0),
+        case("", 0.0, 0.0),
+        case("", 0.5, 0.0),
+    ];
+    let on = |class| {
+        let mut s = small(half(), cases.clone(), vec![set("paper", &q)]);
+        s.road = road(class);
+        run(&s)
+    };
+    let (a, c) = (on(IsoClass::A), on(IsoClass::C));
+    let mean = |r: &StudyResult, case: usize, name: &str| {
+        let v = &rms(r, name)[case];
+        v.iter().sum::<f64>() / v.len() as f64
+    };
+    for (p, row) in map.rows.iter().enumerate() {
+        let mut index = 0.0;
+        for (k, name) in q.iter().enumerate() {
+            let want = 0.75 * mean(&a, p + 1, name) + 0.25 * mean(&c, p + 1, name);
+            let base = 0.75 * mean(&a, 0, name) + 0.25 * mean(&c, 0, name);
+            assert!((row.rms[k] - want).abs() <= 1e-12 * want, "{name} at {p}");
+            index += want / base / q.len() as f64;
+        }
+        assert!((row.index[0] - index).abs() <= 1e-12, "index at {p}");
+    }
+    // At the baseline's position the index is 1.
+    assert!((map.rows[1].index[0] - 1.0).abs() <= 1e-12);
+    spec.grid = MapGrid::from_triples([-0.5, 0.5, 3.0], [-0.1, 0.1, 3.0]).unwrap();
+    assert_eq!(study.family_map(&spec).unwrap_err().key(), Some("map.f_m"));
+    // `moves` is a general model's key: a full-car study refuses it.
+    let d = ridespec::description::StudyDescription {
+        moves: Some("battery".into()),
+        ..Default::default()
+    };
+    assert_eq!(d.resolve("x", None).unwrap_err().key(), Some("moves"));
 }
