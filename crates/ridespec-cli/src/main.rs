@@ -11,6 +11,7 @@ mod config;
 mod corpus_replay;
 mod error;
 mod family_file;
+mod family_output;
 mod fatigue_output;
 mod figures;
 mod map_output;

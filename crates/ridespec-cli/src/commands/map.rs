@@ -28,6 +28,7 @@ Examples:
   ridespec map paper --e-m -0.6,0.6,25 --f-m -0.4,0.4,17 --out map
   ridespec map my_study.toml --speed-histogram speeds.csv --out map
   ridespec map my_study.toml --drive-cycle cycle.csv --no-figures --out map
+  ridespec map examples/models/half_car_study.toml --out half-map   the half car's battery over e
 
 STUDY is `paper` or a study TOML file; its `[map]` table sets the grid and the aggregation:
   [map]
@@ -43,6 +44,9 @@ STUDY is `paper` or a study TOML file; its `[map]` table sets the grid and the a
   class = \"C\"
   weight = 1
 The default grid is the floor inside the axles and wheel tracks less a margin, at 0.05 m.
+A half-car study maps e only (f the single value 0; default e over the wheelbase), a general
+model's moves its payload over the grid it must give, each position a direct solve; both write
+map.csv, map.parquet and map.json (docs/models.md#maps). A quarter car has nothing to map.
 The index of a map is the baseline-normalised index: Σ_q RMS_q / RMS_q(case 1) / n_q.
 Files written to --out: map.csv map.parquet map.json sensitivity.csv ranking.csv, report.html
 and figures/*.svg, figures/*.png: map_index_<set>, map_heave, map_roll, map_pitch, tornado,
@@ -162,9 +166,14 @@ struct Gathered {
 /// `ridespec map`.
 pub(crate) fn run(a: &MapArgs) -> Result<(), UserError> {
     let t0 = Instant::now();
-    super::models::refuse_in_study(&a.study, "map")?;
-    let (study, source, _profile) = config::load_study(&a.study)?;
-    let file = config::map_description(&a.study)?;
+    let (study, source, _profile) = match super::models::family_study(&a.study, "map")? {
+        Some(loaded) => loaded,
+        None => config::load_study(&a.study)?,
+    };
+    let file = match &study.family {
+        Some(_) => super::models::family_map_description(&a.study)?,
+        None => config::map_description(&a.study)?,
+    };
     let (mut desc, study_road, doc_parts) = match &file {
         Some((path, text, d)) => (
             d.map.clone().unwrap_or_default(),
@@ -229,9 +238,26 @@ pub(crate) fn run(a: &MapArgs) -> Result<(), UserError> {
         (Some(SpeedSource::DriveCycle(_)), Some(r)) => Some(SpeedTable::DriveCycle(r)),
         _ => None,
     };
+    if let Some(f) = &study.family {
+        super::map_family::default_grid(&f.model, &mut desc).map_err(|e| src.locate(e))?;
+    }
     let (map_study, spec) = desc
         .resolve(&study, study_road.as_ref(), table)
         .map_err(|e| src.locate(e))?;
+    if map_study.family.is_some() {
+        return super::map_family::run(
+            &map_study,
+            &spec,
+            &source,
+            &|e| src.locate(e),
+            super::map_family::Facts {
+                out: &a.out.out,
+                quiet: a.quiet.quiet,
+                aggregation: desc.aggregation().name(),
+                t0,
+            },
+        );
+    }
     let engine = MapEngine::new(&map_study, &spec).map_err(|e| src.locate(e))?;
 
     // Every input is checked: only now is anything written.

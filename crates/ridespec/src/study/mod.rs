@@ -18,15 +18,19 @@
 //! - `sensitivity`: [`Study::sensitivities`], analytic derivatives of aggregated RMS and
 //!   indices with respect to every vehicle [`Parameter`];
 //! - `ranking`: [`Study::rank_stability`], how often each case keeps its rank;
+//! - `vehicle`: [`FamilyVehicle`], a study on the quarter car, the half car or a general
+//!   model ([`Study::family`]): what each case moves, the quantities and index sets;
 //! - `results`: [`StudyResult`], [`CaseResult`], [`ComfortRow`], [`RoadHoldingRow`],
 //!   [`QuantityStats`].
 
 mod definition;
+mod family_map;
 mod index;
 mod ranking;
 mod results;
 mod run;
 mod sensitivity;
+mod vehicle;
 
 pub use crate::frf::GridSpec;
 pub use crate::spectral::SpeedPsds;
@@ -34,6 +38,7 @@ pub use definition::{
     battery_comfort_index, battery_comfort_index_for, paper_cases, paper_index, Case, IndexSet,
     Study, DEFAULT_REPORT_SPEEDS_MPS,
 };
+pub use family_map::FamilyMap;
 pub use index::{Aggregation, VibrationIndex};
 pub use ranking::{CaseStability, RankStability, RankingOptions, SetStability};
 pub use results::{
@@ -42,3 +47,4 @@ pub use results::{
 };
 pub use run::PsdSpeeds;
 pub use sensitivity::{Parameter, ParameterValue, Sensitivities};
+pub use vehicle::{FamilyVehicle, DEFAULT_MOVED_PAYLOAD};
