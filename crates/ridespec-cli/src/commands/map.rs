@@ -308,41 +308,56 @@ pub(crate) fn run(a: &MapArgs) -> Result<(), UserError> {
     let mut line = String::new();
     let mut values = Vec::new();
     let tc = Instant::now();
-    let summary = engine.run(
-        |row: &MapRow| {
-            map_values(row, &mut values);
-            line.clear();
-            csv_line(&mut line, &values);
-            let written = csv
-                .write_str(&line)
-                .and_then(|_| pq.push(&values).map_err(parquet_err));
-            if let Err(e) = written {
-                write_error = Some(e);
-                return Err(ridespec::Error::invalid("output", "cannot write"));
-            }
-            for s in 0..nsets {
-                let x = row.index[s];
-                if x > g.worst[s].0 {
-                    g.worst[s] = (x, row.e_m, row.f_m);
-                }
-            }
-            if figures_on {
-                if let Some((i, j)) = row.cell {
-                    let mut v = row.index.clone();
-                    v.extend(body_cols.iter().map(|c| c.map_or(f64::NAN, |k| row.rms[k])));
-                    g.cells.push((i, j, v));
-                }
-            }
-            Ok(())
+    // The study's own cases, ranked, and how stable their ranks are: independent of the map,
+    // so they run beside its scan and fill the gaps where the scan writes its rows.
+    let ranking = || {
+        let result = map_study.run(ridespec::study::PsdSpeeds::Report, &|_| {})?;
+        let stability = map_study.rank_stability(&ridespec::study::RankingOptions {
+            draws: a.rank_draws,
+            ..Default::default()
+        })?;
+        Ok::<_, ridespec::Error>((result, stability))
+    };
+    let ((summary, compute_s), ranked) = rayon::join(
+        || {
+            let summary = engine.run(
+                |row: &MapRow| {
+                    map_values(row, &mut values);
+                    line.clear();
+                    csv_line(&mut line, &values);
+                    let written = csv
+                        .write_str(&line)
+                        .and_then(|_| pq.push(&values).map_err(parquet_err));
+                    if let Err(e) = written {
+                        write_error = Some(e);
+                        return Err(ridespec::Error::invalid("output", "cannot write"));
+                    }
+                    for s in 0..nsets {
+                        let x = row.index[s];
+                        if x > g.worst[s].0 {
+                            g.worst[s] = (x, row.e_m, row.f_m);
+                        }
+                    }
+                    if figures_on {
+                        if let Some((i, j)) = row.cell {
+                            let mut v = row.index.clone();
+                            v.extend(body_cols.iter().map(|c| c.map_or(f64::NAN, |k| row.rms[k])));
+                            g.cells.push((i, j, v));
+                        }
+                    }
+                    Ok(())
+                },
+                |done, _| bar.set_position(done as u64),
+            );
+            (summary, tc.elapsed().as_secs_f64())
         },
-        |done, _| bar.set_position(done as u64),
+        ranking,
     );
     bar.finish_and_clear();
     if let Some(e) = write_error {
         return Err(e);
     }
     let summary = summary.map_err(|e| src.locate(e))?;
-    let compute_s = tc.elapsed().as_secs_f64();
     csv.finish()?;
     pq.finish().map_err(parquet_err)?.finish()?;
     let mut names: Vec<String> = vec!["map.csv".into(), "map.parquet".into()];
@@ -353,26 +368,12 @@ pub(crate) fn run(a: &MapArgs) -> Result<(), UserError> {
         Some(mix) => mix.roads().iter().map(|r| (&r.road, r.weight)).collect(),
         None => vec![(&map_study.road, 1.0)],
     };
-    // The sensitivities are mostly one thread's work: they run beside the ranking's draws.
-    let (sens, ranked) = rayon::join(
-        || {
-            summary
-                .optima
-                .first()
-                .map(|o| map_study.sensitivities_over_roads(o.e_m, o.f_m, &roads))
-                .transpose()
-        },
-        || {
-            // The study's own cases, ranked, and how stable their ranks are.
-            let result = map_study.run(ridespec::study::PsdSpeeds::Report, &|_| {})?;
-            let stability = map_study.rank_stability(&ridespec::study::RankingOptions {
-                draws: a.rank_draws,
-                ..Default::default()
-            })?;
-            Ok::<_, ridespec::Error>((result, stability))
-        },
-    );
-    let sens = sens.map_err(|e| src.locate(e))?;
+    let sens = summary
+        .optima
+        .first()
+        .map(|o| map_study.sensitivities_over_roads(o.e_m, o.f_m, &roads))
+        .transpose()
+        .map_err(|e| src.locate(e))?;
     let (result, stability) = ranked.map_err(|e| src.locate(e))?;
     set.write(
         "ranking.csv",
