@@ -94,8 +94,8 @@ enum Which<'a> {
 /// when there is something to draw.
 pub fn render_all(input: &MapFigures, png: bool) -> Result<Vec<RenderedMap>, String> {
     register_font();
-    let mut jobs: Vec<(String, String, Which)> = input
-        .maps
+    let shown: Vec<HeatMap> = input.maps.iter().map(|m| thinned(m, MAX_SHOWN)).collect();
+    let mut jobs: Vec<(String, String, Which)> = shown
         .iter()
         .map(|m| (m.id.clone(), m.title.clone(), Which::Heat(m)))
         .collect();
@@ -116,6 +116,39 @@ pub fn render_all(input: &MapFigures, png: bool) -> Result<Vec<RenderedMap>, Str
     jobs.par_iter()
         .map(|(id, title, which)| render(id, title, which, input, png))
         .collect()
+}
+
+/// The most grid lines a heat map draws per axis: a finer map is shown at every s-th line
+/// (the figure has fewer pixels than such a grid has cells), so a figure's size and memory do
+/// not grow with the map; `map.csv` keeps every cell.
+const MAX_SHOWN: usize = 250;
+
+/// `m` with every s-th grid line per axis, s the smallest step that leaves at most `max`
+/// lines; the last line is always kept, so the figure spans the whole grid.
+fn thinned(m: &HeatMap, max: usize) -> HeatMap {
+    let pick = |n: usize| -> Vec<usize> {
+        let step = n.div_ceil(max.max(1)).max(1);
+        let mut idx: Vec<usize> = (0..n).step_by(step).collect();
+        if n > 0 && idx.last() != Some(&(n - 1)) {
+            idx.push(n - 1);
+        }
+        idx
+    };
+    let (ie, jf) = (pick(m.e_m.len()), pick(m.f_m.len()));
+    HeatMap {
+        id: m.id.clone(),
+        title: m.title.clone(),
+        label: m.label.clone(),
+        scale: m.scale,
+        e_m: ie.iter().map(|&i| m.e_m[i]).collect(),
+        f_m: jf.iter().map(|&j| m.f_m[j]).collect(),
+        values: ie
+            .iter()
+            .map(|&i| jf.iter().map(|&j| m.values[i][j]).collect())
+            .collect(),
+        footprint: m.footprint.clone(),
+        optimum: m.optimum,
+    }
 }
 
 fn size(which: &Which, input: &MapFigures) -> (u32, u32) {
@@ -593,6 +626,42 @@ mod tests {
                 assert!((a + 2.0 * b - 1.0).abs() < 1e-12);
             }
         }
+    }
+
+    /// A map finer than the figure shows every s-th line and both ends, each shown cell with
+    /// its own value; a coarse map is shown whole.
+    #[test]
+    fn fine_maps_are_shown_at_every_sth_line() {
+        let grid = |n: usize| -> Vec<f64> { (0..n).map(|i| i as f64).collect() };
+        let map = |ne: usize, nf: usize| HeatMap {
+            id: "m".into(),
+            title: "t".into(),
+            label: "l".into(),
+            scale: 1.0,
+            e_m: grid(ne),
+            f_m: grid(nf),
+            values: (0..ne)
+                .map(|i| (0..nf).map(|j| (1000 * i + j) as f64).collect())
+                .collect(),
+            footprint: None,
+            optimum: None,
+        };
+        let fine = map(1210, 61);
+        let shown = thinned(&fine, 250);
+        assert!(
+            shown.e_m.len() <= 251 && shown.e_m.len() >= 200,
+            "{}",
+            shown.e_m.len()
+        );
+        assert_eq!(shown.f_m, fine.f_m);
+        assert_eq!((shown.e_m[0], *shown.e_m.last().unwrap()), (0.0, 1209.0));
+        for (i, &e) in shown.e_m.iter().enumerate() {
+            for (j, &f) in shown.f_m.iter().enumerate() {
+                assert_eq!(shown.values[i][j], 1000.0 * e + f);
+            }
+        }
+        let coarse = map(121, 61);
+        assert_eq!(thinned(&coarse, 250).values, coarse.values);
     }
 
     #[test]
