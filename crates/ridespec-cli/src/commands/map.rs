@@ -226,7 +226,19 @@ pub(crate) fn run(a: &MapArgs) -> Result<(), UserError> {
                 }
                 (None, None) => PathBuf::from(name),
             };
-            let t = speed_csv::read(&path, header)?;
+            // A file the study names that cannot be read is placed at its key, as
+            // `road.profile` is; what is wrong inside it keeps the file's own line and column.
+            let t = match (&speed_file, src.doc.as_ref()) {
+                (None, Some(doc)) => {
+                    let key = match kind {
+                        SpeedSource::Histogram(_) => "map.speed_histogram",
+                        SpeedSource::DriveCycle(_) => "map.drive_cycle",
+                    };
+                    let text = config::read_text(&path).map_err(|e| doc.key_error(key, &e.0))?;
+                    speed_csv::parse(&path, &text, header)?
+                }
+                _ => speed_csv::read(&path, header)?,
+            };
             let rows = t.x.iter().copied().zip(t.y.iter().copied()).collect();
             src.table = Some(t);
             Some(rows)

@@ -251,6 +251,22 @@ clitest!(bad_map_input_is_located_and_writes_nothing, |dir, cmd| {
         let stderr = map_fails(&dir, &mut dir.command(), map, &[]);
         assert!(stderr.contains(want), "want `{want}` in:\n{stderr}");
     }
+    // A speed file the study names that is missing or not a regular file is placed at the
+    // study's key.
+    std::fs::create_dir_all(dir.join("adir")).unwrap();
+    for (map, key) in [
+        (
+            "[map]\nspeed_histogram = \"nope.csv\"\n",
+            "map.speed_histogram",
+        ),
+        ("[map]\ndrive_cycle = \"adir\"\n", "map.drive_cycle"),
+    ] {
+        let stderr = map_fails(&dir, &mut dir.command(), map, &[]);
+        let at = map.split(" = ").nth(1).unwrap().trim_end();
+        let (l, c) = place(map, at);
+        let want = format!("m.toml:{l}:{c}: `{key}`");
+        assert!(stderr.contains(&want), "want `{want}` in:\n{stderr}");
+    }
     // Flags are named as flags.
     let stderr = map_fails(&dir, &mut cmd, "", &["--e-m", "0.5,-0.5,3"]);
     assert!(stderr.contains("--e-m:"), "{stderr}");
