@@ -45,8 +45,9 @@ STUDY is `paper` or a study TOML file; its `[map]` table sets the grid and the a
   weight = 1
 The default grid is the floor inside the axles and wheel tracks less a margin, at 0.05 m.
 A half-car study maps e only (f the single value 0; default e over the wheelbase), a general
-model's moves its payload over the grid it must give, each position a direct solve; both write
-map.csv, map.parquet and map.json (docs/models.md#maps). A quarter car has nothing to map.
+model's moves its payload over the grid it must give, a battery on mounts moves the pack with
+its mounts, each position a direct solve; these write map.csv, map.parquet and map.json
+(docs/models.md#maps). A quarter car has nothing to map.
 The index of a map is the baseline-normalised index: Σ_q RMS_q / RMS_q(case 1) / n_q.
 Files written to --out: map.csv map.parquet map.json sensitivity.csv ranking.csv, report.html
 and figures/*.svg, figures/*.png: map_index_<set>, map_heave, map_roll, map_pitch, tornado,
@@ -256,7 +257,8 @@ pub(crate) fn run(a: &MapArgs) -> Result<(), UserError> {
     let (map_study, spec) = desc
         .resolve(&study, study_road.as_ref(), table)
         .map_err(|e| src.locate(e))?;
-    if map_study.family.is_some() {
+    // The half car, a general model and a battery on mounts: a direct solve per position.
+    if map_study.family.is_some() || map_study.vehicle.battery_mounts.is_some() {
         return super::map_family::run(
             &map_study,
             &spec,

@@ -1,5 +1,6 @@
-//! `ridespec map` on a half car or a general model (docs/models.md#maps): the half car's
-//! battery over e along its centre line, a general model's moved payload over (e, f), each
+//! `ridespec map` on a half car, a general model or a full car with its battery on mounts
+//! (docs/models.md#maps): the half car's battery over e along its centre line, a general
+//! model's moved payload over (e, f), the mounted pack with its mounts over (e, f), each
 //! position a direct solve ([`Study::family_map`]); `map.csv`, `map.parquet` and `map.json`.
 //! The quarter car is refused (nothing moves). The rank-one engine, the sensitivities at the
 //! optimum, the rank stability and the full car's heat maps are the full car's.
@@ -122,7 +123,10 @@ pub(crate) fn run(
         })
         .collect();
     let names = ["map.csv", "map.parquet", "map.json"];
-    let kind = study.family.as_ref().map_or("full-car", |f| f.kind());
+    let kind = study
+        .family
+        .as_ref()
+        .map_or(study.vehicle.model_name().name(), |f| f.kind());
     let source = match source {
         StudySource::Embedded => serde_json::json!({"kind": "embedded", "name": "paper"}),
         StudySource::File(p) => {
@@ -134,7 +138,7 @@ pub(crate) fn run(
         "study": study.name,
         "source": source,
         "model": kind,
-        "moves": study.family.as_ref().map(|f| match f.model {
+        "moves": study.family.as_ref().map_or("battery".to_string(), |f| match f.model {
             Family::General(_) => f.moved_payload().to_string(),
             _ => "battery".into(),
         }),

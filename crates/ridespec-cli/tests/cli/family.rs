@@ -1,6 +1,6 @@
 //! The model family from the command line (docs/conventions.md#family): `model = "..."` and
-//! `[[vehicle.payload]]` in a vehicle or study file, the mounted battery's outputs, the map's
-//! refusal of a mounted pack, and bad values located by file, line, column and key.
+//! `[[vehicle.payload]]` in a vehicle or study file, the mounted battery's outputs, the map of a
+//! mounted pack, and bad values located by file, line, column and key.
 
 use crate::{run_fails, run_ok, table_rows, Csv};
 
@@ -131,9 +131,11 @@ clitest!(
 );
 
 clitest!(
-    /// The map engine moves a rigid point mass: a mounted battery is refused with exit status
-    /// 2, the file, line and column of `model`, and nothing written.
-    map_refuses_a_mounted_battery,
+    /// A map of the mounted battery moves the pack with its mounts, a direct solve per
+    /// position: the cell at the second case's position (0.3, -0.2) has the mean RMS that
+    /// `ridespec study` gives that case, and its baseline-normalised index is its RMS over the
+    /// first case's; map.json names the model and the method.
+    map_moves_a_mounted_pack_by_direct_solves,
     |dir, cmd| {
         let study = dir.write(
             "s.toml",
@@ -142,11 +144,55 @@ clitest!(
                 small_study(MOUNTED)
             ),
         );
-        let err = run_fails(cmd.args(["map", study.to_str().unwrap(), "--out", "m"]));
-        assert!(err.contains("s.toml:19:"), "{err}");
-        assert!(err.contains("vehicle.model"), "{err}");
-        assert!(err.contains("full-car-mounted-battery"), "{err}");
-        assert!(!dir.join("m").exists());
+        let s = study.to_str().unwrap();
+        run_ok(cmd.args(["map", s, "--out", "m", "-q"]));
+        run_ok(dir.command().args([
+            "study",
+            s,
+            "--out",
+            "st",
+            "-q",
+            "--no-figures",
+            "--rank-draws",
+            "0",
+        ]));
+        let map = Csv::read(&dir.join("m/map.csv"));
+        assert_eq!(map.rows.len(), 9);
+        let rms = Csv::read(&dir.join("st/rms.csv"));
+        let mean = |case: &str, q: &str| -> f64 {
+            let (c, k) = (rms.col("case"), rms.col(q));
+            let v: Vec<f64> = rms
+                .rows
+                .iter()
+                .filter(|r| r[c] == case)
+                .map(|r| r[k].parse().unwrap())
+                .collect();
+            v.iter().sum::<f64>() / v.len() as f64
+        };
+        let cell = map
+            .rows
+            .iter()
+            .find(|r| {
+                (r[map.col("e_m")].parse::<f64>().unwrap() - 0.3).abs() < 1e-12
+                    && (r[map.col("f_m")].parse::<f64>().unwrap() + 0.2).abs() < 1e-12
+            })
+            .expect("the cell at (0.3, -0.2)");
+        for q in ["heave_m", "roll_rad", "pitch_rad"] {
+            let (got, want) = (cell[map.col(q)].parse::<f64>().unwrap(), mean("2", q));
+            assert!((got - want).abs() <= 1e-9 * want, "{q}: map {got} vs study {want}");
+        }
+        let paper: f64 = ["heave_m", "roll_rad", "pitch_rad"]
+            .iter()
+            .map(|q| mean("2", q) / mean("1", q))
+            .sum::<f64>()
+            / 3.0;
+        let index = cell[map.col("index_paper")].parse::<f64>().unwrap();
+        assert!((index - paper).abs() <= 1e-9, "index {index} vs {paper}");
+        let json: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(dir.join("m/map.json")).unwrap())
+                .unwrap();
+        assert_eq!(json["model"], "full-car-mounted-battery");
+        assert!(json["method"].as_str().unwrap().contains("direct solve"));
     }
 );
 

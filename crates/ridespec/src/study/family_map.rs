@@ -1,4 +1,5 @@
-//! The design-space map of a study on the half car or a general model (docs/models.md#maps):
+//! The design-space map of a study on the half car, a general model or the full car with its
+//! battery on mounts (docs/models.md#maps):
 //! every position a direct solve, the study run with the positions as its cases. The rank-one
 //! engine of [`crate::map`] is the full car's; this is its plain counterpart, aggregated the
 //! same way (over speeds as the study's aggregation, over the roads of a mix by occurrence).
@@ -24,9 +25,10 @@ pub struct FamilyMap {
 }
 
 impl Study {
-    /// The map of a half-car or general-model study over `spec`'s grid: at every position
-    /// inside the footprint, the half car's battery at `e` (the grid's `f` must be the single
-    /// value 0) or the general model's moved payload at `(e, f)`, each quantity's RMS
+    /// The map of a half-car, general-model or mounted-battery study over `spec`'s grid: at
+    /// every position inside the footprint, the half car's battery at `e` (the grid's `f` must
+    /// be the single value 0), the general model's moved payload at `(e, f)`, or the mounted
+    /// pack (with its mounts) at `(e, f)`, each quantity's RMS
     /// aggregated over speeds (the study's aggregation and speed weights) and over the roads of
     /// `spec.roads` (occurrence fractions), its mean square likewise, and the
     /// baseline-normalised index of every index set against the study's first case, in grid
@@ -35,26 +37,34 @@ impl Study {
     ///
     /// # Errors
     ///
-    /// [`Error::InvalidParameter`]: `vehicle.model` for a study of the full car (it has
-    /// [`crate::map::MapEngine`]) or of the quarter car (nothing moves); `map.f_m` for a half
+    /// [`Error::InvalidParameter`]: `vehicle.model` for a study of the full car with a rigid
+    /// battery (it has [`crate::map::MapEngine`]) or of the quarter car (nothing moves); `map.f_m` for a half
     /// car's grid off its centre line; `map.quantities[i]` for a quantity the model does not
     /// have; those of [`Study::run`] (`cases[i]` being the i-th position evaluated).
     pub fn family_map(&self, spec: &MapSpec) -> Result<FamilyMap> {
-        let Some(fam) = &self.family else {
-            return Err(Error::invalid(
-                "vehicle.model",
-                "the full car's map runs on the map engine (MapEngine)",
-            ));
+        // A full car whose battery sits on mounts moves the pack with its mounts: not the
+        // rank-one change of a point mass that the map engine updates, so a direct solve too.
+        let mounted = self.family.is_none() && self.vehicle.battery_mounts.is_some();
+        let model = match &self.family {
+            Some(fam) => Some(&fam.model),
+            None if mounted => None,
+            None => {
+                return Err(Error::invalid(
+                    "vehicle.model",
+                    "the full car's map runs on the map engine (MapEngine)",
+                ))
+            }
         };
-        match &fam.model {
-            Family::QuarterCar(_) => {
+        match model {
+            None => {}
+            Some(Family::QuarterCar(_)) => {
                 return Err(Error::invalid(
                     "vehicle.model",
                     "a map moves the battery or a payload over a grid of positions; the \
                      quarter car has nothing to move (run `ridespec study` on it)",
                 ))
             }
-            Family::HalfCar(_) => {
+            Some(Family::HalfCar(_)) => {
                 let f = &spec.grid.f;
                 if f.points != 1 || f.from != 0.0 || f.to != 0.0 {
                     return Err(Error::invalid(
@@ -64,7 +74,7 @@ impl Study {
                     ));
                 }
             }
-            Family::General(_) => {}
+            Some(Family::General(_)) => {}
         }
         let (es, fs) = (spec.grid.e.values(), spec.grid.f.values());
         let mut cells = Vec::new();

@@ -387,10 +387,16 @@ fn seat_comfort_comes_from_the_seat_mass() {
     );
 }
 
-/// The map engine moves a rigid point mass: on a mounted battery it refuses, by key.
+/// The map engine moves a rigid point mass: on a mounted battery it refuses, by key. The
+/// mounted pack's map is a direct solve per position ([`Study::family_map`]): each cell's
+/// aggregated RMS is that of a study with the cell's position as its case, and its index the
+/// ratio to the first case's.
 #[test]
-fn a_map_refuses_the_mounted_battery() {
-    let s = mounted_study(1.0);
+fn a_mounted_battery_maps_by_direct_solves() {
+    let mut s = mounted_study(1.0);
+    s.speeds_mps = vec![10.0, 25.0];
+    s.report_speeds_mps = vec![10.0];
+    s.grid.points = 256;
     let grid = ridespec::map::MapGrid::from_triples([-0.3, 0.3, 3.0], [-0.2, 0.2, 3.0]).unwrap();
     let spec = ridespec::map::MapSpec::new(grid);
     let err = ridespec::map::MapEngine::new(&s, &spec).err().unwrap();
@@ -399,6 +405,52 @@ fn a_map_refuses_the_mounted_battery() {
         err.to_string().contains("full-car-mounted-battery"),
         "{err}"
     );
+    let map = s.family_map(&spec).unwrap();
+    assert_eq!(map.rows.len(), 9);
+    let one = |e: f64, f: f64| -> Vec<f64> {
+        let mut t = s.clone();
+        t.cases = vec![ridespec::study::Case {
+            name: String::new(),
+            e_m: e,
+            f_m: f,
+        }];
+        let r = t.run(ridespec::study::PsdSpeeds::Report, &|_| {}).unwrap();
+        let names = t.reference_quantities().unwrap();
+        map.quantities
+            .iter()
+            .map(|q| {
+                let k = names.iter().position(|n| &n.name == q).unwrap();
+                let v: Vec<f64> = r.cases[0].rms.iter().map(|sp| sp[k]).collect();
+                v.iter().sum::<f64>() / v.len() as f64
+            })
+            .collect()
+    };
+    let base = one(s.cases[0].e_m, s.cases[0].f_m);
+    for row in map.rows.iter().step_by(4) {
+        let want = one(row.e_m, row.f_m);
+        for (q, (a, b)) in row.rms.iter().zip(&want).enumerate() {
+            assert!(
+                (a - b).abs() <= 1e-12 * b,
+                "{q} at ({}, {}): {a} vs {b}",
+                row.e_m,
+                row.f_m
+            );
+        }
+        let paper = ["heave_m", "roll_rad", "pitch_rad"];
+        let idx: f64 = paper
+            .iter()
+            .map(|p| {
+                let k = map.quantities.iter().position(|n| n == p).unwrap();
+                want[k] / base[k]
+            })
+            .sum::<f64>()
+            / 3.0;
+        assert!(
+            (row.index[0] - idx).abs() <= 1e-12,
+            "{} vs {idx}",
+            row.index[0]
+        );
+    }
 }
 
 /// Sensitivities are those of the 7-DoF matrices: the mounted battery and the seat are refused
