@@ -34,8 +34,9 @@ UNITS = {"ns": 1e-9, "µs": 1e-6, "us": 1e-6, "ms": 1e-3, "s": 1.0}
 STEPS = 100_000
 
 
-def rust_medians(text):
-    """Median seconds per benchmark from divan's table (columns fastest │ slowest │ median …)."""
+def rust_medians(text, column=2):
+    """Seconds per benchmark from divan's table (columns fastest │ slowest │ median …): the
+    median (`column=2`) or the fastest sample (`column=0`)."""
     out = {}
     for line in text.splitlines():
         m = re.match(r"^[├╰│ ─]*([a-z0-9_]+)\s+(\S.*│.*)$", line)
@@ -44,13 +45,13 @@ def rust_medians(text):
         cols = [c.strip() for c in m.group(2).split("│")]
         if len(cols) < 3:
             continue
-        t = re.match(r"([0-9.]+)\s*(ns|µs|us|ms|s)$", cols[2])
+        t = re.match(r"([0-9.]+)\s*(ns|µs|us|ms|s)$", cols[column])
         if t:
             out[m.group(1)] = float(t.group(1)) * UNITS[t.group(2)]
     return out
 
 
-def median_time(f, repeat, warmup=2):
+def sample_times(f, repeat, warmup=2):
     for _ in range(warmup):
         f()
     times = []
@@ -58,7 +59,7 @@ def median_time(f, repeat, warmup=2):
         t0 = time.perf_counter()
         f()
         times.append(time.perf_counter() - t0)
-    return statistics.median(times)
+    return times
 
 
 def inputs():
@@ -81,6 +82,7 @@ def main():
         )
         text = r.stdout
     rust = rust_medians(text)
+    rust_fast = rust_medians(text, column=0)
     missing = {"frf_2048", "paper_study", "simulate_100k_body", "simulate_100k_all"} - rust.keys()
     if missing:
         sys.exit(f"no divan median for {sorted(missing)} in:\n{text}")
@@ -89,20 +91,25 @@ def main():
     f = np.geomspace(0.01, 200, 2048)
     u = inputs()
     all_outputs = car.outputs
-    py = {
-        "frf_2048": median_time(lambda: ridespec.frf(car, f), 200),
-        "paper_study": median_time(lambda: ridespec.Study.paper().run(), 30),
-        "simulate_100k_body": median_time(lambda: ridespec.simulate(car, u, dt_s=1e-3), 30),
-        "simulate_100k_all": median_time(
+    samples = {
+        "frf_2048": sample_times(lambda: ridespec.frf(car, f), 200),
+        "paper_study": sample_times(lambda: ridespec.Study.paper().run(), 30),
+        "simulate_100k_body": sample_times(lambda: ridespec.simulate(car, u, dt_s=1e-3), 30),
+        "simulate_100k_all": sample_times(
             lambda: ridespec.simulate(car, u, dt_s=1e-3, outputs=all_outputs), 30
         ),
     }
-    print(f"{'benchmark':<22} {'Rust median':>12} {'Python median':>14}  ratio")
-    for k in ["frf_2048", "paper_study"]:
-        print(f"{k:<22} {rust[k] * 1e3:>9.3f} ms {py[k] * 1e3:>11.3f} ms  {py[k] / rust[k]:.3f}× (target ≤ 1.2×)")
-    for k in ["simulate_100k_body", "simulate_100k_all"]:
-        rs, ps = STEPS / rust[k], STEPS / py[k]
-        print(f"{k:<22} {rs / 1e6:>6.2f} Msteps/s {ps / 1e6:>8.2f} Msteps/s  {ps / rs:.1%} of Rust (target ≥ 80 %)")
+    # Medians as the issue asks, and the fastest samples: on a shared machine the medians of
+    # the two sides, taken a few seconds apart, can differ by 2x with the neighbours' load; the
+    # fastest sample of each is what the work costs when nothing else runs.
+    for label, r, pick in [("median", rust, statistics.median), ("fastest", rust_fast, min)]:
+        py = {k: pick(v) for k, v in samples.items()}
+        print(f"{'benchmark (' + label + ')':<22} {'Rust':>12} {'Python':>14}  ratio")
+        for k in ["frf_2048", "paper_study"]:
+            print(f"{k:<22} {r[k] * 1e3:>9.3f} ms {py[k] * 1e3:>11.3f} ms  {py[k] / r[k]:.3f}× (target ≤ 1.2×)")
+        for k in ["simulate_100k_body", "simulate_100k_all"]:
+            rs, ps = STEPS / r[k], STEPS / py[k]
+            print(f"{k:<22} {rs / 1e6:>6.2f} Msteps/s {ps / 1e6:>8.2f} Msteps/s  {ps / rs:.1%} of Rust (target ≥ 80 %)")
 
 
 if __name__ == "__main__":
